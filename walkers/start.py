@@ -1,0 +1,63 @@
+"""Start states (MODEL.md §8): at rest, legs spread, straight knees, lower ankle on the floor."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import kernel
+from .kinematics import ankles
+from .params import WalkerParams
+from .terrain import Terrain
+
+
+@dataclass(frozen=True)
+class Start:
+    """x: hip position (m); lead: the leg in front ("right" or "left"); spread: each thigh's
+    angle from vertical (rad; up to 0.3 walks, 0.4 falls)."""
+
+    x: float = 0.0
+    lead: str = "right"
+    spread: float = 0.3
+
+    def __post_init__(self):
+        if self.lead not in ("right", "left"):
+            raise ValueError(f"start lead must be 'right' or 'left', got {self.lead!r}")
+        if not 0.0 <= self.spread < np.pi / 2:
+            raise ValueError(f"start spread must be in [0, pi/2) rad, got {self.spread}")
+
+
+@dataclass
+class WalkerState:
+    """Everything that evolves: the kernel state vector, contact anchors and the clock."""
+
+    y: np.ndarray  # (NSTATE,) q, q', u, v — see kernel.py
+    anchors: np.ndarray  # (4,) right (x0, y0), left (x0, y0)
+    active: np.ndarray  # (2,) int: anchor set (foot on the floor)
+    t: float = 0.0
+
+    def copy(self) -> "WalkerState":
+        return WalkerState(self.y.copy(), self.anchors.copy(), self.active.copy(), self.t)
+
+
+def initial(params: WalkerParams, terrain: Terrain, start: Start = Start()) -> WalkerState:
+    """The standard start state on the given terrain."""
+    front, back = np.pi / 2 - start.spread, np.pi / 2 + start.spread
+    tR, tL = (front, back) if start.lead == "right" else (back, front)
+    q = np.array([start.x, 0.0, tR, tL, tR, tL])
+    feet = ankles(q, params.body)
+    gaps = feet[:, 1] - terrain.height(feet[:, 0])
+    q[1] = -gaps.min()  # lift the hip until the lower ankle stands on the floor
+    y = np.zeros(kernel.NSTATE)
+    y[:6] = q
+    feet = ankles(q, params.body)
+    gaps = feet[:, 1] - terrain.height(feet[:, 0])
+    anchors = np.zeros(4)
+    active = np.zeros(2, dtype=np.int64)
+    for foot in range(2):
+        if gaps[foot] <= 1e-9:
+            active[foot] = 1
+            anchors[2 * foot] = feet[foot, 0]
+            anchors[2 * foot + 1] = terrain.height(feet[foot, 0])
+    return WalkerState(y, anchors, active, 0.0)

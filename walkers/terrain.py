@@ -1,0 +1,155 @@
+"""Terrain: the floor height y_g(x) and its slope.
+
+Each terrain is a frozen dataclass that packs itself into a (code, params, profile) triple
+for the compiled kernel; ``height`` and ``slope`` evaluate the very same compiled function,
+so Python and the kernel never disagree about the floor.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+SLOPE, SINUSOID, PROFILE = 0, 1, 2
+_NO_START = -1e300  # "starts at -infinity": the terrain shape holds everywhere
+
+
+@njit(cache=True, inline="always")
+def terrain_height(x, code, tp, px, py):
+    """Floor height at x. code SLOPE: tp = (grade, start); SINUSOID: tp = (amplitude,
+    wavelength, start); PROFILE: piecewise linear through (px, py), flat beyond the ends."""
+    if code == SLOPE:
+        d = x - tp[1]
+        return tp[0] * d if d > 0.0 else 0.0
+    if code == SINUSOID:
+        d = x - tp[2]
+        return tp[0] * math.sin(2.0 * math.pi * d / tp[1]) if d > 0.0 else 0.0
+    n = px.shape[0]
+    if x <= px[0]:
+        return py[0]
+    if x >= px[n - 1]:
+        return py[n - 1]
+    lo, hi = 0, n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) >> 1
+        if px[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    w = (x - px[lo]) / (px[hi] - px[lo])
+    return py[lo] + w * (py[hi] - py[lo])
+
+
+@njit(cache=True)
+def _heights(xs, code, tp, px, py):
+    out = np.empty(xs.shape[0])
+    for i in range(xs.shape[0]):
+        out[i] = terrain_height(xs[i], code, tp, px, py)
+    return out
+
+
+_EMPTY = np.zeros(2)
+
+
+class Terrain:
+    """Base class: subclasses define ``packed()`` → (code, tp, px, py)."""
+
+    def packed(self):
+        raise NotImplementedError
+
+    def height(self, x):
+        """y_g(x) for a scalar or an array of x (m)."""
+        code, tp, px, py = self.packed()
+        xs = np.atleast_1d(np.asarray(x, dtype=float))
+        h = _heights(xs.ravel(), code, tp, px, py).reshape(xs.shape)
+        return float(h[0]) if np.ndim(x) == 0 else h
+
+    def slope(self, x, dx=1e-6):
+        """dy_g/dx by central difference (exact for the piecewise-linear shapes away from kinks)."""
+        return (np.asarray(self.height(np.asarray(x) + dx)) - np.asarray(self.height(np.asarray(x) - dx))) / (2 * dx)
+
+
+@dataclass(frozen=True)
+class Flat(Terrain):
+    """Level floor at y = 0."""
+
+    def packed(self):
+        return SLOPE, np.array([0.0, _NO_START]), _EMPTY, _EMPTY
+
+
+@dataclass(frozen=True)
+class Slope(Terrain):
+    """Constant grade (rise/run, 0.05 = 5% uphill) beyond x = start (m); flat before it."""
+
+    grade: float
+    start: float | None = None
+
+    def packed(self):
+        return SLOPE, np.array([self.grade, _NO_START if self.start is None else self.start]), _EMPTY, _EMPTY
+
+
+@dataclass(frozen=True)
+class Sinusoid(Terrain):
+    """y = amplitude·sin(2π(x − start)/wavelength) beyond x = start (m); flat before it."""
+
+    amplitude: float
+    wavelength: float
+    start: float | None = None
+
+    def __post_init__(self):
+        if not self.wavelength > 0:
+            raise ValueError(f"terrain wavelength must be > 0, got {self.wavelength}")
+
+    def packed(self):
+        s = _NO_START if self.start is None else self.start
+        return SINUSOID, np.array([self.amplitude, self.wavelength, s]), _EMPTY, _EMPTY
+
+
+@dataclass(frozen=True)
+class Profile(Terrain):
+    """Piecewise-linear floor through points [(x, y), ...] with increasing x; flat beyond."""
+
+    points: tuple
+
+    def __post_init__(self):
+        pts = np.asarray(self.points, dtype=float)
+        if pts.ndim != 2 or pts.shape[1] != 2 or pts.shape[0] < 2:
+            raise ValueError("terrain profile points must be a list of at least two [x, y] pairs")
+        if np.any(np.diff(pts[:, 0]) <= 0):
+            raise ValueError("terrain profile x values must be strictly increasing")
+        object.__setattr__(self, "points", tuple(map(tuple, pts.tolist())))
+
+    def packed(self):
+        pts = np.asarray(self.points, dtype=float)
+        return PROFILE, np.zeros(1), np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
+
+
+@dataclass(frozen=True)
+class Bumps(Terrain):
+    """Seeded random bumps: raised-cosine bumps of random height in [0, height] (m), one per
+    ``width`` (m), on flat ground from x = start over ``length`` metres."""
+
+    height_max: float
+    width: float
+    seed: int = 0
+    start: float = 1.0
+    length: float = 400.0
+
+    def __post_init__(self):
+        if not self.width > 0:
+            raise ValueError(f"terrain bump width must be > 0, got {self.width}")
+        if self.height_max < 0:
+            raise ValueError(f"terrain bump height must be >= 0, got {self.height_max}")
+
+    def packed(self):
+        n = max(1, int(math.ceil(self.length / self.width)))
+        amps = np.random.default_rng(self.seed).uniform(0.0, self.height_max, n)
+        per = 16
+        s = (np.arange(n * per + 1) / per)  # bump coordinate
+        k = np.minimum((s).astype(int), n - 1)
+        y = amps[k] * 0.5 * (1.0 - np.cos(2.0 * np.pi * (s - k)))
+        x = self.start + s * self.width
+        return PROFILE, np.zeros(1), np.ascontiguousarray(x), np.ascontiguousarray(y)

@@ -1,0 +1,121 @@
+"""A recorded run of one walker: sampled states and the contact events with their times."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import kernel
+from .kinematics import ankles, constraint_residual, coordinates, rates
+from .params import WalkerParams
+
+_S, _A = 1, 1 + kernel.NSTATE  # column offsets of state and aux in a record row
+_D = _A + kernel.NAUX
+
+
+@dataclass
+class Trajectory:
+    """Arrays are sampled every ``record_interval`` seconds; events are exact (or rounded to
+    dt when event location is off). ``status`` is "ok", "fell" or "diverged"."""
+
+    params: WalkerParams
+    dt: float
+    rows: np.ndarray = field(default_factory=lambda: np.zeros((0, kernel.NRECCOL)))
+    event_rows: np.ndarray = field(default_factory=lambda: np.zeros((0, kernel.NEVCOL)))
+    status: str = "ok"
+    fall_time: float | None = None
+    reason: str = ""
+
+    # --- sampled signals -----------------------------------------------------------------
+    @property
+    def t(self):
+        return self.rows[:, 0]
+
+    @property
+    def state(self):
+        return self.rows[:, _S:_A]
+
+    @property
+    def q(self):
+        """hip x, hip y, x5, x8, x11, x14"""
+        return self.rows[:, _S:_S + 6]
+
+    @property
+    def qd(self):
+        return self.rows[:, _S + 6:_S + 12]
+
+    @property
+    def u(self):
+        return self.rows[:, _S + 12:_S + 24]
+
+    @property
+    def v(self):
+        return self.rows[:, _S + 24:_S + 36]
+
+    @property
+    def neural_output(self):
+        """y1..y12 = max(0, u)"""
+        return np.maximum(self.u, 0.0)
+
+    @property
+    def ground_forces(self):
+        """Fg1..Fg4: right x, right y, left x, left y (N)"""
+        return self.rows[:, _A:_A + 4]
+
+    @property
+    def torques(self):
+        """Tr1..Tr6 (N·m)"""
+        return self.rows[:, _A + 4:_A + 10]
+
+    @property
+    def drive(self):
+        """tonic input actually applied to each of the 12 neurons"""
+        return self.rows[:, _D:_D + 12]
+
+    @property
+    def contact(self):
+        """(n, 2) bool: Fgy > 0 for right, left (the CPG's gate)"""
+        return self.ground_forces[:, [1, 3]] > 0.0
+
+    @property
+    def x(self):
+        """the paper's 14 coordinates x1..x14"""
+        return coordinates(self.q, self.params.body)
+
+    @property
+    def xd(self):
+        return rates(self.q, self.qd, self.params.body)
+
+    @property
+    def ankles(self):
+        return ankles(self.q, self.params.body)
+
+    @property
+    def residual(self):
+        """max |joint constraint residual| (m) per sample"""
+        return np.abs(constraint_residual(self.x, self.params.body)).max(axis=-1)
+
+    # --- events ----------------------------------------------------------------------------
+    def events(self, kind: str | None = None, foot: int | None = None):
+        """Event rows filtered by kind ("touchdown"/"liftoff") and foot (0 right, 1 left)."""
+        e = self.event_rows
+        if kind is not None:
+            e = e[e[:, 2] == (1.0 if kind == "touchdown" else 0.0)]
+        if foot is not None:
+            e = e[e[:, 1] == foot]
+        return e
+
+    def touchdown_times(self, foot: int):
+        return self.events("touchdown", foot)[:, 0]
+
+    # --- building ----------------------------------------------------------------------------
+    def append(self, rows, event_rows):
+        if len(rows):
+            self.rows = np.concatenate([self.rows, rows])
+        if len(event_rows):
+            self.event_rows = np.concatenate([self.event_rows, event_rows])
+
+    def sample_at(self, t):
+        """Index of the sample nearest to time t."""
+        return int(np.clip(np.searchsorted(self.t, t), 0, len(self.t) - 1))

@@ -1,0 +1,169 @@
+"""``Walker``: one body + CPG instance with its own parameters, state and contact anchors,
+advanced by the compiled kernel; ``run_lockstep`` advances several in one kernel call."""
+
+from __future__ import annotations
+
+import time as _time
+from typing import Callable, Sequence
+
+import numpy as np
+
+from . import kernel
+from .inputs import ParamChange, Push, breakpoints, params_at, push_forces
+from .params import ParameterError, WalkerParams
+from .start import Start, WalkerState, initial
+from .terrain import Flat, Terrain
+from .trajectory import Trajectory
+
+METHODS = {"rk4": kernel.RK4, "gill": kernel.GILL}
+MAX_STABLE_DT = 2e-3  # s; the gait is irregular from ~1e-3 and the contact stiffness limits
+
+
+class Walker:
+    """One walker.
+
+    params: WalkerParams (published values by default); terrain: a Terrain; start: a Start.
+    dt: RK step (s); method: "rk4" or "gill"; locate_events: split steps at contact changes
+    so event times are exact; fall_height: hip height above the floor (m) below which the
+    walker has fallen; record_interval: sampling of the trajectory (s).
+    """
+
+    def __init__(self, params: WalkerParams | None = None, terrain: Terrain | None = None,
+                 start: Start | None = None, *, dt: float = 2.5e-4, method: str = "rk4",
+                 locate_events: bool = False, fall_height: float = 0.6,
+                 record_interval: float = 0.005, pushes: Sequence[Push] = (),
+                 schedule: Sequence[ParamChange] = (), name: str = "walker"):
+        if not (isinstance(dt, (int, float)) and dt > 0):
+            raise ParameterError(f"parameter dt must be > 0, got {dt!r}")
+        if dt > MAX_STABLE_DT:
+            raise ParameterError(f"parameter dt={dt} is too coarse to be stable (max {MAX_STABLE_DT})")
+        if method not in METHODS:
+            raise ParameterError(f"parameter method must be one of {tuple(METHODS)}, got {method!r}")
+        if not record_interval > 0:
+            raise ParameterError(f"parameter record_interval must be > 0, got {record_interval!r}")
+        self.name = name
+        self.params = params if params is not None else WalkerParams()
+        self.terrain = terrain if terrain is not None else Flat()
+        self.start = start if start is not None else Start()
+        self.dt = float(dt)
+        self.method = method
+        self.locate_events = bool(locate_events)
+        self.fall_height = float(fall_height)
+        self.record_every = max(1, int(round(record_interval / dt)))
+        self.pushes = tuple(pushes)
+        self.schedule = tuple(schedule)
+        for ch in self.schedule:
+            self.params.with_overrides(ch.set)  # fail now on an unknown parameter name
+        self.state: WalkerState = initial(self.params, self.terrain, self.start)
+        self.status = kernel.RUNNING
+        self.trajectory = Trajectory(self.params, self.dt)
+
+    # inputs in force at time t ---------------------------------------------------------------
+    def params_at(self, t: float) -> WalkerParams:
+        return params_at(self.params, self.schedule, t)
+
+    def drive_at(self, t: float) -> np.ndarray:
+        """Tonic input of each of the 12 neurons (u0 for all of them)."""
+        return np.full(12, self.params_at(t).u0)
+
+    def ext_at(self, t: float) -> np.ndarray:
+        return push_forces(self.pushes, t)
+
+    @property
+    def running(self) -> bool:
+        return self.status == kernel.RUNNING
+
+    def run(self, duration: float, progress: Callable | None = None) -> Trajectory:
+        """Advance by ``duration`` seconds (or until a fall) and return the whole trajectory."""
+        run_lockstep([self], duration, progress)
+        return self.trajectory
+
+
+def _same(walkers, attr):
+    values = {getattr(w, attr) for w in walkers}
+    if len(values) > 1:
+        raise ValueError(f"walkers advanced together must share {attr}, got {sorted(values)}")
+    return values.pop()
+
+
+def run_lockstep(walkers: Sequence[Walker], duration: float, progress: Callable | None = None,
+                 chunk: float = 1.0) -> None:
+    """Advance independent walkers together on one clock (one kernel call per chunk).
+
+    They share dt, method, event location, terrain and sampling. The kernel is called
+    between input changes (pushes, schedules) and at most every ``chunk`` seconds;
+    ``progress(t_sim, t_end)`` is called after each chunk.
+    """
+    if not duration >= 0:
+        raise ParameterError(f"parameter duration must be >= 0, got {duration!r}")
+    dt = _same(walkers, "dt")
+    method = METHODS[_same(walkers, "method")]
+    locate = _same(walkers, "locate_events")
+    record_every = _same(walkers, "record_every")
+    fall_height = _same(walkers, "fall_height")
+    terrain = walkers[0].terrain
+    if any(w.terrain != terrain for w in walkers):
+        raise ValueError("walkers advanced together must share one terrain")
+    tcode, tp, px, py = terrain.packed()
+    step_now = int(round(walkers[0].state.t / dt))
+    step_end = step_now + int(round(duration / dt))
+    cuts = {step_end}
+    for w in walkers:
+        cuts.update(int(round(t / dt)) for t in breakpoints(w.pushes, w.schedule))
+    per_chunk = max(1, int(round(chunk / dt)))
+    cuts.update(range(step_now + per_chunk, step_end, per_chunk))
+    cuts = sorted(c for c in cuts if step_now < c <= step_end)
+    for cut in cuts:
+        live = [w for w in walkers if w.running]
+        if not live:
+            break
+        t0 = step_now * dt
+        Y = np.stack([w.state.y for w in live])
+        ANC = np.stack([w.state.anchors for w in live])
+        ACT = np.stack([w.state.active for w in live])
+        P = np.stack([kernel.pack_params(w.params_at(t0)) for w in live])
+        DRIVE = np.stack([w.drive_at(t0) for w in live])
+        EXT = np.stack([w.ext_at(t0) for w in live])
+        status = np.zeros(len(live), dtype=np.int64)
+        n_steps = cut - step_now
+        while n_steps > 0:
+            n_rec_max = n_steps // record_every + 2
+            REC = np.empty((len(live), n_rec_max, kernel.NRECCOL))
+            EVENTS = np.empty((len(live), int(64 * n_steps * dt) + 64, kernel.NEVCOL))
+            n_rec = np.zeros(len(live), dtype=np.int64)
+            n_ev = np.zeros(len(live), dtype=np.int64)
+            T = np.array([w.state.t for w in live])
+            done = kernel.simulate(Y, ANC, ACT, P, DRIVE, EXT, status, n_ev, T, step_now * dt, dt,
+                                   n_steps, step_now, record_every, method, locate, fall_height,
+                                   tcode, tp, px, py, EVENTS, REC, n_rec)
+            for i, w in enumerate(live):
+                w.trajectory.append(REC[i, :n_rec[i]].copy(), EVENTS[i, :n_ev[i]].copy())
+            step_now += done
+            n_steps -= done
+            for i, w in enumerate(live):
+                w.state = WalkerState(Y[i].copy(), ANC[i].copy(), ACT[i].copy(), float(T[i]))
+                if status[i] != kernel.RUNNING and w.running:
+                    _stop(w, int(status[i]), P[i], DRIVE[i], EXT[i], (tcode, tp, px, py))
+            if not any(w.running for w in live):
+                break
+        if progress is not None:
+            progress(step_now * dt, step_end * dt)
+
+
+def _stop(w: Walker, status: int, p, drive, ext, terrain_packed):
+    """Mark a walker as fallen or diverged, with the time and the reason, keeping its last state."""
+    tcode, tp, px, py = terrain_packed
+    w.status = status
+    tr = w.trajectory
+    t = w.state.t  # the kernel stops a walker right after the step that ended its run
+    row = np.empty((1, kernel.NRECCOL))
+    kernel.record_row(row[0], t, w.state.y, p, drive, ext, w.state.anchors, w.state.active,
+                      tcode, tp, px, py, np.empty(kernel.NSTATE), np.empty(kernel.NAUX))
+    tr.append(row, np.zeros((0, kernel.NEVCOL)))
+    tr.fall_time = t
+    if status == kernel.DIVERGED:
+        tr.status, tr.reason = "diverged", f"state became non-finite at t = {t:.4f} s"
+    else:
+        h = w.state.y[1] - w.terrain.height(w.state.y[0])
+        tr.status = "fell"
+        tr.reason = f"hip {h:.3f} m above the floor (limit {w.fall_height} m) at t = {t:.4f} s"
