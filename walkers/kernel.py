@@ -312,16 +312,21 @@ def _gap(y, foot, p, tcode, tp, px, py):
 
 
 @njit(cache=True)
-def _pending(y0, y1, anc, active, p, tcode, tp, px, py):
-    """The foot whose contact changes first between y0 and y1, or -1, and the fraction of
-    the step at which it changes (linear interpolation of the gap)."""
+def _contact_changed(g, active_foot):
+    return (active_foot == 0 and g < 0.0) or (active_foot == 1 and g > 0.0)
+
+
+@njit(cache=True)
+def _first_contact_change(y0, y1, active, p, tcode, tp, px, py):
+    """The foot whose contact changes first between y0 and y1 (-1 if none) and the fraction
+    of the step at which it does (linear interpolation of the gap; 0 if already due)."""
     best = -1
     best_frac = 2.0
     for foot in range(2):
         g1, _ = _gap(y1, foot, p, tcode, tp, px, py)
-        if (active[foot] == 0 and g1 < 0.0) or (active[foot] == 1 and g1 > 0.0):
+        if _contact_changed(g1, active[foot]):
             g0, _ = _gap(y0, foot, p, tcode, tp, px, py)
-            frac = g0 / (g0 - g1) if (g0 - g1) != 0.0 and g0 * g1 <= 0.0 else 1.0
+            frac = g0 / (g0 - g1) if g0 * g1 < 0.0 else 0.0
             if frac < best_frac:
                 best_frac = frac
                 best = foot
@@ -353,68 +358,75 @@ def _toggle(y, foot, t, anc, active, p, tcode, tp, px, py, events, n_ev):
 
 
 @njit(cache=True)
+def update_contacts(y, t, anc, active, p, tcode, tp, px, py, events, n_ev):
+    """At a step boundary: set the anchor of every foot that went below the floor, clear it for
+    every foot that rose above. Returns the new event count."""
+    for foot in range(2):
+        g, _ = _gap(y, foot, p, tcode, tp, px, py)
+        if _contact_changed(g, active[foot]):
+            n_ev = _toggle(y, foot, t, anc, active, p, tcode, tp, px, py, events, n_ev)
+    return n_ev
+
+
+MAX_SPLITS = 8  # sub-steps per step at most; past that the step finishes unsplit
+
+
+@njit(cache=True)
 def advance(y, t, dt, method, locate, p, drive, ext, anc, active, tcode, tp, px, py,
             events, n_ev, k, tmp, y1, aux):
     """Advance one walker by dt in place, handling contact changes; returns the event count.
 
     Without ``locate`` a contact change found at the end of the step takes effect there
-    (event times are multiples of dt). With ``locate`` the step is split at the moment the
-    ankle crosses the floor, found by the Illinois (regula falsi) method on the sub-step
-    length, so event times and anchors are exact to ~1e-12 m.
+    (event times are multiples of dt). With ``locate`` the step is split where an ankle
+    crosses the floor, found by the Illinois (regula falsi) method on the sub-step length, so
+    that RK4 never steps across a contact change and event times are exact to ~1e-12 s.
+    (Splitting also at the other kinks, knee stop, neuron thresholds, ground damping, was
+    tried and does not reduce the remaining ~1e-5 s stride-to-stride jitter at dt = 2.5e-4,
+    which is fixed-step discretization error and vanishes by dt = 5e-5.)
     """
     remaining = dt
     tt = t
-    for _ in range(8):  # at most a few contact changes inside one step
-        step(y, remaining, method, p, drive, ext, anc, active, tcode, tp, px, py, y1, k, tmp, aux)
-        foot, frac = _pending(y, y1, anc, active, p, tcode, tp, px, py)
-        if foot < 0:
-            break
-        if not locate or frac >= 1.0:
-            for i in range(NSTATE):
-                y[i] = y1[i]
-            n_ev = _toggle(y, foot, tt + remaining, anc, active, p, tcode, tp, px, py, events, n_ev)
-            # the other foot may change at the same step end
-            other = 1 - foot
-            g, _ = _gap(y, other, p, tcode, tp, px, py)
-            if (active[other] == 0 and g < 0.0) or (active[other] == 1 and g > 0.0):
-                n_ev = _toggle(y, other, tt + remaining, anc, active, p, tcode, tp, px, py, events, n_ev)
-            return n_ev
-        # locate the crossing: g(h) changes sign on [0, remaining]
-        g_a, _ = _gap(y, foot, p, tcode, tp, px, py)
-        g_b, _ = _gap(y1, foot, p, tcode, tp, px, py)
-        ha, hb = 0.0, remaining
-        side = 0
-        for _it in range(60):
-            h = hb - g_b * (hb - ha) / (g_b - g_a) if g_b != g_a else 0.5 * (ha + hb)
-            if not (min(ha, hb) < h < max(ha, hb)):
-                h = 0.5 * (ha + hb)
-            step(y, h, method, p, drive, ext, anc, active, tcode, tp, px, py, y1, k, tmp, aux)
-            g_h, _ = _gap(y1, foot, p, tcode, tp, px, py)
-            if g_h * g_b < 0.0:
-                ha, g_a = hb, g_b
-                hb, g_b = h, g_h
-                side = 0
+    if locate:
+        for _ in range(MAX_SPLITS):
+            step(y, remaining, method, p, drive, ext, anc, active, tcode, tp, px, py, y1, k, tmp, aux)
+            which, frac = _first_contact_change(y, y1, active, p, tcode, tp, px, py)
+            if which < 0:
+                for i in range(NSTATE):
+                    y[i] = y1[i]
+                return n_ev
+            if frac == 0.0:
+                h = 0.0  # already across at the start (a contact due now)
             else:
-                hb, g_b = h, g_h
-                g_a = 0.5 * g_a if side == 1 else g_a
-                side = 1
-            if abs(g_b) < 1e-13 or abs(hb - ha) < 1e-13:
-                break
-        # take the bracket end on the far side of the crossing
-        h = hb if g_b * (1.0 if active[foot] == 0 else -1.0) <= 0.0 else ha
-        if h <= 0.0:
-            h = hb
-        step(y, h, method, p, drive, ext, anc, active, tcode, tp, px, py, y1, k, tmp, aux)
-        for i in range(NSTATE):
-            y[i] = y1[i]
-        tt += h
-        remaining -= h
-        n_ev = _toggle(y, foot, tt, anc, active, p, tcode, tp, px, py, events, n_ev)
-        if remaining <= 1e-12:
-            return n_ev
+                g_a, _ = _gap(y, which, p, tcode, tp, px, py)
+                g_b, _ = _gap(y1, which, p, tcode, tp, px, py)
+                far = 1.0 if g_b > 0.0 else -1.0  # sign of the function past the surface
+                ha, hb = 0.0, remaining
+                for _it in range(60):
+                    h = hb - g_b * (hb - ha) / (g_b - g_a) if g_b != g_a else 0.5 * (ha + hb)
+                    if not (min(ha, hb) < h < max(ha, hb)):
+                        h = 0.5 * (ha + hb)
+                    step(y, h, method, p, drive, ext, anc, active, tcode, tp, px, py, y1, k, tmp, aux)
+                    g_h, _ = _gap(y1, which, p, tcode, tp, px, py)
+                    if g_h * g_b < 0.0:
+                        ha, g_a = hb, g_b
+                    else:
+                        g_a *= 0.5  # Illinois: the end kept twice has its value halved
+                    hb, g_b = h, g_h
+                    if abs(hb - ha) < 1e-12 or (abs(g_b) < 1e-12 and g_b * far >= 0.0):
+                        break
+                h = hb if g_b * far >= 0.0 else ha  # the bracket end past the surface
+                step(y, h, method, p, drive, ext, anc, active, tcode, tp, px, py, y1, k, tmp, aux)
+                for i in range(NSTATE):
+                    y[i] = y1[i]
+            tt += h
+            remaining -= h
+            n_ev = _toggle(y, which, tt, anc, active, p, tcode, tp, px, py, events, n_ev)
+            if remaining <= 1e-9 * dt:
+                return n_ev
+    step(y, remaining, method, p, drive, ext, anc, active, tcode, tp, px, py, y1, k, tmp, aux)
     for i in range(NSTATE):
         y[i] = y1[i]
-    return n_ev
+    return update_contacts(y, tt + remaining, anc, active, p, tcode, tp, px, py, events, n_ev)
 
 
 @njit(cache=True)

@@ -160,3 +160,42 @@ def reference_rhs(z, params: WalkerParams, packed, drive, ext, anc, active, terr
     kernel.rhs(y, packed, drive, ext, anc, active, tcode, tp, px, py, dy, aux)
     xdd, _ = newton_euler_accelerations(z[:14], z[14:28], aux[4:10], aux[:4], ext, params, alpha)
     return np.concatenate([z[14:28], xdd, dy[12:36]])
+
+
+def full_state(y, body):
+    """The reference's 52-vector (x, x', u, v) from the kernel's 36-vector."""
+    from .kinematics import coordinates, rates
+
+    return np.concatenate([coordinates(y[:6], body), rates(y[:6], y[6:12], body), y[12:36]])
+
+
+def simulate_reference(params: WalkerParams, terrain, start, duration: float, dt: float = 2.5e-4,
+                       alpha: float = 20.0):
+    """Integrate the 14-coordinate formulation (eq. 3 with Baumgarte gain alpha, classical RK4)
+    from a standard start; returns times (n,) and states (n, 52). Slow: for validation only."""
+    from .start import initial
+
+    st = initial(params, terrain, start)
+    packed = kernel.pack_params(params)
+    drive = np.full(12, params.u0)
+    ext = np.zeros(10)
+    tpk = terrain.packed()
+    z = full_state(st.y, params.body)
+    anc, active = st.anchors.copy(), st.active.copy()
+    events = np.zeros((0, kernel.NEVCOL))
+    n = int(round(duration / dt))
+    out = np.empty((n + 1, z.size))
+    out[0] = z
+
+    def f(zz):
+        return reference_rhs(zz, params, packed, drive, ext, anc, active, tpk, alpha)
+
+    for i in range(n):
+        k1 = f(z)
+        k2 = f(z + 0.5 * dt * k1)
+        k3 = f(z + 0.5 * dt * k2)
+        k4 = f(z + dt * k3)
+        z = z + dt * (k1 + 2 * k2 + 2 * k3 + k4) / 6
+        kernel.update_contacts(reduced_state(z), (i + 1) * dt, anc, active, packed, *tpk, events, 0)
+        out[i + 1] = z
+    return dt * np.arange(n + 1), out

@@ -1,0 +1,1 @@
+"""Analysis: gait events and figures, synchronization, bifurcation, chaos, plots."""

@@ -1,0 +1,133 @@
+"""Gait events and figures from a trajectory: strides, speed, duty factor, support phases,
+walk/run classification.
+
+A stride is the interval between successive touchdowns of the same foot; its length is the
+distance between the two contact anchors. Contacts separated by less than ``BOUNCE_GAP``
+seconds of air are merged (a heel bounce is not a step).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+BOUNCE_GAP = 0.02  # s
+RUN_FLIGHT_FRACTION = 0.01  # a gait with flight phases above 1% of the stride is a run
+
+SUMMARY_KEYS = ("fell", "fall_time", "status", "speed", "stride_length", "stride_period",
+                "duty_factor", "double_support", "flight", "n_strides", "gait")
+
+
+def contacts(tr, foot: int, t_end: float | None = None):
+    """(n, 4) array of contact intervals of a foot: touchdown time, lift-off time
+    (t_end if still down), anchor x, anchor y. Bounces are merged into one contact."""
+    e = tr.event_rows
+    e = e[e[:, 1] == foot]
+    t_end = tr.t[-1] if t_end is None else t_end
+    out = []
+    for row in e:
+        if row[2] == 1.0:  # touchdown
+            if out and out[-1][1] is not None and row[0] - out[-1][1] < BOUNCE_GAP:
+                out[-1][1] = None  # a bounce: the contact goes on
+            else:
+                out.append([row[0], None, row[3], row[4]])
+        elif out and out[-1][1] is None:
+            out[-1][1] = row[0]
+    # contacts existing at the start (anchors set by the start state) have no touchdown event
+    first_liftoff = e[e[:, 2] == 0.0][:1]
+    if len(first_liftoff) and (not out or first_liftoff[0, 0] < out[0][0]):
+        out.insert(0, [-math.inf, first_liftoff[0, 0], first_liftoff[0, 3], math.nan])
+    return np.array([[a, t_end if b is None else b, x, y] for a, b, x, y in out]).reshape(-1, 4)
+
+
+def strides(tr, foot: int = 0):
+    """(n, 5) rows per stride of one foot: start time, period, length, stance time, speed."""
+    c = contacts(tr, foot)
+    c = c[np.isfinite(c[:, 0])]
+    if len(c) < 2:
+        return np.zeros((0, 5))
+    period = np.diff(c[:, 0])
+    length = np.diff(c[:, 2])
+    stance = c[:-1, 1] - c[:-1, 0]
+    return np.column_stack([c[:-1, 0], period, length, stance, length / period])
+
+
+def steps(tr):
+    """(n, 4) rows per step (touchdown to the other foot's touchdown): time, foot landing,
+    step time, step length."""
+    rows = []
+    for foot in (0, 1):
+        c = contacts(tr, foot)
+        c = c[np.isfinite(c[:, 0])]
+        rows += [(t, foot, x) for t, x in zip(c[:, 0], c[:, 2])]
+    rows.sort()
+    out = [(b[0], b[1], b[0] - a[0], b[2] - a[2]) for a, b in zip(rows, rows[1:]) if a[1] != b[1]]
+    return np.array(out).reshape(-1, 4)
+
+
+def support_fractions(tr, t_from: float, t_to: float, resolution: float = 1e-4):
+    """Fractions of [t_from, t_to] with both feet down (double support), none (flight), and
+    each foot's stance fraction (right, left)."""
+    n = max(2, int(math.ceil((t_to - t_from) / resolution)))
+    grid = t_from + (np.arange(n) + 0.5) * (t_to - t_from) / n
+    down = np.zeros((2, n), dtype=bool)
+    for foot in (0, 1):
+        for a, b, _, _ in contacts(tr, foot, t_end=t_to):
+            down[foot] |= (grid >= a) & (grid < b)
+    both = (down[0] & down[1]).mean()
+    none = (~down[0] & ~down[1]).mean()
+    return float(both), float(none), float(down[0].mean()), float(down[1].mean())
+
+
+def _hip_x(tr, t):
+    return float(np.interp(t, tr.t, tr.q[:, 0]))
+
+
+def _num(v):
+    """A float for JSON, None for NaN/inf."""
+    return None if v is None or not math.isfinite(v) else float(v)
+
+
+def summary(tr, t_from: float | None = None, t_to: float | None = None) -> dict:
+    """Gait figures over [t_from, t_to] (default: the second half of the run), with the
+    keys of ``SUMMARY_KEYS``. Figures are None where fewer than two strides exist."""
+    t_end = float(tr.t[-1]) if len(tr.t) else 0.0
+    t_to = t_end if t_to is None else min(t_to, t_end)
+    t_from = 0.5 * t_to if t_from is None else t_from
+    out = {"fell": tr.status != "ok", "fall_time": _num(tr.fall_time), "status": tr.status}
+    s = strides(tr, 0)
+    s = s[(s[:, 0] >= t_from) & (s[:, 0] + s[:, 1] <= t_to + 1e-9)]
+    if len(s) < 1:
+        out.update(speed=None, stride_length=None, stride_period=None, duty_factor=None,
+                   double_support=None, flight=None, n_strides=0, gait=None)
+        return out
+    a, b = s[0, 0], s[-1, 0] + s[-1, 1]
+    both, none, right, left = support_fractions(tr, a, b)
+    flight = none
+    out.update(
+        speed=_num((_hip_x(tr, b) - _hip_x(tr, a)) / (b - a)),
+        stride_length=_num(s[:, 2].mean()),
+        stride_period=_num(s[:, 1].mean()),
+        duty_factor=_num(0.5 * (right + left)),
+        double_support=_num(both),
+        flight=_num(flight),
+        n_strides=int(len(s)),
+        gait="run" if flight > RUN_FLIGHT_FRACTION else "walk",
+    )
+    return out
+
+
+def variability(tr, t_from: float = 0.0):
+    """Stride-to-stride coefficient of variation (std/mean) of stride length and period of the
+    right foot after t_from, and the largest relative deviation from the mean."""
+    s = strides(tr, 0)
+    s = s[s[:, 0] >= t_from]
+    if len(s) < 2:
+        return {"cv_length": None, "cv_period": None, "max_dev_length": None, "max_dev_period": None}
+    L, T = s[:, 2], s[:, 1]
+    return {
+        "cv_length": float(L.std() / L.mean()), "cv_period": float(T.std() / T.mean()),
+        "max_dev_length": float(np.abs(L / L.mean() - 1).max()),
+        "max_dev_period": float(np.abs(T / T.mean() - 1).max()),
+    }

@@ -1,0 +1,1 @@
+"""Coupling between walkers: contact pulses, tonic u0 adjustment, lockstep systems, PettingZoo env."""

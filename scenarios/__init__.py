@@ -1,0 +1,1 @@
+"""Scenarios: YAML files, their runner, Rerun logging and the ``entrain`` command line."""

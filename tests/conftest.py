@@ -1,0 +1,9 @@
+import pytest
+
+from walkers import Walker
+
+
+@pytest.fixture(scope="session")
+def standard_walk():
+    """60 s of the standard walk (published parameters, u0 = 5.5, dt = 2.5e-4), shared by tests."""
+    return Walker().run(60.0)
