@@ -103,3 +103,25 @@ def test_mirror_symmetry_other_leg_in_front():
     np.testing.assert_allclose(left.q[:, swap_q], right.q, atol=1e-6)
     swap_neurons = [2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9]
     np.testing.assert_allclose(left.u[:, swap_neurons], right.u, atol=1e-6)
+
+
+def test_kernel_synapses_match_the_weight_matrix():
+    """The kernel's written-out synaptic sums equal W·y with W listed as in MODEL.md §6."""
+    rng = np.random.default_rng(3)
+    params = WalkerParams().with_overrides(a1=0, a2=0, a3=0, a4=0, a5=0, a6=0, a7=0, a8=0,
+                                           w_fe=-2.2, w_rl=-0.7, w_hka=-1.3)
+    p = kernel.pack_params(params)
+    W = kernel.weight_matrix(params)
+    assert (W != 0).sum() == 24  # 12 flexor-extensor, 4 left-right, 8 hip-to-distal
+    tau = np.r_[[params.neural.tau_hip] * 4, [params.neural.tau_knee_ankle] * 8]
+    for _ in range(20):
+        y = np.zeros(kernel.NSTATE)
+        y[1] = 5.0  # far above the floor
+        y[2:6] = np.pi / 2
+        y[12:36] = rng.normal(0, 1, 24)
+        drive = rng.uniform(4, 7, 12)
+        dy, aux = np.empty(kernel.NSTATE), np.empty(kernel.NAUX)
+        kernel.rhs(y, p, drive, np.zeros(10), np.zeros(4), np.zeros(2, np.int64), *Flat().packed(), dy, aux)
+        u, v = y[12:24], y[24:36]
+        expected = (-u + W @ np.maximum(u, 0) - params.neural.beta * v + drive) / tau
+        np.testing.assert_allclose(dy[12:24], expected, rtol=1e-12, atol=1e-12)

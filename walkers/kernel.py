@@ -29,7 +29,7 @@ NEVCOL = 5 + NSTATE  # time, foot (0 right, 1 left), kind (1 touchdown, 0 lift-o
 NRECCOL = 1 + NSTATE + NAUX + 12  # time, state, aux, tonic drive
 
 # status codes returned by the kernel
-RUNNING, FELL, DIVERGED, EVENTS_FULL = 0, 1, 2, 3
+RUNNING, FELL, DIVERGED = 0, 1, 2
 RK4, GILL = 0, 1
 
 # packed parameter layout
@@ -40,14 +40,15 @@ P_KNEE = 29  # 0 = reading (b), 1 = (a), 2 = printed
 P_HIPV = 30  # 0 = angle-dependent, 1 = linear, 2 = off
 P_TAU = 31  # tau_1..tau_12
 P_TAUP = 43  # tau'_1..tau'_12
-P_W = 55  # w_ij row-major, 12 x 12
-NPARAM = P_W + 144
+P_W_FE, P_W_RL, P_W_HKA = 55, 56, 57  # the three weights of MODEL.md §6
+NPARAM = 58
 
 HALF_PI = 0.5 * math.pi
 
 
 def weight_matrix(p: WalkerParams) -> np.ndarray:
-    """w[i, j], the weight from neuron j to neuron i (0-based), as listed in MODEL.md §6."""
+    """w[i, j], the weight from neuron j to neuron i (0-based), as listed in MODEL.md §6.
+    (The kernel applies the same sparse structure written out; a test checks they agree.)"""
     n = p.neural
     w = np.zeros((12, 12))
     for a in range(0, 12, 2):  # flexor-extensor pairs (1,2), (3,4), ... (11,12)
@@ -72,7 +73,7 @@ def pack_params(p: WalkerParams) -> np.ndarray:
     out[P_TAU + 4:P_TAU + 12] = n.tau_knee_ankle
     out[P_TAUP:P_TAUP + 4] = n.tau_prime_hip
     out[P_TAUP + 4:P_TAUP + 12] = n.tau_prime_knee_ankle
-    out[P_W:] = weight_matrix(p).ravel()
+    out[P_W_FE], out[P_W_RL], out[P_W_HKA] = n.w_fe, n.w_rl, n.w_hka
     return out
 
 
@@ -80,7 +81,7 @@ def pack_params(p: WalkerParams) -> np.ndarray:
 # mechanics
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _passive(t, s, td, sd, p):
     """Hip viscosity and knee stop torques of one leg (MODEL.md §3)."""
     hv = p[P_HIPV]
@@ -104,8 +105,8 @@ def _passive(t, s, td, sd, p):
     return hip, knee
 
 
-@njit(cache=True, inline="always")
-def _leg(t, s, td, sd, tau_t, tau_s, fgx, fgy, etx, ety, esx, esy, p):
+@njit(cache=True, error_model="numpy", inline="always")
+def _leg(ct, st, cs, ss, td, sd, tau_t, tau_s, fgx, fgy, etx, ety, esx, esy, p):
     """One leg's blocks of the reduced mass matrix and generalized forces.
 
     Returns the inverse of the leg's 2x2 angle block (a11, a12, a22), its coupling block B
@@ -114,7 +115,6 @@ def _leg(t, s, td, sd, tau_t, tau_s, fgx, fgy, etx, ety, esx, esy, p):
     side: f = J^T (F - m J' q').
     """
     m1, l1, I1, m2, l2, I2, g = p[P_m1], p[P_l1], p[P_I1], p[P_m2], p[P_l2], p[P_I2], p[P_g]
-    ct, st, cs, ss = math.cos(t), math.sin(t), math.cos(s), math.sin(s)
     h1, h2 = 0.5 * l1, 0.5 * l2
     td2, sd2 = td * td, sd * sd
     # effective forces on thigh and shank centres of mass
@@ -136,23 +136,30 @@ def _leg(t, s, td, sd, tau_t, tau_s, fgx, fgy, etx, ety, esx, esy, p):
             -c1 * st, -c2 * ss, -c1 * ct, -c2 * cs, ft, fs, fx, fy)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def body_accelerations(y, aux, ext, p):
     """Generalized accelerations q'' (6-tuple) of the body.
 
     y: state (only q, q' are read); aux: Fg1..Fg4 then Tr1..Tr6; ext: external forces on the
     centres of mass, (fx, fy) for trunk, right thigh, left thigh, right shank, left shank.
-    The 6x6 mass matrix is solved by eliminating each leg's 2x2 angle block (Schur complement
-    onto the hip coordinates), which is exact and allocation-free.
     """
+    return _body_accelerations(y, math.cos(y[2]), math.sin(y[2]), math.cos(y[3]), math.sin(y[3]),
+                               math.cos(y[4]), math.sin(y[4]), math.cos(y[5]), math.sin(y[5]), aux, ext, p)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _body_accelerations(y, ctR, stR, ctL, stL, csR, ssR, csL, ssL, aux, ext, p):
+    """body_accelerations with the angles' cosines and sines given. The 6x6 mass matrix is
+    solved by eliminating each leg's 2x2 angle block (Schur complement onto the hip
+    coordinates), which is exact and allocation-free."""
     tR, tL, sR, sL = y[2], y[3], y[4], y[5]
     tRd, tLd, sRd, sLd = y[8], y[9], y[10], y[11]
     hipR, kneeR = _passive(tR, sR, tRd, sRd, p)
     hipL, kneeL = _passive(tL, sL, tLd, sLd, p)
     tr1, tr2, tr3, tr4, tr5, tr6 = aux[4], aux[5], aux[6], aux[7], aux[8], aux[9]
-    R = _leg(tR, sR, tRd, sRd, -hipR - kneeR + tr1 + tr3, kneeR - tr3 - tr5,
+    R = _leg(ctR, stR, csR, ssR, tRd, sRd, -hipR - kneeR + tr1 + tr3, kneeR - tr3 - tr5,
              aux[0], aux[1], ext[2], ext[3], ext[6], ext[7], p)
-    L = _leg(tL, sL, tLd, sLd, -hipL - kneeL + tr2 + tr4, kneeL - tr4 - tr6,
+    L = _leg(ctL, stL, csL, ssL, tLd, sLd, -hipL - kneeL + tr2 + tr4, kneeL - tr4 - tr6,
              aux[2], aux[3], ext[4], ext[5], ext[8], ext[9], p)
     mtot = p[P_M] + 2.0 * (p[P_m1] + p[P_m2])
     s11 = mtot
@@ -180,7 +187,7 @@ def body_accelerations(y, aux, ext, p):
     return xdd, ydd, tRdd, tLdd, sRdd, sLdd
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _leg_angles(leg, xdd, ydd):
     """Back-substitution: a leg's angle accelerations given the hip acceleration."""
     gt = leg[7] - leg[3] * xdd - leg[5] * ydd
@@ -188,7 +195,7 @@ def _leg_angles(leg, xdd, ydd):
     return leg[0] * gt + leg[1] * gs, leg[1] * gt + leg[2] * gs
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def ankle(y, foot, p):
     """Ankle position and velocity (x, y, x', y') of foot 0 (right) or 1 (left)."""
     l1, l2 = p[P_l1], p[P_l2]
@@ -198,24 +205,33 @@ def ankle(y, foot, p):
             y[6] - l1 * st * td - l2 * ss * sd, y[7] - l1 * ct * td - l2 * cs * sd)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, dy, aux):
     """dy/dt of one walker; also writes ground forces and torques into aux (NAUX)."""
-    kg, bg = p[P_kg], p[P_bg]
+    l1, l2, kg, bg = p[P_l1], p[P_l2], p[P_kg], p[P_bg]
+    ctR, stR, ctL, stL = math.cos(y[2]), math.sin(y[2]), math.cos(y[3]), math.sin(y[3])
+    csR, ssR, csL, ssL = math.cos(y[4]), math.sin(y[4]), math.cos(y[5]), math.sin(y[5])
     # ground reaction on each ankle (MODEL.md §4)
     for foot in range(2):
         fx = 0.0
         fy = 0.0
         if active[foot]:
-            xa, ya, vxa, vya = ankle(y, foot, p)
+            if foot == 0:
+                ct, st, cs, ss, td, sd = ctR, stR, csR, ssR, y[8], y[10]
+            else:
+                ct, st, cs, ss, td, sd = ctL, stL, csL, ssL, y[9], y[11]
+            xa = y[0] + l1 * ct + l2 * cs
+            ya = y[1] - l1 * st - l2 * ss
             if ya < terrain_height(xa, tcode, tp, px, py):
+                vxa = y[6] - l1 * st * td - l2 * ss * sd
+                vya = y[7] - l1 * ct * td - l2 * cs * sd
                 fx = -kg * (xa - anc[2 * foot]) - bg * vxa
                 fy = -kg * (ya - anc[2 * foot + 1]) + (bg * -vya if vya < 0.0 else 0.0)
         aux[2 * foot] = fx
         aux[2 * foot + 1] = fy
     gR = 1.0 if aux[1] > 0.0 else 0.0
     gL = 1.0 if aux[3] > 0.0 else 0.0
-    # neuron outputs (stored in dy's v-slots for now; overwritten below)
+    # neuron outputs y_i = f(u_i), kept in dy's v-slots until the v-derivatives overwrite them
     yo = dy[24:36]
     for i in range(12):
         ui = y[12 + i]
@@ -237,6 +253,14 @@ def rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, dy, aux):
     feed6 = -a5 * dsR * gR
     feed8 = -a6 * dsR * gR - a7 * dsL * gL - a8 * y[10] * gR
     feed10 = -a6 * dsL * gL - a7 * dsR * gR - a8 * y[11] * gL
+    # synaptic input sum_j w_ij y_j with the weights of MODEL.md §6
+    w_fe, w_rl, w_hka = p[P_W_FE], p[P_W_RL], p[P_W_HKA]
+    hip_r = w_hka * (yo[0] + yo[1])  # right hip neurons -> right knee/ankle extensors
+    hip_l = w_hka * (yo[2] + yo[3])
+    syn0 = w_fe * yo[1] + w_rl * yo[2]
+    syn1 = w_fe * yo[0] + w_rl * yo[3]
+    syn2 = w_fe * yo[3] + w_rl * yo[0]
+    syn3 = w_fe * yo[2] + w_rl * yo[1]
     beta = p[P_beta]
     for i in range(12):
         pair = i >> 1
@@ -254,21 +278,31 @@ def rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, dy, aux):
             fb = feed10
         if i & 1:
             fb = -fb
-        s = 0.0
-        row = P_W + 12 * i
-        for j in range(12):
-            s += p[row + j] * yo[j]
-        dy[12 + i] = (-y[12 + i] + s - beta * y[24 + i] + drive[i] + fb) / p[P_TAU + i]
+        if i == 0:
+            syn = syn0
+        elif i == 1:
+            syn = syn1
+        elif i == 2:
+            syn = syn2
+        elif i == 3:
+            syn = syn3
+        else:
+            syn = w_fe * yo[i ^ 1]  # the pair partner
+            if i == 5 or i == 9:
+                syn += hip_r
+            elif i == 7 or i == 11:
+                syn += hip_l
+        dy[12 + i] = (-y[12 + i] + syn - beta * y[24 + i] + drive[i] + fb) / p[P_TAU + i]
     for i in range(12):
         dy[24 + i] = (-y[24 + i] + yo[i]) / p[P_TAUP + i]
     # body
-    a = body_accelerations(y, aux, ext, p)
+    a = _body_accelerations(y, ctR, stR, ctL, stL, csR, ssR, csL, ssL, aux, ext, p)
     for i in range(6):
         dy[i] = y[6 + i]
         dy[6 + i] = a[i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def step(y, h, method, p, drive, ext, anc, active, tcode, tp, px, py, out, k, tmp, aux):
     """One Runge–Kutta step of size h from y into out. k: (4, NSTATE) scratch, tmp: NSTATE."""
     n = y.shape[0]
@@ -304,19 +338,19 @@ def step(y, h, method, p, drive, ext, anc, active, tcode, tp, px, py, out, k, tm
 # contact events
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _gap(y, foot, p, tcode, tp, px, py):
     """Ankle height above the floor (negative: below) and the ankle x."""
     xa, ya, _, _ = ankle(y, foot, p)
     return ya - terrain_height(xa, tcode, tp, px, py), xa
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _contact_changed(g, active_foot):
     return (active_foot == 0 and g < 0.0) or (active_foot == 1 and g > 0.0)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _first_contact_change(y0, y1, active, p, tcode, tp, px, py):
     """The foot whose contact changes first between y0 and y1 (-1 if none) and the fraction
     of the step at which it does (linear interpolation of the gap; 0 if already due)."""
@@ -333,7 +367,7 @@ def _first_contact_change(y0, y1, active, p, tcode, tp, px, py):
     return best, best_frac
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _toggle(y, foot, t, anc, active, p, tcode, tp, px, py, events, n_ev):
     """Set or clear a foot's anchor and log the event. Returns the new event count."""
     xa, ya, _, _ = ankle(y, foot, p)
@@ -357,7 +391,7 @@ def _toggle(y, foot, t, anc, active, p, tcode, tp, px, py, events, n_ev):
     return n_ev + 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def update_contacts(y, t, anc, active, p, tcode, tp, px, py, events, n_ev):
     """At a step boundary: set the anchor of every foot that went below the floor, clear it for
     every foot that rose above. Returns the new event count."""
@@ -371,7 +405,7 @@ def update_contacts(y, t, anc, active, p, tcode, tp, px, py, events, n_ev):
 MAX_SPLITS = 8  # sub-steps per step at most; past that the step finishes unsplit
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def advance(y, t, dt, method, locate, p, drive, ext, anc, active, tcode, tp, px, py,
             events, n_ev, k, tmp, y1, aux):
     """Advance one walker by dt in place, handling contact changes; returns the event count.
@@ -429,7 +463,7 @@ def advance(y, t, dt, method, locate, p, drive, ext, anc, active, tcode, tp, px,
     return update_contacts(y, tt + remaining, anc, active, p, tcode, tp, px, py, events, n_ev)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def check(y, p, fall_height, tcode, tp, px, py):
     """RUNNING, FELL (hip lower than fall_height above the floor) or DIVERGED (non-finite)."""
     s = 0.0
@@ -442,7 +476,7 @@ def check(y, p, fall_height, tcode, tp, px, py):
     return RUNNING
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def record_row(row, t, y, p, drive, ext, anc, active, tcode, tp, px, py, scratch, aux):
     """Fill one trajectory row: time, state, ground forces and torques, tonic drive."""
     rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, scratch, aux)
@@ -455,7 +489,7 @@ def record_row(row, t, y, p, drive, ext, anc, active, tcode, tp, px, py, scratch
         row[1 + NSTATE + NAUX + i] = drive[i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def simulate(Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, t0, dt, n_steps, step0, record_every,
              method, locate, fall_height, tcode, tp, px, py, EVENTS, REC, n_rec):
     """Advance N independent walkers in lockstep by n_steps steps of dt.
@@ -471,6 +505,7 @@ def simulate(Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, t0, dt, n_steps, s
     tmp = np.empty(NSTATE)
     y1 = np.empty(NSTATE)
     aux = np.empty(NAUX)
+    full = False
     for s in range(n_steps):
         t = t0 + s * dt
         for w in range(nw):
@@ -485,10 +520,7 @@ def simulate(Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, t0, dt, n_steps, s
             T[w] = t + dt
             status[w] = check(Y[w], P[w], fall_height, tcode, tp, px, py)
             if n_events[w] >= EVENTS.shape[1] - 4:
-                status[w] = EVENTS_FULL if status[w] == RUNNING else status[w]
-        if np.any(status == EVENTS_FULL):
-            for w in range(nw):
-                if status[w] == EVENTS_FULL:
-                    status[w] = RUNNING
+                full = True
+        if full:  # return early; the caller empties the buffers and calls again
             return s + 1
     return n_steps
