@@ -44,6 +44,58 @@ def _walk(args) -> int:
     return 0
 
 
+def _load(path):
+    from .schema import ScenarioError, load_scenario
+
+    try:
+        return load_scenario(path), None
+    except ScenarioError as e:
+        for p in e.problems:
+            print(p, file=sys.stderr)
+        return None, EXIT_BAD_INPUT
+
+
+def _validate(args) -> int:
+    status = 0
+    for path in args.files:
+        scn, err = _load(path)
+        if err:
+            status = err
+        else:
+            print(f"{path}: ok ({scn.kind} '{scn.name}', {len(scn.walkers)} walker(s), {scn.duration} s)")
+    return status
+
+
+def _run(args) -> int:
+    from pathlib import Path
+
+    from .progress import Progress
+    from .runner import run_scenario
+
+    scn, err = _load(args.file)
+    if err:
+        return err
+    if scn.kind == "sweep":
+        print(f"{args.file}: kind 'sweep' is not available yet; run it as a simulation", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    out = Path(args.out) if args.out else Path("runs") / scn.name
+    summary = run_scenario(scn, out, progress=Progress(scn.name, min_total=2.0),
+                           log=lambda m: print(m, file=sys.stderr))
+    for name, s in summary["walkers"].items():
+        figs = (f"speed {s['speed']:.3f} m/s, stride {s['stride_length']:.3f} m / {s['stride_period']:.3f} s, "
+                f"{s['gait']}" if s["n_strides"] else "no complete stride")
+        print(f"{name}: {s['status']}" + (f" ({s['reason']})" if s["reason"] else "") + f" — {figs}")
+    print(f"outputs in {out}/: " + ", ".join(summary["files"].values()) + ", summary.json")
+    return 0
+
+
+def _schema(args) -> int:
+    from .schema import Scenario
+
+    print(json.dumps(Scenario.model_json_schema(), indent=2))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="entrain", description="Neuro-musculo-skeletal walkers (Taga 1991).")
     sub = ap.add_subparsers(dest="command", required=True)
@@ -55,6 +107,15 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--locate-events", action="store_true", help="exact contact-event times")
     w.add_argument("--json", action="store_true", help="print one JSON object per walker")
     w.set_defaults(func=_walk)
+    r = sub.add_parser("run", help="run a scenario file and write its outputs")
+    r.add_argument("file")
+    r.add_argument("--out", help="output folder (default runs/<name>/)")
+    r.set_defaults(func=_run)
+    v = sub.add_parser("validate", help="check scenario files without running them")
+    v.add_argument("files", nargs="+")
+    v.set_defaults(func=_validate)
+    s = sub.add_parser("schema", help="print the JSON schema of scenario files")
+    s.set_defaults(func=_schema)
     return ap
 
 

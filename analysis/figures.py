@@ -1,0 +1,105 @@
+"""Figures (matplotlib, Agg): stick-figure strips like the paper's Fig. 3, joint-angle and
+neural-activity traces. Each function writes one PNG atomically and returns its path."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from walkers.kinematics import coordinates  # noqa: E402
+
+RIGHT, LEFT = "#d23c28", "#285ad2"
+
+
+def _save(fig, path):
+    path = Path(path)
+    tmp = path.with_name(f".{path.stem}.tmp-{os.getpid()}.png")
+    fig.savefig(tmp, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    os.replace(tmp, path)
+    return path
+
+
+def leg_points(tr, idx):
+    """(hip, right knee, right ankle, left knee, left ankle) positions at sample indices idx."""
+    x = coordinates(tr.q[idx], tr.params.body)
+    b = tr.params.body
+    hip = x[:, 0:2]
+    out = [hip]
+    for thigh, shank in ((2, 8), (5, 11)):
+        knee = np.c_[x[:, thigh] + 0.5 * b.l1 * np.cos(x[:, thigh + 2]), x[:, thigh + 1] - 0.5 * b.l1 * np.sin(x[:, thigh + 2])]
+        ank = np.c_[x[:, shank] + 0.5 * b.l2 * np.cos(x[:, shank + 2]), x[:, shank + 1] - 0.5 * b.l2 * np.sin(x[:, shank + 2])]
+        out += [knee, ank]
+    return out
+
+
+def draw_sticks(ax, tr, t_from, t_to, every=0.1, y_offset=0.0, terrain=None, alpha=0.8):
+    """Stick figures of one walker every ``every`` seconds in [t_from, t_to], at their positions."""
+    times = np.arange(t_from, t_to + 1e-9, every)
+    times = times[times <= tr.t[-1] + 1e-9]
+    if not len(times):
+        return
+    idx = np.array([tr.sample_at(t) for t in times])
+    hip, kr, ar, kl, al = leg_points(tr, idx)
+    off = np.array([0.0, y_offset])
+    for i in range(len(idx)):
+        for knee, ank, c in ((kl, al, LEFT), (kr, ar, RIGHT)):
+            pts = np.array([hip[i], knee[i], ank[i]]) + off
+            ax.plot(pts[:, 0], pts[:, 1], color=c, lw=1.0, alpha=alpha)
+    ax.plot(hip[:, 0], hip[:, 1] + y_offset, "k.", ms=3)
+    if terrain is not None:
+        xs = np.linspace(min(al[:, 0].min(), ar[:, 0].min()) - 0.3, max(al[:, 0].max(), ar[:, 0].max()) + 0.3, 200)
+        ax.plot(xs, terrain.height(xs) + y_offset, color="0.4", lw=1)
+
+
+def stick_strip(runs, path, t_from, t_to, every=0.1, terrain=None, title=""):
+    """One row of stick figures per walker (runs: list of (name, Trajectory))."""
+    n = len(runs)
+    fig, axes = plt.subplots(n, 1, figsize=(12, 2.2 * n + 0.4), squeeze=False)
+    for ax, (name, tr) in zip(axes[:, 0], runs):
+        draw_sticks(ax, tr, t_from, t_to, every, terrain=terrain)
+        ax.set_aspect("equal")
+        ax.set_ylabel(f"{name}\ny (m)")
+        ax.set_title(f"{name}: {tr.status}" + (f" at {tr.fall_time:.2f} s" if tr.fall_time else ""), fontsize=9, loc="left")
+    axes[-1, 0].set_xlabel("x (m)")
+    if title:
+        fig.suptitle(title)
+    return _save(fig, path)
+
+
+def traces(name, tr, path, t_from=None, t_to=None):
+    """Joint angles, neural outputs and ground forces against time for one walker."""
+    t = tr.t
+    t_from = t[0] if t_from is None else t_from
+    t_to = t[-1] if t_to is None else t_to
+    m = (t >= t_from) & (t <= t_to)
+    x = coordinates(tr.q[m], tr.params.body)
+    fig, axes = plt.subplots(4, 1, figsize=(11, 9), sharex=True)
+    ax = axes[0]
+    ax.plot(t[m], x[:, 4] - np.pi / 2, color=RIGHT, label="right thigh x5 − π/2")
+    ax.plot(t[m], x[:, 7] - np.pi / 2, color=LEFT, label="left thigh x8 − π/2")
+    ax.plot(t[m], x[:, 4] - x[:, 10], color=RIGHT, ls="--", label="right knee x5 − x11")
+    ax.plot(t[m], x[:, 7] - x[:, 13], color=LEFT, ls="--", label="left knee x8 − x14")
+    ax.set_ylabel("angle (rad)")
+    ax.legend(fontsize=7, ncol=4, loc="upper right")
+    y = tr.neural_output[m]
+    for k, (label, cols) in enumerate((("hip neurons y1..y4", range(0, 4)), ("knee and ankle neurons y5..y12", range(4, 12)))):
+        ax = axes[1 + k]
+        for c in cols:
+            ax.plot(t[m], y[:, c], lw=0.8, label=f"y{c + 1}")
+        ax.set_ylabel(label, fontsize=8)
+        ax.legend(fontsize=6, ncol=8, loc="upper right")
+    ax = axes[3]
+    ax.plot(t[m], tr.ground_forces[m, 1], color=RIGHT, label="Fg2 right vertical")
+    ax.plot(t[m], tr.ground_forces[m, 3], color=LEFT, label="Fg4 left vertical")
+    ax.set_ylabel("ground force (N)")
+    ax.set_xlabel("time (s)")
+    ax.legend(fontsize=7, loc="upper right")
+    fig.suptitle(f"{name}: joint angles, neural activity, ground forces")
+    return _save(fig, path)

@@ -1,0 +1,95 @@
+"""Run a scenario: build its walkers, advance them, write summary.json, strides.csv, the
+Rerun recording and figures into the output folder (each file written atomically)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from analysis import figures, gait
+from walkers import (Bumps, Flat, ParamChange, Profile, Push, Sinusoid, Slope, Start, Walker,
+                     run_lockstep)
+
+from .outputs import atomic_write_csv, atomic_write_json
+from .schema import Scenario
+
+
+def build_terrain(scn: Scenario):
+    t = scn.terrain
+    if t.type == "flat":
+        return Flat()
+    if t.type == "slope":
+        return Slope(t.grade, t.start)
+    if t.type == "sinusoid":
+        return Sinusoid(t.amplitude, t.wavelength, t.start)
+    if t.type == "profile":
+        return Profile(tuple(map(tuple, t.points)))
+    return Bumps(t.height, t.width, scn.seed if t.seed is None else t.seed, t.start, t.length)
+
+
+def build_walkers(scn: Scenario) -> list[Walker]:
+    terrain = build_terrain(scn)
+    record_interval = 1.0 / scn.output.log_rate
+    out = []
+    for spec in scn.walkers:
+        pushes = [Push(p.body, p.force, p.start, p.duration) for p in scn.perturbations if p.walker == spec.name]
+        schedule = [ParamChange(s.time, dict(s.set), s.ramp) for s in scn.schedule if s.walker == spec.name]
+        out.append(Walker(spec.walker_params(), terrain, Start(spec.start.x, spec.start.lead, spec.start.spread),
+                          dt=scn.dt, method=scn.integration.method, locate_events=scn.integration.locate_events,
+                          fall_height=scn.integration.fall_height, record_interval=record_interval,
+                          pushes=pushes, schedule=schedule, name=spec.name))
+    return out
+
+
+def _clean(obj):
+    """JSON-safe: NaN/inf become None."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    return obj
+
+
+def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict:
+    """Run and write every output; returns the summary written to summary.json."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    walkers = build_walkers(scn)
+    terrain = walkers[0].terrain
+    coupling_signals = None
+    run_lockstep(walkers, scn.duration, progress)
+    runs = [(w.name, w.trajectory) for w in walkers]
+    t_end = scn.analysis.end
+    summary = {"scenario": scn.name, "duration": scn.duration, "dt": scn.dt, "seed": scn.seed,
+               "walkers": {}, "files": {}}
+    stride_rows = []
+    for name, tr in runs:
+        s = gait.summary(tr, scn.analysis.start, t_end)
+        s["reason"] = tr.reason
+        summary["walkers"][name] = s
+        for foot in (0, 1):
+            for row in gait.strides(tr, foot):
+                stride_rows.append([name, "right" if foot == 0 else "left", *map(float, row)])
+        if tr.status != "ok":
+            log(f"{scn.name}: walker {name} {tr.status}: {tr.reason}")
+    atomic_write_csv(out_dir / "strides.csv",
+                     ["walker", "foot", "start_time", "period", "length", "stance_time", "speed"], stride_rows)
+    summary["files"]["strides"] = "strides.csv"
+    if scn.output.rerun:
+        from .rerun_log import write_recording
+
+        write_recording(out_dir / f"{scn.name}.rrd", scn.name, runs, terrain, coupling_signals)
+        summary["files"]["rerun"] = f"{scn.name}.rrd"
+    if scn.output.figures:
+        t_last = max(tr.t[-1] for _, tr in runs)
+        figures.stick_strip(runs, out_dir / "sticks.png", max(0.0, t_last - 3.0), t_last, 0.1, terrain,
+                            title=f"{scn.name}: the last 3 s, every 0.1 s")
+        summary["files"]["sticks"] = "sticks.png"
+        for name, tr in runs:
+            f = figures.traces(name, tr, out_dir / f"traces_{name}.png", max(0.0, tr.t[-1] - 5.0), tr.t[-1])
+            summary["files"][f"traces_{name}"] = f.name
+    summary = _clean(summary)
+    atomic_write_json(out_dir / "summary.json", summary)
+    return summary

@@ -1,0 +1,267 @@
+"""Scenario files: pydantic models of the YAML format, and loading with errors that name the
+file, the key path and the line.
+
+Every field is documented in ``scenarios/README.md``; ``entrain schema`` writes the JSON
+schema for editors.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any, Literal, Union
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from walkers import BODIES, ParameterError, WalkerParams
+from walkers.walker import MAX_STABLE_DT
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+# --- terrain ------------------------------------------------------------------------------
+class FlatTerrain(Strict):
+    type: Literal["flat"]
+
+
+class SlopeTerrain(Strict):
+    type: Literal["slope"]
+    grade: float = Field(description="rise over run; 0.05 = 5% uphill, negative downhill")
+    start: float | None = Field(None, description="x (m) where the slope begins; none: everywhere")
+
+    @field_validator("grade")
+    @classmethod
+    def _grade(cls, v):
+        if abs(v) > 1.0:
+            raise ValueError("grade must be within [-1, 1] (100%)")
+        return v
+
+
+class SinusoidTerrain(Strict):
+    type: Literal["sinusoid"]
+    amplitude: float = Field(ge=0, description="m")
+    wavelength: float = Field(gt=0, description="m")
+    start: float | None = Field(None, description="x (m) where the waves begin")
+
+
+class ProfileTerrain(Strict):
+    type: Literal["profile"]
+    points: list[tuple[float, float]] = Field(min_length=2, description="[[x, y], ...], x increasing")
+
+    @field_validator("points")
+    @classmethod
+    def _increasing(cls, v):
+        if any(b[0] <= a[0] for a, b in zip(v, v[1:])):
+            raise ValueError("x values of the points must be strictly increasing")
+        return v
+
+
+class BumpsTerrain(Strict):
+    type: Literal["bumps"]
+    height: float = Field(ge=0, description="largest bump height (m)")
+    width: float = Field(gt=0, description="bump width (m)")
+    seed: int | None = Field(None, description="default: the scenario's seed")
+    start: float = Field(1.0, description="x (m) where the bumps begin")
+    length: float = Field(400.0, gt=0, description="m of bumpy floor")
+
+
+TerrainSpec = Annotated[Union[FlatTerrain, SlopeTerrain, SinusoidTerrain, ProfileTerrain, BumpsTerrain],
+                        Field(discriminator="type")]
+
+
+# --- walkers and inputs -----------------------------------------------------------------------
+class StartSpec(Strict):
+    x: float = Field(0.0, description="hip x at the start (m)")
+    lead: Literal["right", "left"] = "right"
+    spread: float = Field(0.3, ge=0.0, lt=1.5, description="thigh angle from vertical (rad)")
+
+
+class WalkerSpec(Strict):
+    name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_\-]+$")
+    u0: float = Field(5.5, description="tonic input of every neuron")
+    params: dict[str, float | str] = Field(default_factory=dict,
+                                           description="overrides of MODEL.md parameters by name")
+    start: StartSpec = Field(default_factory=StartSpec)
+
+    @model_validator(mode="after")
+    def _params(self):
+        try:
+            WalkerParams(u0=self.u0).with_overrides(self.params)
+        except ParameterError as e:
+            raise ValueError(str(e)) from None
+        return self
+
+    def walker_params(self) -> WalkerParams:
+        return WalkerParams(u0=self.u0).with_overrides(self.params)
+
+
+class Perturbation(Strict):
+    walker: str
+    body: Literal[BODIES]  # type: ignore[valid-type]
+    force: tuple[float, float] = Field(description="[fx, fy] in N")
+    start: float = Field(ge=0, description="s")
+    duration: float = Field(gt=0, description="s")
+
+
+class ScheduleItem(Strict):
+    walker: str
+    time: float = Field(ge=0, description="s")
+    set: dict[str, float] = Field(min_length=1, description="parameter name -> value")
+    ramp: float = Field(0.0, ge=0, description="s over which the values move linearly")
+
+    @field_validator("set")
+    @classmethod
+    def _names(cls, v):
+        known = set(WalkerParams.names())
+        bad = [k for k in v if k not in known]
+        if bad:
+            raise ValueError(f"unknown parameter {bad[0]!r}")
+        return v
+
+
+class Output(Strict):
+    rerun: bool = Field(True, description="write <name>.rrd")
+    log_rate: float = Field(100.0, gt=0, le=4000, description="Hz at which states are logged")
+    figures: bool = Field(True, description="write PNG figures")
+
+
+class Analysis(Strict):
+    start: float | None = Field(None, ge=0, description="gait figures from this time (default: half the run)")
+    end: float | None = Field(None, gt=0, description="gait figures up to this time (default: the end)")
+
+
+class Integration(Strict):
+    method: Literal["rk4", "gill"] = "rk4"
+    locate_events: bool = Field(False, description="split steps at contact changes (exact event times)")
+    fall_height: float = Field(0.6, description="hip height above the floor (m) below which a walker has fallen")
+
+
+class Scenario(Strict):
+    name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_\-]+$", description="used for output file names")
+    kind: Literal["simulation", "sweep"] = "simulation"
+    description: str = ""
+    duration: float = Field(gt=0, description="simulated seconds")
+    dt: float = Field(2.5e-4, gt=0, description="RK step (s)")
+    seed: int = Field(0, description="for anything random (bumpy terrain, randomized starts)")
+    terrain: TerrainSpec = Field(default_factory=lambda: FlatTerrain(type="flat"))
+    walkers: list[WalkerSpec] = Field(min_length=1)
+    coupling: Any = None
+    perturbations: list[Perturbation] = Field(default_factory=list)
+    schedule: list[ScheduleItem] = Field(default_factory=list)
+    integration: Integration = Field(default_factory=Integration)
+    analysis: Analysis = Field(default_factory=Analysis)
+    output: Output = Field(default_factory=Output)
+
+    @field_validator("dt")
+    @classmethod
+    def _dt(cls, v):
+        if v > MAX_STABLE_DT:
+            raise ValueError(f"dt = {v} s is too coarse to be stable (at most {MAX_STABLE_DT} s; 2.5e-4 recommended)")
+        return v
+
+    @model_validator(mode="after")
+    def _cross_references(self):
+        names = [w.name for w in self.walkers]
+        dup = {n for n in names if names.count(n) > 1}
+        if dup:
+            raise ValueError(f"walker names must be unique; repeated: {sorted(dup)}")
+        return self
+
+
+class ScenarioError(Exception):
+    """A scenario file is invalid; ``problems`` is a list of 'FILE:LINE: key.path: message'."""
+
+    def __init__(self, problems: list[str]):
+        self.problems = problems
+        super().__init__("\n".join(problems))
+
+
+def _line_index(node, path=(), out=None):
+    """Map each key path (tuple of str/int) of a composed YAML node tree to its 1-based line."""
+    out = {} if out is None else out
+    out[path] = node.start_mark.line + 1
+    if isinstance(node, yaml.MappingNode):
+        for k, v in node.value:
+            key = k.value
+            out[path + (key,)] = k.start_mark.line + 1
+            _line_index(v, path + (key,), out)
+            out[path + (key,)] = k.start_mark.line + 1
+    elif isinstance(node, yaml.SequenceNode):
+        for i, v in enumerate(node.value):
+            _line_index(v, path + (i,), out)
+    return out
+
+
+def _line_for(lines: dict, loc: tuple) -> int:
+    loc = tuple(loc)
+    while loc and loc not in lines:
+        loc = loc[:-1]
+    return lines.get(loc, 1)
+
+
+def _fmt_loc(loc) -> str:
+    parts = []
+    for p in loc:
+        if isinstance(p, int):
+            parts.append(f"[{p}]")
+        else:
+            parts.append(("." if parts else "") + str(p))
+    return "".join(parts) or "(top level)"
+
+
+def _cross_checks(data: dict) -> list[tuple[tuple, str]]:
+    """Checks across sections that pydantic's per-field validation cannot see."""
+    problems = []
+    names = {w.get("name") for w in data.get("walkers") or [] if isinstance(w, dict)}
+    for section in ("perturbations", "schedule"):
+        for i, item in enumerate(data.get(section) or []):
+            if isinstance(item, dict) and "walker" in item and item["walker"] not in names:
+                problems.append(((section, i, "walker"),
+                                 f"no walker named {item['walker']!r} (walkers: {', '.join(sorted(map(str, names)))})"))
+    return problems
+
+
+def parse_scenario(text: str, filename: str = "<string>", model=None) -> Scenario:
+    """Validate scenario text; raise ScenarioError listing every problem with its line."""
+    try:
+        node = yaml.compose(text)
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        line = mark.line + 1 if mark else 1
+        msg = getattr(e, "problem", None) or str(e)
+        raise ScenarioError([f"{filename}:{line}: (yaml): malformed YAML: {msg}"]) from None
+    if not isinstance(data, dict):
+        raise ScenarioError([f"{filename}:1: (top level): a scenario must be a mapping of keys, got {type(data).__name__}"])
+    lines = _line_index(node) if node is not None else {}
+    problems = []
+    model = model or Scenario
+    try:
+        scn = model.model_validate(data)
+    except ValidationError as e:
+        scn = None
+        for err in e.errors():
+            loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p in _UNION_TAGS))
+            msg = err["msg"].removeprefix("Value error, ")
+            if err["type"] == "extra_forbidden":
+                msg = "unknown key"
+            problems.append(f"{filename}:{_line_for(lines, loc)}: {_fmt_loc(loc)}: {msg}")
+    for loc, msg in _cross_checks(data):
+        problems.append(f"{filename}:{_line_for(lines, loc)}: {_fmt_loc(loc)}: {msg}")
+    if problems:
+        raise ScenarioError(problems)
+    return scn
+
+
+_UNION_TAGS = {"flat", "slope", "sinusoid", "profile", "bumps"}
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise ScenarioError([f"{path}:0: (file): cannot read: {e.strerror}"]) from None
+    return parse_scenario(text, str(path))

@@ -1,0 +1,185 @@
+"""Scenario files: validation with precise errors, the runner's outputs, the .rrd read back."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from scenarios.runner import run_scenario
+from scenarios.schema import ScenarioError, load_scenario, parse_scenario
+
+EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "scenarios" / "examples").glob("*.yaml"))
+
+
+def _short(scn, duration=2.0):
+    """A short version of a scenario: same everything, shorter, pushes/schedules moved early."""
+    data = scn.model_dump()
+    data["duration"] = duration
+    for p in data["perturbations"]:
+        p["start"] = min(p["start"], 0.5 * duration)
+    for s in data["schedule"]:
+        s["time"] = min(s["time"], 0.5 * duration)
+        s["ramp"] = min(s["ramp"], 0.25 * duration)
+    data["analysis"] = {"start": None, "end": None}
+    return type(scn).model_validate(data)
+
+
+def test_examples_exist():
+    names = {p.stem for p in EXAMPLES}
+    assert {"flat_walk", "push_swing_leg", "push_trunk", "slope_uphill", "uphill_downhill",
+            "sinusoid_long", "running"} <= names
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
+def test_example_validates_and_short_version_runs(path, tmp_path):
+    scn = load_scenario(path)
+    short = _short(scn)
+    short.output.rerun = False
+    short.output.figures = False
+    summary = run_scenario(short, tmp_path, log=lambda m: None)
+    assert set(summary["walkers"]) == {w.name for w in scn.walkers}
+    for s in summary["walkers"].values():
+        assert s["status"] in ("ok", "fell", "diverged")
+    assert json.loads((tmp_path / "summary.json").read_text()) == summary
+
+
+@pytest.fixture(scope="module")
+def two_walker_run(tmp_path_factory):
+    text = """
+name: pair
+duration: 3.0
+walkers:
+  - {name: a}
+  - {name: b, u0: 5.9, start: {x: -0.4, lead: left}}
+output: {rerun: true, log_rate: 50}
+"""
+    out = tmp_path_factory.mktemp("pair")
+    summary = run_scenario(parse_scenario(text), out, log=lambda m: None)
+    return out, summary
+
+
+def test_outputs_written_and_no_temporary_files_left(two_walker_run):
+    out, summary = two_walker_run
+    names = {p.name for p in out.iterdir()}
+    assert {"summary.json", "strides.csv", "pair.rrd", "sticks.png", "traces_a.png", "traces_b.png"} <= names
+    assert not [n for n in names if ".tmp" in n]
+    for key in ("fell", "fall_time", "status", "speed", "stride_length", "stride_period", "duty_factor",
+                "double_support", "flight", "n_strides", "gait"):
+        assert key in summary["walkers"]["a"] and key in summary["walkers"]["b"]
+
+
+def test_rrd_holds_entities_with_one_row_per_logged_state(two_walker_run):
+    import rerun.chunk as rc
+
+    out, _ = two_walker_run
+    reader = rc.RrdReader(str(out / "pair.rrd"))
+    assert len(reader.blueprints()) == 1  # the default blueprint is stored
+    rows = {}
+    for chunk in reader.store().stream():
+        rows[chunk.entity_path] = rows.get(chunk.entity_path, 0) + chunk.num_rows
+    expected = int(3.0 * 50)
+    for w in ("a", "b"):
+        for ent in ("right_leg", "left_leg", "trunk", "contacts"):
+            assert rows[f"/world/{w}/{ent}"] - (1 if ent != "contacts" else 0) == expected, ent
+        for sig in ("joint_angles", "neural_output", "torques", "ground_forces", "u0"):
+            assert rows[f"/signals/{w}/{sig}"] - 1 == expected  # + the static series names
+        assert rows[f"/events/{w}"] >= 4
+    assert "/world/terrain" in rows
+
+
+def test_same_scenario_twice_gives_identical_numbers(tmp_path):
+    text = (EXAMPLES[0].parent / "bumps.yaml").read_text()
+    scn = _short(parse_scenario(text), 4.0)
+    scn.output.rerun = scn.output.figures = False
+    a = run_scenario(scn, tmp_path / "1", log=lambda m: None)
+    b = run_scenario(scn, tmp_path / "2", log=lambda m: None)
+    assert a == b
+    assert (tmp_path / "1" / "strides.csv").read_text() == (tmp_path / "2" / "strides.csv").read_text()
+
+
+GOOD = {"name": "t", "duration": 5.0, "walkers": [{"name": "a"}]}
+
+BAD = [  # (change to the good scenario, expected key path in the message, words in the message)
+    ({"colour": "red"}, "colour", "unknown key"),
+    ({"duration": -1.0}, "duration", "greater than 0"),
+    ({"duration": "long"}, "duration", "valid number"),
+    ({"dt": 0.0}, "dt", "greater than 0"),
+    ({"dt": 0.01}, "dt", "too coarse"),
+    ({"walkers": []}, "walkers", "at least 1"),
+    ({"walkers": [{"name": "a", "params": {"l3": 1.0}}]}, "walkers[0]", "unknown parameter 'l3'"),
+    ({"walkers": [{"name": "a", "params": {"m1": -7.0}}]}, "walkers[0]", "m1 must be > 0"),
+    ({"walkers": [{"name": "a", "start": {"lead": "up"}}]}, "walkers[0].start.lead", "'right' or 'left'"),
+    ({"walkers": [{"name": "a"}, {"name": "a"}]}, "(top level)", "unique"),
+    ({"perturbations": [{"walker": "b", "body": "trunk", "force": [1, 0], "start": 1, "duration": 0.2}]},
+     "perturbations[0].walker", "no walker named 'b'"),
+    ({"perturbations": [{"walker": "a", "body": "head", "force": [1, 0], "start": 1, "duration": 0.2}]},
+     "perturbations[0].body", "trunk"),
+    ({"schedule": [{"walker": "a", "time": 1.0, "set": {"u9": 1.0}}]}, "schedule[0].set", "unknown parameter 'u9'"),
+    ({"terrain": {"type": "slope"}}, "terrain.grade", "required"),
+    ({"terrain": {"type": "lava"}}, "terrain", "type"),
+    ({"terrain": {"type": "sinusoid", "amplitude": 0.1, "wavelength": -2}}, "terrain.wavelength", "greater than 0"),
+    ({"output": {"log_rate": 0}}, "output.log_rate", "greater than 0"),
+    ({"name": "has space"}, "name", "pattern"),
+]
+
+
+@pytest.mark.parametrize("change,key,words", BAD, ids=[b[1] + ":" + b[2] for b in BAD])
+def test_bad_scenarios_exit_2_naming_file_key_and_line(change, key, words, tmp_path):
+    data = {**GOOD, **change}
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    for cmd in ("validate", "run"):
+        proc = subprocess.run([sys.executable, "-m", "scenarios.cli", cmd, str(path)],
+                              capture_output=True, text=True, cwd=tmp_path)
+        assert proc.returncode == 2, proc.stderr
+        assert "Traceback" not in proc.stderr
+        lines = [l for l in proc.stderr.splitlines() if l.startswith(str(path) + ":")]
+        assert lines, proc.stderr
+        hit = [l for l in lines if f": {key}" in l and words in l]
+        assert hit, proc.stderr
+        line_no = int(hit[0].split(":")[1])
+        top_key = key.split(".")[0].split("[")[0]
+        text_lines = path.read_text().splitlines()
+        if top_key != "(top level)":  # the line number points at (or inside) the offending key
+            start = next(i for i, l in enumerate(text_lines, 1) if l.startswith(top_key + ":"))
+            assert line_no >= start
+    assert not (tmp_path / "runs").exists()
+
+
+def test_malformed_yaml_gives_line(tmp_path):
+    path = tmp_path / "broken.yaml"
+    path.write_text("name: t\nduration: 5\nwalkers:\n  - {name: a\n")
+    proc = subprocess.run([sys.executable, "-m", "scenarios.cli", "validate", str(path)], capture_output=True, text=True)
+    assert proc.returncode == 2 and "malformed YAML" in proc.stderr and "Traceback" not in proc.stderr
+    assert proc.stderr.startswith(f"{path}:5:") or proc.stderr.startswith(f"{path}:4:")
+
+
+def test_line_numbers_point_at_the_key():
+    text = "name: t\nduration: 5\nwalkers:\n  - name: a\n    start:\n      lead: up\n"
+    with pytest.raises(ScenarioError) as e:
+        parse_scenario(text, "f.yaml")
+    assert e.value.problems[0].startswith("f.yaml:6: walkers[0].start.lead:")
+
+
+def test_falling_run_still_writes_outputs(tmp_path):
+    text = """
+name: fall
+duration: 6.0
+walkers:
+  - {name: a, start: {spread: 0.45}}
+"""
+    summary = run_scenario(parse_scenario(text), tmp_path, log=lambda m: None)
+    s = summary["walkers"]["a"]
+    assert s["fell"] and s["status"] == "fell" and 0 < s["fall_time"] < 6.0 and "hip" in s["reason"]
+    assert (tmp_path / "fall.rrd").exists() and (tmp_path / "sticks.png").exists()
+
+
+def test_schema_file_is_current():
+    from scenarios.schema import Scenario
+
+    shipped = json.loads((EXAMPLES[0].parents[1] / "scenario.schema.json").read_text())
+    assert shipped == json.loads(json.dumps(Scenario.model_json_schema()))
