@@ -61,7 +61,7 @@ def draw_sticks(ax, tr, t_from, t_to, every=0.1, y_offset=0.0, terrain=None, alp
 def stick_strip(runs, path, t_from, t_to, every=0.1, terrain=None, title=""):
     """One row of stick figures per walker (runs: list of (name, Trajectory))."""
     n = len(runs)
-    fig, axes = plt.subplots(n, 1, figsize=(12, 2.2 * n + 0.4), squeeze=False)
+    fig, axes = plt.subplots(n, 1, figsize=(12, 2.2 * n + 0.4), squeeze=False, sharex=True)
     for ax, (name, tr) in zip(axes[:, 0], runs):
         draw_sticks(ax, tr, t_from, t_to, every, terrain=terrain)
         ax.set_aspect("equal")
@@ -102,4 +102,36 @@ def traces(name, tr, path, t_from=None, t_to=None):
     ax.set_xlabel("time (s)")
     ax.legend(fontsize=7, loc="upper right")
     fig.suptitle(f"{name}: joint angles, neural activity, ground forces")
+    return _save(fig, path)
+
+
+def sync_plot(runs, path, coupling_start=None, title=""):
+    """Position difference to the first walker, stride periods and relative phase over time."""
+    from . import gait, sync
+
+    name0, tr0 = runs[0]
+    fig, axes = plt.subplots(3, 1, figsize=(11, 8), sharex=True)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (name, tr) in enumerate(runs):
+        c = colors[k % len(colors)]
+        s = gait.strides(tr, 0)
+        axes[1].plot(s[:, 0], s[:, 1], ".-", color=c, label=name)
+        if k == 0:
+            continue
+        n = min(len(tr.t), len(tr0.t))
+        axes[0].plot(tr.t[:n], tr.q[:n, 0] - tr0.q[:n, 0], color=c, label=f"x({name}) − x({name0})")
+        t, ph = sync.relative_phase(tr0, tr)
+        axes[2].plot(t, ph, "o", ms=3, color=c, label=f"{name} relative to {name0}")
+    axes[0].axhline(0, color="0.6", lw=0.8)
+    axes[0].set_ylabel("Δx (m)")
+    axes[1].set_ylabel("stride period (s)")
+    axes[2].set_ylabel("relative phase (deg)")
+    axes[2].set_ylim(-180, 180)
+    axes[2].set_yticks([-180, -90, 0, 90, 180])
+    axes[2].set_xlabel("time (s)")
+    for ax in axes:
+        if coupling_start is not None:
+            ax.axvline(coupling_start, color="k", ls="--", lw=0.8)
+        ax.legend(fontsize=7, loc="best")
+    fig.suptitle(title + ("  (dashed: coupling on)" if coupling_start is not None else ""))
     return _save(fig, path)

@@ -6,9 +6,9 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from analysis import figures, gait
-from walkers import (Bumps, Flat, ParamChange, Profile, Push, Sinusoid, Slope, Start, Walker,
-                     run_lockstep)
+from analysis import figures, gait, sync
+from coupling import CoupledSystem, Coupling, Edge, PulseRule, TonicRule, chain, leader_follower, mutual
+from walkers import Bumps, Flat, ParamChange, Profile, Push, Sinusoid, Slope, Start, Walker
 
 from .outputs import atomic_write_csv, atomic_write_json
 from .schema import Scenario
@@ -41,6 +41,24 @@ def build_walkers(scn: Scenario) -> list[Walker]:
     return out
 
 
+def build_coupling(scn: Scenario) -> Coupling | None:
+    c = scn.coupling
+    if c is None:
+        return None
+    names = [w.name for w in scn.walkers]
+    if c.edges is not None:
+        edges = [Edge(e.listener, e.source, e.pulse_gain, e.tonic_gain, e.offset) for e in c.edges]
+    elif c.topology == "mutual":
+        edges = mutual(names)
+    elif c.topology == "leader_follower":
+        edges = leader_follower(names, c.leader)
+    else:
+        edges = chain(names, two_way=c.topology == "chain")
+    pulse = None if c.pulse is None else PulseRule(**c.pulse.model_dump())
+    tonic = None if c.tonic is None else TonicRule(**c.tonic.model_dump())
+    return Coupling(pulse=pulse, tonic=tonic, edges=tuple(edges), start=c.start)
+
+
 def _clean(obj):
     """JSON-safe: NaN/inf become None."""
     if isinstance(obj, float):
@@ -58,9 +76,15 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
     out_dir.mkdir(parents=True, exist_ok=True)
     walkers = build_walkers(scn)
     terrain = walkers[0].terrain
-    coupling_signals = None
-    run_lockstep(walkers, scn.duration, progress)
+    system = CoupledSystem(walkers, build_coupling(scn))
+    system.run(scn.duration, progress)
     runs = [(w.name, w.trajectory) for w in walkers]
+    coupling_signals = None
+    if scn.coupling is not None:
+        coupling_signals = {}
+        for name, sig in system.signals.items():
+            coupling_signals[f"{name}/pulse"] = (sig[:, 0], sig[:, 1], [f"{name} pulse input"])
+            coupling_signals[f"{name}/u0_adjustment"] = (sig[:, 0], sig[:, 2], [f"{name} u0 adjustment"])
     t_end = scn.analysis.end
     summary = {"scenario": scn.name, "duration": scn.duration, "dt": scn.dt, "seed": scn.seed,
                "walkers": {}, "files": {}}
@@ -74,6 +98,11 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
                 stride_rows.append([name, "right" if foot == 0 else "left", *map(float, row)])
         if tr.status != "ok":
             log(f"{scn.name}: walker {name} {tr.status}: {tr.reason}")
+    if len(runs) > 1:
+        summary["sync"] = {}
+        for i, (na, ta) in enumerate(runs):
+            for nb, tb in runs[i + 1:]:
+                summary["sync"][f"{na}~{nb}"] = sync.pair_sync(ta, tb, scn.analysis.start, t_end)
     atomic_write_csv(out_dir / "strides.csv",
                      ["walker", "foot", "start_time", "period", "length", "stance_time", "speed"], stride_rows)
     summary["files"]["strides"] = "strides.csv"
@@ -87,6 +116,15 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
         figures.stick_strip(runs, out_dir / "sticks.png", max(0.0, t_last - 3.0), t_last, 0.1, terrain,
                             title=f"{scn.name}: the last 3 s, every 0.1 s")
         summary["files"]["sticks"] = "sticks.png"
+        if scn.coupling is not None and scn.coupling.start >= 3.0:
+            t_on = scn.coupling.start
+            figures.stick_strip(runs, out_dir / "sticks_before_coupling.png", t_on - 3.0, t_on, 0.1, terrain,
+                                title=f"{scn.name}: the 3 s before the coupling is switched on")
+            summary["files"]["sticks_before_coupling"] = "sticks_before_coupling.png"
+        if len(runs) > 1:
+            figures.sync_plot(runs, out_dir / "sync.png", None if scn.coupling is None else scn.coupling.start,
+                              title=scn.name)
+            summary["files"]["sync"] = "sync.png"
         for name, tr in runs:
             f = figures.traces(name, tr, out_dir / f"traces_{name}.png", max(0.0, tr.t[-1] - 5.0), tr.t[-1])
             summary["files"][f"traces_{name}"] = f.name

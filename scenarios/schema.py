@@ -8,7 +8,7 @@ schema for editors.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Literal, Union
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
@@ -132,6 +132,53 @@ class Analysis(Strict):
     end: float | None = Field(None, gt=0, description="gait figures up to this time (default: the end)")
 
 
+class PulseSpec(Strict):
+    amplitude: float = Field(1.5, description="peak input added to the target hip neurons (units of u)")
+    latency: float = Field(0.2, ge=0, description="s after the partner's touchdown")
+    duration: float = Field(0.05, gt=0, description="s")
+    shape: Literal["rect", "hann"] = "rect"
+    locking: Literal["in_phase", "anti_phase"] = "in_phase"
+
+
+class TonicSpec(Strict):
+    kx: float = Field(6.0, description="u0 change per metre the partner is ahead (1/m)")
+    kv: float = Field(0.0, description="u0 change per m/s the partner is faster (s/m)")
+    speed_tau: float = Field(1.0, gt=0, description="low-pass time constant of the speed estimate (s)")
+    ramp: float = Field(5.0, ge=0, description="gain ramp-in after switch-on (s)")
+    u0_min: float = 4.5
+    u0_max: float = 7.5
+    target: Literal["hip", "all"] = "hip"
+
+    @model_validator(mode="after")
+    def _range(self):
+        if self.u0_min > self.u0_max:
+            raise ValueError("u0_min must be <= u0_max")
+        return self
+
+
+class EdgeSpec(Strict):
+    listener: str
+    source: str
+    pulse_gain: float = 1.0
+    tonic_gain: float = 1.0
+    offset: float = Field(0.0, description="desired lead of the source (m)")
+
+
+class CouplingSpec(Strict):
+    start: float = Field(3.0, ge=0, description="s at which the coupling is switched on (after the start transient)")
+    pulse: PulseSpec | None = Field(default_factory=PulseSpec, description="null: no contact pulse")
+    tonic: TonicSpec | None = Field(default_factory=TonicSpec, description="null: no tonic adjustment")
+    topology: Literal["mutual", "leader_follower", "chain", "chain_one_way"] = "mutual"
+    leader: str | None = Field(None, description="for leader_follower")
+    edges: list[EdgeSpec] | None = Field(None, description="explicit graph; replaces topology")
+
+    @model_validator(mode="after")
+    def _leader(self):
+        if self.topology == "leader_follower" and self.leader is None and self.edges is None:
+            raise ValueError("topology leader_follower needs a leader")
+        return self
+
+
 class Integration(Strict):
     method: Literal["rk4", "gill"] = "rk4"
     locate_events: bool = Field(False, description="split steps at contact changes (exact event times)")
@@ -147,7 +194,7 @@ class Scenario(Strict):
     seed: int = Field(0, description="for anything random (bumpy terrain, randomized starts)")
     terrain: TerrainSpec = Field(default_factory=lambda: FlatTerrain(type="flat"))
     walkers: list[WalkerSpec] = Field(min_length=1)
-    coupling: Any = None
+    coupling: CouplingSpec | None = None
     perturbations: list[Perturbation] = Field(default_factory=list)
     schedule: list[ScheduleItem] = Field(default_factory=list)
     integration: Integration = Field(default_factory=Integration)
@@ -215,11 +262,19 @@ def _cross_checks(data: dict) -> list[tuple[tuple, str]]:
     """Checks across sections that pydantic's per-field validation cannot see."""
     problems = []
     names = {w.get("name") for w in data.get("walkers") or [] if isinstance(w, dict)}
+    known = ", ".join(sorted(map(str, names)))
     for section in ("perturbations", "schedule"):
         for i, item in enumerate(data.get(section) or []):
             if isinstance(item, dict) and "walker" in item and item["walker"] not in names:
-                problems.append(((section, i, "walker"),
-                                 f"no walker named {item['walker']!r} (walkers: {', '.join(sorted(map(str, names)))})"))
+                problems.append(((section, i, "walker"), f"no walker named {item['walker']!r} (walkers: {known})"))
+    coupling = data.get("coupling")
+    if isinstance(coupling, dict):
+        if coupling.get("leader") is not None and coupling["leader"] not in names:
+            problems.append((("coupling", "leader"), f"no walker named {coupling['leader']!r} (walkers: {known})"))
+        for i, e in enumerate(coupling.get("edges") or []):
+            for key in ("listener", "source"):
+                if isinstance(e, dict) and key in e and e[key] not in names:
+                    problems.append((("coupling", "edges", i, key), f"no walker named {e[key]!r} (walkers: {known})"))
     return problems
 
 

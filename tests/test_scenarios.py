@@ -183,3 +183,38 @@ def test_schema_file_is_current():
 
     shipped = json.loads((EXAMPLES[0].parents[1] / "scenario.schema.json").read_text())
     assert shipped == json.loads(json.dumps(Scenario.model_json_schema()))
+
+
+COUPLED = {"name": "c", "duration": 5.0, "walkers": [{"name": "a"}, {"name": "b"}]}
+
+
+@pytest.mark.parametrize("coupling,key,words", [
+    ({"topology": "leader_follower", "leader": "zed"}, "coupling.leader", "no walker named 'zed'"),
+    ({"topology": "leader_follower"}, "coupling", "needs a leader"),
+    ({"edges": [{"listener": "a", "source": "q"}]}, "coupling.edges[0].source", "no walker named 'q'"),
+    ({"pulse": {"shape": "square"}}, "coupling.pulse.shape", "'rect' or 'hann'"),
+    ({"tonic": {"u0_min": 8.0, "u0_max": 6.0}}, "coupling.tonic", "u0_min"),
+    ({"strength": 2}, "coupling.strength", "unknown key"),
+])
+def test_bad_coupling_blocks(coupling, key, words):
+    with pytest.raises(ScenarioError) as e:
+        parse_scenario(yaml.safe_dump({**COUPLED, "coupling": coupling}), "c.yaml")
+    assert any(f": {key}" in p and words in p for p in e.value.problems), e.value.problems
+
+
+def test_coupled_scenario_writes_sync_block_and_coupling_signals(tmp_path):
+    import rerun.chunk as rc
+
+    scn = parse_scenario(yaml.safe_dump({**COUPLED, "duration": 4.0, "coupling": {"start": 1.0},
+                                         "output": {"log_rate": 50}}))
+    summary = run_scenario(scn, tmp_path, log=lambda m: None)
+    block = summary["sync"]["a~b"]
+    for key in ("dx_final", "dx_max_late", "period_ratio", "relative_phase_deg", "plv", "locked"):
+        assert key in block
+    rows = {}
+    for chunk in rc.RrdReader(str(tmp_path / "c.rrd")).store().stream():
+        rows[chunk.entity_path] = rows.get(chunk.entity_path, 0) + chunk.num_rows
+    for w in ("a", "b"):
+        assert rows[f"/signals/coupling/{w}/pulse"] - 1 == 200
+        assert rows[f"/signals/coupling/{w}/u0_adjustment"] - 1 == 200
+    assert (tmp_path / "sync.png").exists()

@@ -490,37 +490,45 @@ def record_row(row, t, y, p, drive, ext, anc, active, tcode, tp, px, py, scratch
 
 
 @njit(cache=True, error_model="numpy")
+def walker_step(w, s, t, dt, step0, record_every, method, locate, fall_height,
+                Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, tcode, tp, px, py, EVENTS, REC, n_rec,
+                k, tmp, y1, aux):
+    """One step of walker w in a batch: record if due, advance, check for a fall. Returns
+    True when its event buffer is nearly full (the caller must return and empty it)."""
+    if (step0 + s) % record_every == 0 and n_rec[w] < REC.shape[1]:
+        record_row(REC[w, n_rec[w]], t, Y[w], P[w], DRIVE[w], EXT[w], ANC[w], ACT[w],
+                   tcode, tp, px, py, tmp, aux)
+        n_rec[w] += 1
+    n_events[w] = advance(Y[w], t, dt, method, locate, P[w], DRIVE[w], EXT[w], ANC[w], ACT[w],
+                          tcode, tp, px, py, EVENTS[w], n_events[w], k, tmp, y1, aux)
+    T[w] = t + dt
+    status[w] = check(Y[w], P[w], fall_height, tcode, tp, px, py)
+    return n_events[w] >= EVENTS.shape[1] - 4
+
+
+@njit(cache=True, error_model="numpy")
 def simulate(Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, t0, dt, n_steps, step0, record_every,
              method, locate, fall_height, tcode, tp, px, py, EVENTS, REC, n_rec):
     """Advance N independent walkers in lockstep by n_steps steps of dt.
 
     Y (N, NSTATE), ANC (N, 4), ACT (N, 2) int, P (N, NPARAM), DRIVE (N, 12), EXT (N, 10) are
-    updated in place; status (N,), n_events (N,) and each walker's clock T (N,) too. A walker whose status is not
-    RUNNING is left as it is. Rows are recorded every ``record_every`` global steps (counted
-    from step0) into REC (N, rows, NRECCOL), n_rec (N,) counting them. Returns the number of
-    steps taken (fewer than n_steps only if an event buffer filled up).
+    updated in place; status (N,), n_events (N,) and each walker's clock T (N,) too. A walker
+    whose status is not RUNNING is left as it is. Rows are recorded every ``record_every``
+    global steps (counted from step0) into REC (N, rows, NRECCOL), n_rec (N,) counting them.
+    Returns the number of steps taken (fewer than n_steps only if an event buffer filled up).
     """
-    nw = Y.shape[0]
     k = np.empty((4, NSTATE))
     tmp = np.empty(NSTATE)
     y1 = np.empty(NSTATE)
     aux = np.empty(NAUX)
-    full = False
     for s in range(n_steps):
         t = t0 + s * dt
-        for w in range(nw):
-            if status[w] != RUNNING:
-                continue
-            if (step0 + s) % record_every == 0 and n_rec[w] < REC.shape[1]:
-                record_row(REC[w, n_rec[w]], t, Y[w], P[w], DRIVE[w], EXT[w], ANC[w], ACT[w],
-                           tcode, tp, px, py, tmp, aux)
-                n_rec[w] += 1
-            n_events[w] = advance(Y[w], t, dt, method, locate, P[w], DRIVE[w], EXT[w], ANC[w], ACT[w],
-                                  tcode, tp, px, py, EVENTS[w], n_events[w], k, tmp, y1, aux)
-            T[w] = t + dt
-            status[w] = check(Y[w], P[w], fall_height, tcode, tp, px, py)
-            if n_events[w] >= EVENTS.shape[1] - 4:
-                full = True
+        full = False
+        for w in range(Y.shape[0]):
+            if status[w] == RUNNING:
+                full |= walker_step(w, s, t, dt, step0, record_every, method, locate, fall_height,
+                                    Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, tcode, tp, px, py,
+                                    EVENTS, REC, n_rec, k, tmp, y1, aux)
         if full:  # return early; the caller empties the buffers and calls again
             return s + 1
     return n_steps

@@ -87,15 +87,19 @@ def _same(walkers, attr):
 
 
 def run_lockstep(walkers: Sequence[Walker], duration: float, progress: Callable | None = None,
-                 chunk: float = 1.0) -> None:
-    """Advance independent walkers together on one clock (one kernel call per chunk).
+                 chunk: float = 1.0, stepper: Callable | None = None) -> None:
+    """Advance walkers together on one clock (one kernel call per chunk).
 
     They share dt, method, event location, terrain and sampling. The kernel is called
     between input changes (pushes, schedules) and at most every ``chunk`` seconds;
-    ``progress(t_sim, t_end)`` is called after each chunk.
+    ``progress(t_sim, t_end)`` is called after each chunk. ``stepper`` replaces
+    ``kernel.simulate`` (same arguments and return value): the coupling layer passes one
+    that computes coupling inputs at every step. Walkers that have stopped stay in the
+    arrays with their status, so that indices are stable.
     """
     if not duration >= 0:
         raise ParameterError(f"parameter duration must be >= 0, got {duration!r}")
+    stepper = stepper or kernel.simulate
     dt = _same(walkers, "dt")
     method = METHODS[_same(walkers, "method")]
     locate = _same(walkers, "locate_events")
@@ -113,38 +117,38 @@ def run_lockstep(walkers: Sequence[Walker], duration: float, progress: Callable 
     per_chunk = max(1, int(round(chunk / dt)))
     cuts.update(range(step_now + per_chunk, step_end, per_chunk))
     cuts = sorted(c for c in cuts if step_now < c <= step_end)
+    nw = len(walkers)
     for cut in cuts:
-        live = [w for w in walkers if w.running]
-        if not live:
+        if not any(w.running for w in walkers):
             break
         t0 = step_now * dt
-        Y = np.stack([w.state.y for w in live])
-        ANC = np.stack([w.state.anchors for w in live])
-        ACT = np.stack([w.state.active for w in live])
-        P = np.stack([kernel.pack_params(w.params_at(t0)) for w in live])
-        DRIVE = np.stack([w.drive_at(t0) for w in live])
-        EXT = np.stack([w.ext_at(t0) for w in live])
-        status = np.zeros(len(live), dtype=np.int64)
+        Y = np.stack([w.state.y for w in walkers])
+        ANC = np.stack([w.state.anchors for w in walkers])
+        ACT = np.stack([w.state.active for w in walkers])
+        P = np.stack([kernel.pack_params(w.params_at(t0)) for w in walkers])
+        DRIVE = np.stack([w.drive_at(t0) for w in walkers])
+        EXT = np.stack([w.ext_at(t0) for w in walkers])
+        status = np.array([w.status for w in walkers], dtype=np.int64)
+        T = np.array([w.state.t for w in walkers])
         n_steps = cut - step_now
         while n_steps > 0:
-            n_rec_max = n_steps // record_every + 2
-            REC = np.empty((len(live), n_rec_max, kernel.NRECCOL))
-            EVENTS = np.empty((len(live), int(64 * n_steps * dt) + 64, kernel.NEVCOL))
-            n_rec = np.zeros(len(live), dtype=np.int64)
-            n_ev = np.zeros(len(live), dtype=np.int64)
-            T = np.array([w.state.t for w in live])
-            done = kernel.simulate(Y, ANC, ACT, P, DRIVE, EXT, status, n_ev, T, step_now * dt, dt,
-                                   n_steps, step_now, record_every, method, locate, fall_height,
-                                   tcode, tp, px, py, EVENTS, REC, n_rec)
-            for i, w in enumerate(live):
-                w.trajectory.append(REC[i, :n_rec[i]].copy(), EVENTS[i, :n_ev[i]].copy())
+            REC = np.empty((nw, n_steps // record_every + 2, kernel.NRECCOL))
+            EVENTS = np.empty((nw, int(64 * n_steps * dt) + 64, kernel.NEVCOL))
+            n_rec = np.zeros(nw, dtype=np.int64)
+            n_ev = np.zeros(nw, dtype=np.int64)
+            done = stepper(Y, ANC, ACT, P, DRIVE, EXT, status, n_ev, T, step_now * dt, dt, n_steps,
+                           step_now, record_every, method, locate, fall_height, tcode, tp, px, py,
+                           EVENTS, REC, n_rec)
             step_now += done
             n_steps -= done
-            for i, w in enumerate(live):
+            for i, w in enumerate(walkers):
+                if not w.running:
+                    continue
+                w.trajectory.append(REC[i, :n_rec[i]].copy(), EVENTS[i, :n_ev[i]].copy())
                 w.state = WalkerState(Y[i].copy(), ANC[i].copy(), ACT[i].copy(), float(T[i]))
-                if status[i] != kernel.RUNNING and w.running:
+                if status[i] != kernel.RUNNING:
                     _stop(w, int(status[i]), P[i], DRIVE[i], EXT[i], (tcode, tp, px, py))
-            if not any(w.running for w in live):
+            if not any(w.running for w in walkers):
                 break
         if progress is not None:
             progress(step_now * dt, step_end * dt)

@@ -1,0 +1,101 @@
+"""The two coupling mechanisms of the paper's §6-6, as parameter dataclasses and the pure
+compiled rules the lockstep system applies at every step.
+
+1. Contact pulse (``PulseRule``): when a partner's foot touches down, a pulse is added to the
+   input of one's own hip neurons, to pull one's leg phase toward the partner's. For in-phase
+   locking (same leg), the partner's *right* touchdown excites one's right hip extensor (y2)
+   and left hip flexor (y3) — the neurons active just after one's own right touchdown — and
+   the partner's left touchdown excites y4 and y1. For anti-phase locking the legs swap.
+2. Tonic adjustment (``TonicRule``): one's hip u0 becomes
+   clamp(u0 + r(t)·Σ_partners g·(kx·(x_partner − x_own − offset) + kv·(v_partner − v_own)),
+   u0_min, u0_max), with v a low-pass filtered hip speed and r(t) a ramp from 0 to 1 over
+   ``ramp`` seconds after the coupling is switched on (switching on at full gain can throw a
+   walker against the clamp).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+RECT, HANN = 0, 1
+SHAPES = ("rect", "hann")
+LOCKING = ("in_phase", "anti_phase")
+TARGETS = ("hip", "all")
+
+# the own hip neurons (0-based) excited by a partner's right / left touchdown
+IN_PHASE_TARGETS = np.array([[1, 2], [3, 0]], dtype=np.int64)
+ANTI_PHASE_TARGETS = np.array([[3, 0], [1, 2]], dtype=np.int64)
+
+
+@dataclass(frozen=True)
+class PulseRule:
+    """amplitude: peak added input (units of u); latency: delay after the partner's
+    touchdown (s); duration (s); shape: "rect" or "hann" (raised cosine, same peak);
+    locking: "in_phase" (same leg) or "anti_phase" (opposite leg)."""
+
+    amplitude: float = 1.5
+    latency: float = 0.2
+    duration: float = 0.05
+    shape: str = "rect"
+    locking: str = "in_phase"
+
+    def __post_init__(self):
+        if self.shape not in SHAPES:
+            raise ValueError(f"pulse shape must be one of {SHAPES}, got {self.shape!r}")
+        if self.locking not in LOCKING:
+            raise ValueError(f"pulse locking must be one of {LOCKING}, got {self.locking!r}")
+        if self.latency < 0 or not self.duration > 0:
+            raise ValueError("pulse latency must be >= 0 and duration > 0")
+
+    @property
+    def targets(self) -> np.ndarray:
+        return IN_PHASE_TARGETS if self.locking == "in_phase" else ANTI_PHASE_TARGETS
+
+
+@dataclass(frozen=True)
+class TonicRule:
+    """kx: u0 change per metre the partner is ahead (1/m); kv: per m/s it is faster (s/m);
+    speed_tau: low-pass time constant of the speed estimate (s); ramp: gain ramp-in after
+    switch-on (s); u0_min, u0_max: clamp of the adjusted u0; target: neurons adjusted, "hip"
+    (1–4) or "all"; offset: desired lead of the partner (m; 0 = abreast)."""
+
+    kx: float = 6.0
+    kv: float = 0.0
+    speed_tau: float = 1.0
+    ramp: float = 5.0
+    u0_min: float = 4.5
+    u0_max: float = 7.5
+    target: str = "hip"
+
+    def __post_init__(self):
+        if self.target not in TARGETS:
+            raise ValueError(f"tonic target must be one of {TARGETS}, got {self.target!r}")
+        if not self.u0_min <= self.u0_max:
+            raise ValueError("tonic u0_min must be <= u0_max")
+        if not self.speed_tau > 0 or self.ramp < 0:
+            raise ValueError("tonic speed_tau must be > 0 and ramp >= 0")
+
+
+@njit(cache=True, error_model="numpy")
+def pulse_value(age, latency, duration, shape):
+    """Pulse envelope (0..1) at ``age`` seconds after a touchdown."""
+    x = (age - latency) / duration
+    if x < 0.0 or x >= 1.0:
+        return 0.0
+    if shape == RECT:
+        return 1.0
+    return 0.5 * (1.0 - math.cos(2.0 * math.pi * x))
+
+
+@njit(cache=True, error_model="numpy")
+def ramp_factor(t, start, ramp):
+    """0 before the coupling starts, rising linearly to 1 over ``ramp`` seconds."""
+    if t < start:
+        return 0.0
+    if ramp <= 0.0:
+        return 1.0
+    return min(1.0, (t - start) / ramp)

@@ -1,0 +1,125 @@
+"""Coupled walkers (paper §6-6): the figures of the coupling issue, per mismatch kind and
+start, and the mechanisms' contracts."""
+
+import numpy as np
+import pytest
+
+from analysis import sync
+from coupling import CoupledSystem, Coupling, Edge, PulseRule, TonicRule, chain, leader_follower, mutual
+from coupling.rules import pulse_value, ramp_factor
+from walkers import Start, Walker, WalkerParams
+
+BASE = WalkerParams()
+MISMATCH = {
+    "legs_4pct_longer": BASE.with_overrides(l1=0.52, l2=0.624),
+    "u0_plus_0.4": BASE.with_overrides(u0=5.9),
+    "hip_tau_4pct_longer": BASE.with_overrides(tau_hip=0.052, tau_prime_hip=0.624),
+}
+SWITCH_ON = 5.0
+
+
+def _pair(kind, lead, coupling, duration=SWITCH_ON + 25.0):
+    a = Walker(BASE, name="a", record_interval=0.01)
+    b = Walker(MISMATCH[kind], start=Start(x=-0.4, lead=lead), name="b", record_interval=0.01)
+    system = CoupledSystem([a, b], coupling)
+    system.run(duration)
+    return a.trajectory, b.trajectory, system
+
+
+@pytest.mark.parametrize("lead", ["right", "left"])
+@pytest.mark.parametrize("kind", list(MISMATCH))
+def test_uncoupled_drift_apart_out_of_step(kind, lead):
+    ta, tb, _ = _pair(kind, lead, None)
+    assert ta.status == tb.status == "ok"
+    s = sync.pair_sync(ta, tb, t_from=15.0)
+    assert abs(s["period_ratio"] - 1) >= 0.005
+    assert not s["locked"]
+    t, dx = ta.t, tb.q[:, 0] - ta.q[:, 0]
+    late = [np.mean(dx[(t > t0) & (t < t0 + 3)]) for t0 in (12.0, 18.0, 24.0)]
+    assert abs(late[2] - late[1]) > 0.05 and np.sign(late[2] - late[1]) == np.sign(late[1] - late[0])
+
+
+@pytest.mark.parametrize("lead", ["right", "left"])
+@pytest.mark.parametrize("kind", list(MISMATCH))
+def test_both_mechanisms_lock_side_by_side_within_15s(kind, lead):
+    ta, tb, system = _pair(kind, lead, Coupling(start=SWITCH_ON))
+    assert ta.status == tb.status == "ok"
+    s = sync.pair_sync(ta, tb, t_from=SWITCH_ON + 15.0)
+    assert s["dx_max_late"] < 0.05
+    assert abs(s["period_ratio"] - 1) < 0.005
+    assert s["plv"] > 0.95
+    assert abs(np.radians(s["relative_phase_deg"])) < 0.3
+    assert s["locked"]
+    sig = system.signals["b"]
+    assert sig[:, 1].max() > 0 and np.abs(sig[:, 2]).max() > 0  # pulses and u0 adjustment recorded
+
+
+def test_pulse_alone_locks_phase_but_drifts_apart():
+    ta, tb, _ = _pair("u0_plus_0.4", "right", Coupling(tonic=None, start=SWITCH_ON))
+    s = sync.pair_sync(ta, tb, t_from=SWITCH_ON + 15.0)
+    assert s["locked"] and abs(s["relative_phase_deg"]) < 20
+    assert s["dx_max_late"] > 0.5
+
+
+def test_tonic_alone_holds_position_at_another_phase():
+    ta, tb, _ = _pair("legs_4pct_longer", "right", Coupling(pulse=None, start=SWITCH_ON))
+    s = sync.pair_sync(ta, tb, t_from=SWITCH_ON + 15.0)
+    assert s["dx_max_late"] < 0.1
+    assert abs(s["relative_phase_deg"]) > 45
+
+
+def test_identical_uncoupled_walkers_stay_identical():
+    a, b = Walker(name="a"), Walker(name="b")
+    CoupledSystem([a, b], None).run(5.0)
+    np.testing.assert_array_equal(a.trajectory.rows, b.trajectory.rows)
+
+
+def test_coupling_before_switch_on_changes_nothing():
+    a1, b1 = Walker(name="a"), Walker(MISMATCH["u0_plus_0.4"], name="b")
+    CoupledSystem([a1, b1], Coupling(start=4.0)).run(3.0)
+    a2, b2 = Walker(name="a"), Walker(MISMATCH["u0_plus_0.4"], name="b")
+    CoupledSystem([a2, b2], None).run(3.0)
+    np.testing.assert_array_equal(b1.trajectory.rows, b2.trajectory.rows)
+
+
+def test_one_way_coupling_leaves_the_leader_alone():
+    solo = Walker(name="a")
+    solo.run(12.0)
+    a, b = Walker(name="a"), Walker(MISMATCH["legs_4pct_longer"], start=Start(x=-0.4), name="b")
+    system = CoupledSystem([a, b], Coupling(edges=tuple(leader_follower(["a", "b"], "a")), start=2.0))
+    system.run(12.0)
+    np.testing.assert_array_equal(a.trajectory.rows, solo.trajectory.rows)
+    assert np.abs(system.signals["b"][:, 2]).max() > 0
+    assert np.abs(system.signals["a"][:, 1:3]).max() == 0
+
+
+def test_graph_builders():
+    assert {(e.listener, e.source) for e in mutual("abc")} == {(x, y) for x in "abc" for y in "abc" if x != y}
+    assert [(e.listener, e.source) for e in chain("abc", two_way=False)] == [("b", "a"), ("c", "b")]
+    assert len(chain("abcd")) == 6
+    with pytest.raises(ValueError, match="leader 'z'"):
+        leader_follower("ab", "z")
+    with pytest.raises(ValueError, match="itself"):
+        Edge("a", "a")
+    with pytest.raises(ValueError, match="'q'"):
+        CoupledSystem([Walker(name="a"), Walker(name="b")], Coupling(edges=(Edge("a", "q"),)))
+
+
+def test_rule_shapes():
+    assert pulse_value(0.19, 0.2, 0.05, 0) == 0.0
+    assert pulse_value(0.2, 0.2, 0.05, 0) == 1.0
+    assert pulse_value(0.2501, 0.2, 0.05, 0) == 0.0
+    assert pulse_value(0.225, 0.2, 0.05, 1) == pytest.approx(1.0)
+    assert ramp_factor(4.0, 5.0, 5.0) == 0.0 and ramp_factor(7.5, 5.0, 5.0) == 0.5 and ramp_factor(20, 5.0, 5.0) == 1.0
+    with pytest.raises(ValueError, match="locking"):
+        PulseRule(locking="sideways")
+    with pytest.raises(ValueError, match="u0_min"):
+        TonicRule(u0_min=8.0, u0_max=7.0)
+
+
+def test_tonic_clamp_is_respected():
+    a, b = Walker(name="a"), Walker(start=Start(x=-3.0), name="b")
+    system = CoupledSystem([a, b], Coupling(pulse=None, tonic=TonicRule(kx=50.0, ramp=0.0, u0_max=6.5), start=0.0))
+    system.run(2.0)
+    hip_drive = b.trajectory.drive[:, :4]
+    assert hip_drive.max() == pytest.approx(6.5) and b.trajectory.drive[:, 4:].max() == pytest.approx(5.5)
