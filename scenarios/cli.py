@@ -75,10 +75,19 @@ def _run(args) -> int:
     scn, err = _load(args.file)
     if err:
         return err
-    if scn.kind == "sweep":
-        print(f"{args.file}: kind 'sweep' is not available yet; run it as a simulation", file=sys.stderr)
-        return EXIT_BAD_INPUT
     out = Path(args.out) if args.out else Path("runs") / scn.name
+    if scn.kind == "sweep":
+        from .sweep import run_sweep
+
+        unit = "values" if scn.mode == "continuation" else "runs"
+        summary = run_sweep(scn, out, workers=args.workers, dask=args.dask, address=args.address,
+                            progress=Progress(scn.name, unit=unit, min_total=0))
+        print(f"{scn.name}: {summary['n_rows']}/{summary['n_grid']} rows in {out}/rows.csv"
+              + ("" if summary["complete"] else " (incomplete: run again to resume)"))
+        for k, v in summary.items():
+            if k not in ("per_value", "sweep", "rows", "n_rows", "n_grid", "vary", "mode"):
+                print(f"  {k}: {v}")
+        return 0
     summary = run_scenario(scn, out, progress=Progress(scn.name, min_total=2.0),
                            log=lambda m: print(m, file=sys.stderr))
     for name, s in summary["walkers"].items():
@@ -110,6 +119,9 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="run a scenario file and write its outputs")
     r.add_argument("file")
     r.add_argument("--out", help="output folder (default runs/<name>/)")
+    r.add_argument("--workers", type=int, help="sweeps: local worker processes (default: all cores)")
+    r.add_argument("--dask", action="store_true", help="sweeps: run on a local Dask cluster")
+    r.add_argument("--address", help="sweeps: run on the Dask scheduler at this address (tcp://host:8786)")
     r.set_defaults(func=_run)
     v = sub.add_parser("validate", help="check scenario files without running them")
     v.add_argument("files", nargs="+")

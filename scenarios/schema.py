@@ -292,7 +292,10 @@ def parse_scenario(text: str, filename: str = "<string>", model=None) -> Scenari
         raise ScenarioError([f"{filename}:1: (top level): a scenario must be a mapping of keys, got {type(data).__name__}"])
     lines = _line_index(node) if node is not None else {}
     problems = []
-    model = model or Scenario
+    if model is None:
+        from .sweep import Sweep  # sweeps are scenarios of their own kind
+
+        model = Sweep if data.get("kind") == "sweep" else Scenario
     try:
         scn = model.model_validate(data)
     except ValidationError as e:
@@ -303,7 +306,14 @@ def parse_scenario(text: str, filename: str = "<string>", model=None) -> Scenari
             if err["type"] == "extra_forbidden":
                 msg = "unknown key"
             problems.append(f"{filename}:{_line_for(lines, loc)}: {_fmt_loc(loc)}: {msg}")
-    for loc, msg in _cross_checks(data):
+    extra = _cross_checks(data)
+    if isinstance(data.get("base"), dict) and data.get("kind") == "sweep":
+        extra += [(("base",) + loc, msg) for loc, msg in _cross_checks(data["base"])]
+    if scn is not None and getattr(scn, "kind", None) == "sweep" and not extra:
+        from .sweep import sweep_problems
+
+        extra += sweep_problems(scn)
+    for loc, msg in extra:
         problems.append(f"{filename}:{_line_for(lines, loc)}: {_fmt_loc(loc)}: {msg}")
     if problems:
         raise ScenarioError(problems)

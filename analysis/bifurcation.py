@@ -1,0 +1,77 @@
+"""Bifurcation and hysteresis from continuation rows: transition values, coexistence range,
+and the figure of stride length, period and speed against the parameter (paper Fig. 11)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .figures import _save, plt
+
+
+def _f(x):
+    try:
+        v = float(x)
+        return v if math.isfinite(v) else None
+    except (TypeError, ValueError):
+        return None
+
+
+def headline(records, pname: str) -> dict:
+    """walk_to_run_<p>: first value going up at which the gait is a run; run_to_walk_<p>: first
+    value going down at which it walks again; walk_min_<p>: lowest value at which walking
+    survived; coexistence_<p>: [lo, hi] where the up branch walks and the down branch runs;
+    run_max_<p>: highest value at which running survived; and the per-value rows."""
+    up = [r for r in records if r["direction"] == "up" and r["status"] == "ok"]
+    down = [r for r in records if r["direction"] == "down" and r["status"] == "ok"]
+    w2r = next((_f(r[pname]) for r in up if r["gait"] == "run"), None)
+    was_running = False
+    r2w = None
+    for r in down:
+        if r["gait"] == "run":
+            was_running = True
+        elif r["gait"] == "walk" and was_running:
+            r2w = _f(r[pname])
+            break
+    walks = [_f(r[pname]) for r in up + down if r["gait"] == "walk"]
+    runs = [_f(r[pname]) for r in up + down if r["gait"] == "run"]
+    up_walk = {_f(r[pname]) for r in up if r["gait"] == "walk"}
+    down_run = {_f(r[pname]) for r in down if r["gait"] == "run"}
+    both = sorted(up_walk & down_run)
+    out = {
+        f"walk_to_run_{pname}": w2r,
+        f"run_to_walk_{pname}": r2w,
+        f"walk_min_{pname}": min(walks) if walks else None,
+        f"run_max_{pname}": max(runs) if runs else None,
+        f"coexistence_{pname}": [both[0], both[-1]] if both else None,
+        "per_value": [{pname: _f(r[pname]), "direction": r["direction"], "gait": r["gait"] or None,
+                       "speed": _f(r["speed"]), "stride_length": _f(r["stride_length"]),
+                       "stride_period": _f(r["stride_period"]), "fell": r["status"] != "ok"} for r in records],
+    }
+    return out
+
+
+def hysteresis_plot(records, pname, path, title=""):
+    """Stride length, stride period and speed against the parameter, both directions."""
+    fig, axes = plt.subplots(3, 1, figsize=(7, 9), sharex=True)
+    style = {("down", "walk"): dict(marker="o", color="#285ad2", mfc="white", ms=8, label="walk, going down"),
+             ("down", "run"): dict(marker="^", color="#d23c28", mfc="white", ms=8, label="run, going down"),
+             ("up", "walk"): dict(marker="o", color="#285ad2", mfc="#285ad2", ms=4, label="walk, going up"),
+             ("up", "run"): dict(marker="^", color="#d23c28", mfc="#d23c28", ms=4, label="run, going up")}
+    for key, st in style.items():
+        sel = [r for r in records if r["direction"] == key[0] and r["gait"] == key[1] and r["status"] == "ok"]
+        if not sel:
+            continue
+        x = np.array([float(r[pname]) for r in sel])
+        for ax, col in zip(axes, ("stride_length", "stride_period", "speed")):
+            ax.plot(x, [float(r[col]) for r in sel], ls="none", **st)
+    fell = [float(r[pname]) for r in records if r["status"] in ("fell", "diverged")]
+    for ax, label in zip(axes, ("stride length (m)", "stride period (s)", "speed (m/s)")):
+        ax.set_ylabel(label)
+        for x in fell:
+            ax.axvline(x, color="k", lw=0.6, ls=":")
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel(pname + ("  (dotted: fell)" if fell else ""))
+    fig.suptitle(title or f"gait against {pname}")
+    return _save(fig, path)

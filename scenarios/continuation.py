@@ -1,0 +1,116 @@
+"""Continuation sweeps: hold each value, start the next from the state reached; up the grid,
+then back down. Resumable from a snapshot written after every value."""
+
+from __future__ import annotations
+
+import math
+import pickle
+from pathlib import Path
+
+from analysis import gait, sync
+from analysis.bifurcation import headline, hysteresis_plot
+from coupling import CoupledSystem
+
+from .outputs import atomic_write_bytes, atomic_write_json
+from .schema import Scenario
+from .sweep import GAIT_KEYS, SYNC_KEYS, RowsFile
+from walkers.trajectory import Trajectory
+
+
+def _grid(sw):
+    v = sw.vary[0]
+    up = v.grid()
+    step = abs(up[1] - up[0]) if len(up) > 1 else abs(v.step or 0.1)
+    down = []
+    if sw.continuation.down_to is not None and step > 0:
+        n = int(math.floor((up[-1] - sw.continuation.down_to) / step + 1e-9))
+        down = [round(up[-1] - k * step, 12) for k in range(1, n + 1)]
+    return [(x, "up") for x in up] + [(x, "down") for x in down]
+
+
+def _target(sw):
+    parts = sw.vary[0].path.split(".")
+    return int(parts[1]), ("u0" if parts[2] == "u0" else parts[3])
+
+
+def _snapshot(system) -> dict:
+    return {"walkers": [(w.state.copy(), w.status, w.params, w.trajectory.status, w.trajectory.fall_time,
+                         w.trajectory.reason) for w in system.walkers],
+            "last_td": system._last_td.copy(), "vs": system._vs.copy()}
+
+
+def _restore(system, snap):
+    for w, (state, status, params, tstatus, ftime, reason) in zip(system.walkers, snap["walkers"]):
+        w.state, w.status, w.params = state.copy(), status, params
+        w.trajectory = Trajectory(w.params, w.dt, status=tstatus, fall_time=ftime, reason=reason)
+    system._last_td[:] = snap["last_td"]
+    system._vs[:] = snap["vs"]
+
+
+def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
+    from .runner import build_coupling, build_walkers
+
+    base = Scenario.model_validate(sw.base)
+    wi, pname = _target(sw)
+    points = _grid(sw)
+    names = [w.name for w in base.walkers]
+    header = ["index", pname, "direction"] + list(GAIT_KEYS)
+    if len(names) > 1:
+        header += [f"sync.{k}" for k in SYNC_KEYS]
+    rows = RowsFile(out_dir / "rows.csv", header)
+    snap_path = out_dir / "snapshot.pkl"
+    system = CoupledSystem(build_walkers(base), build_coupling(base))
+    walker = system.walkers[wi]
+    hold = sw.continuation.hold
+    state = {"good": None, "last": None}
+    if rows.rows and snap_path.exists():
+        state = pickle.loads(snap_path.read_bytes())
+        _restore(system, state["last"])
+    else:
+        rows.rows.clear()
+        system.run(sw.continuation.settle)
+        state["good"] = state["last"] = _snapshot(system)
+    new_runs = 0
+    try:
+        for idx, (value, direction) in enumerate(points):
+            if idx in rows.rows:
+                continue
+            if limit is not None and new_runs >= limit:
+                break
+            first_down = direction == "down" and (idx == 0 or points[idx - 1][1] == "up")
+            if first_down and not all(w.running for w in system.walkers):
+                _restore(system, state["good"])  # come back down from the last state that stood
+            top_reached = float(state["good"]["walkers"][wi][2].get(pname))
+            if not all(w.running for w in system.walkers) or (direction == "down" and value >= top_reached):
+                rows.add(idx, {pname: value, "direction": direction, "status": "not_reached"})
+            else:
+                walker.params = walker.params.with_overrides({pname: value})
+                for w in system.walkers:  # analyse this hold only
+                    w.trajectory = Trajectory(w.params, w.dt)
+                t0 = walker.state.t
+                system.run(hold)
+                s = gait.summary(walker.trajectory, t0 + 0.5 * hold, t0 + hold)
+                row = {pname: value, "direction": direction, **{k: s[k] for k in GAIT_KEYS}}
+                if len(names) > 1:
+                    pair = sync.pair_sync(system.walkers[0].trajectory, system.walkers[1].trajectory,
+                                          t0 + 0.5 * hold, t0 + hold)
+                    row.update({f"sync.{k}": pair[k] for k in SYNC_KEYS})
+                rows.add(idx, row)
+                state["last"] = _snapshot(system)
+                if all(w.running for w in system.walkers):
+                    state["good"] = state["last"]
+                atomic_write_bytes(snap_path, pickle.dumps(state))
+                new_runs += 1
+            if progress:
+                progress(len(rows.rows), len(points))
+    finally:
+        rows.close()
+    records = rows.records()
+    summary = {"sweep": sw.name, "mode": "continuation", "rows": "rows.csv", "n_rows": len(records),
+               "n_grid": len(points), "complete": len(records) == len(points), "vary": [sw.vary[0].path],
+               "hold": hold, **headline(records, pname)}
+    if summary["complete"]:
+        hysteresis_plot(records, pname, out_dir / "bifurcation.png", title=sw.name)
+        summary["figure"] = "bifurcation.png"
+    atomic_write_json(out_dir / "summary.json", summary)
+    return summary

@@ -1,0 +1,311 @@
+"""Sweeps: one engine for every "figure against a parameter" study.
+
+A sweep file (``kind: sweep``) names a base scenario and the parameters to vary over a grid
+(explicit values or from/to/step; several parameters give the product grid).
+
+- ``mode: independent``: every grid point is its own run from the start state, executed by a
+  pool of local processes (all cores by default) or on Dask (``--address``, or a local Dask
+  cluster with ``--dask``): the same file, no code change. Each finished run is appended to
+  the rows file at once (flushed to disk), and a rerun skips the rows already there.
+- ``mode: continuation``: one run that holds each value for ``hold`` seconds and starts the next
+  from the state reached (up the grid, then back down to ``down_to``), for hysteresis. Figures
+  are taken over the second half of each hold. A snapshot after every value makes it resumable.
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import math
+import os
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from .outputs import atomic_write_csv, atomic_write_json
+from .schema import Scenario, Strict
+
+GAIT_KEYS = ("status", "fall_time", "speed", "stride_length", "stride_period", "duty_factor",
+             "double_support", "flight", "n_strides", "gait")
+SYNC_KEYS = ("locked", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
+
+
+class Vary(Strict):
+    path: str = Field(description="dot path into the base scenario, e.g. walkers.0.u0 or walkers.1.params.l1")
+    values: list[float] | None = None
+    from_: float | None = Field(None, alias="from")
+    to: float | None = None
+    step: float | None = None
+
+    @model_validator(mode="after")
+    def _grid(self):
+        ranged = (self.from_, self.to, self.step)
+        if self.values is None and any(v is None for v in ranged):
+            raise ValueError("give either values or from, to and step")
+        if self.values is not None and any(v is not None for v in ranged):
+            raise ValueError("give either values or from/to/step, not both")
+        if self.values is not None and not self.values:
+            raise ValueError("the grid is empty (values: [])")
+        if self.values is None:
+            if self.step == 0 or (self.to - self.from_) * self.step < 0:
+                raise ValueError(f"step {self.step} has the wrong sign to go from {self.from_} to {self.to}")
+        return self
+
+    def grid(self) -> list[float]:
+        if self.values is not None:
+            return list(self.values)
+        n = int(math.floor((self.to - self.from_) / self.step + 1e-9)) + 1
+        return [round(self.from_ + i * self.step, 12) for i in range(n)]
+
+
+class Continuation(Strict):
+    hold: float = Field(10.0, gt=0, description="s at each value; figures over its second half")
+    settle: float = Field(10.0, ge=0, description="s at the base scenario's values before the first")
+    down_to: float | None = Field(None, description="after going up the grid, come back down to this value")
+
+
+class Sweep(Strict):
+    name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_\-]+$")
+    kind: Literal["sweep"]
+    description: str = ""
+    base: dict = Field(description="a simulation scenario (its fields inline)")
+    vary: list[Vary] = Field(min_length=1)
+    mode: Literal["independent", "continuation"] = "independent"
+    continuation: Continuation = Field(default_factory=Continuation)
+
+    @model_validator(mode="after")
+    def _continuation(self):
+        if self.mode == "continuation" and len(self.vary) != 1:
+            raise ValueError("a continuation sweep varies exactly one parameter")
+        return self
+
+
+def _set_path(data: dict, path: str, value):
+    """Set a dot path (ints index lists) in a scenario dict; KeyError names the bad part."""
+    parts = path.split(".")
+    node = data
+    for i, p in enumerate(parts):
+        last = i == len(parts) - 1
+        if isinstance(node, list):
+            if not p.isdigit() or int(p) >= len(node):
+                raise KeyError(f"{'.'.join(parts[:i + 1])}: no item {p} (the list has {len(node)})")
+            if last:
+                node[int(p)] = value
+            else:
+                node = node[int(p)]
+        elif isinstance(node, dict):
+            if last:
+                node[p] = value
+            elif p not in node or node[p] is None:
+                raise KeyError(f"{'.'.join(parts[:i + 1])}: no such section")
+            else:
+                node = node[p]
+        else:
+            raise KeyError(f"{'.'.join(parts[:i])} is a value, not a section")
+
+
+def point_scenario(base: dict, assignment: dict) -> Scenario:
+    """The base scenario with the sweep's values set (validated). The base is completed with
+    its defaults first, so that a path may name any field (e.g. integration.locate_events)."""
+    data = Scenario.model_validate(base).model_dump()
+    for path, value in assignment.items():
+        _set_path(data, path, value)
+    return Scenario.model_validate(data)
+
+
+def sweep_problems(sw: Sweep) -> list[tuple[tuple, str]]:
+    """Problems a sweep has beyond its own fields, as (key path, message): a base that is not a
+    valid scenario, unknown parameter paths, values the base does not accept."""
+    from pydantic import ValidationError
+
+    try:
+        Scenario.model_validate(sw.base)
+    except ValidationError as e:
+        return [(("base",) + tuple(err["loc"]), err["msg"]) for err in e.errors()]
+    problems = []
+    for i, v in enumerate(sw.vary):
+        grid = v.grid()
+        for value in (grid[0], grid[-1]):
+            try:
+                point_scenario(sw.base, {v.path: value})
+            except KeyError as e:
+                problems.append((("vary", i, "path"), f"unknown parameter path {v.path!r} ({e.args[0]})"))
+                break
+            except ValidationError as e:
+                extra = [err for err in e.errors() if err["type"] == "extra_forbidden"]
+                if extra:
+                    where = ".".join(str(p) for p in extra[0]["loc"])
+                    problems.append((("vary", i, "path"), f"unknown parameter path {v.path!r} ({where}: no such key)"))
+                else:
+                    msgs = "; ".join(err["msg"].removeprefix("Value error, ") for err in e.errors())
+                    problems.append((("vary", i, "path"), f"{v.path} = {value} is not accepted: {msgs}"))
+                break
+        if sw.mode == "continuation":
+            parts = v.path.split(".")
+            if not (parts[0] == "walkers" and len(parts) >= 3 and
+                    ((len(parts) == 3 and parts[2] == "u0") or (len(parts) == 4 and parts[2] == "params"))):
+                problems.append((("vary", i, "path"), "continuation varies a walker parameter "
+                                 f"(walkers.N.u0 or walkers.N.params.NAME), not {v.path!r}"))
+    return problems
+
+
+# --- rows -------------------------------------------------------------------------------------
+def result_columns(scn: Scenario) -> list[str]:
+    names = [w.name for w in scn.walkers]
+    if len(names) == 1:
+        return list(GAIT_KEYS)
+    cols = [f"{n}.{k}" for n in names for k in GAIT_KEYS]
+    cols += [f"sync.{k}" for k in SYNC_KEYS]
+    return cols
+
+
+def result_row(scn: Scenario, summary: dict) -> dict:
+    names = [w.name for w in scn.walkers]
+    if len(names) == 1:
+        return {k: summary["walkers"][names[0]][k] for k in GAIT_KEYS}
+    row = {f"{n}.{k}": summary["walkers"][n][k] for n in names for k in GAIT_KEYS}
+    pair = summary["sync"][f"{names[0]}~{names[1]}"]
+    row.update({f"sync.{k}": pair[k] for k in SYNC_KEYS})
+    return row
+
+
+def run_point(base: dict, assignment: dict) -> dict:
+    """Run one grid point (in a worker process) and return its result columns."""
+    import tempfile
+
+    from .runner import run_scenario
+
+    scn = point_scenario(base, assignment)
+    scn.output.rerun = False
+    scn.output.figures = False
+    with tempfile.TemporaryDirectory() as d:
+        summary = run_scenario(scn, Path(d), log=lambda m: None)
+    return result_row(scn, summary)
+
+
+def _fmt(v):
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return repr(v) if math.isfinite(v) else ""
+    return str(v)
+
+
+class RowsFile:
+    """The rows CSV: appended and flushed as each run finishes; on reopening, complete rows
+    are kept (a torn last line from a crash is dropped) and their indices reported done."""
+
+    def __init__(self, path: Path, header: list[str]):
+        self.path, self.header = Path(path), header
+        self.rows: dict[int, list[str]] = {}
+        if self.path.exists():
+            with open(self.path, newline="") as f:
+                r = csv.reader(f)
+                head = next(r, None)
+                if head == header:
+                    for row in r:
+                        if len(row) == len(header) and row[0].isdigit():
+                            self.rows[int(row[0])] = row
+        self._rewrite()
+        self._f = open(self.path, "a", newline="")
+        self._w = csv.writer(self._f)
+
+    def _rewrite(self):
+        atomic_write_csv(self.path, self.header, [self.rows[i] for i in sorted(self.rows)])
+
+    def add(self, index: int, values: dict):
+        row = [str(index)] + [_fmt(values.get(h)) for h in self.header[1:]]
+        self.rows[index] = row
+        self._w.writerow(row)
+        self._f.flush()
+        os.fsync(self._f.fileno())
+
+    def close(self):
+        self._f.close()
+        self._rewrite()  # sorted by index
+
+    def records(self) -> list[dict]:
+        return [dict(zip(self.header, self.rows[i])) for i in sorted(self.rows)]
+
+
+# --- executors --------------------------------------------------------------------------------
+def _local_map(tasks, workers):
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futures = {pool.submit(run_point, *args): i for i, args in tasks}
+        for fut in as_completed(futures):
+            yield futures[fut], fut.result()
+
+
+def _dask_map(tasks, address, workers):
+    from distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if address is None:
+        cluster = LocalCluster(n_workers=workers or os.cpu_count(), threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+    else:
+        client = Client(address)
+    try:
+        futures = {}
+        for i, args in tasks:
+            futures[client.submit(run_point, *args, pure=False)] = i
+        for fut in as_completed(list(futures)):
+            yield futures[fut], fut.result()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: bool = False,
+              address: str | None = None, progress=None, limit: int | None = None) -> dict:
+    """Run (or resume) a sweep, writing rows.csv and summary.json into out_dir.
+    ``limit`` stops after that many new runs (for tests of interruption)."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    if sw.mode == "continuation":
+        from .continuation import run_continuation
+
+        return run_continuation(sw, out_dir, progress=progress, limit=limit)
+    base_scn = Scenario.model_validate(sw.base)
+    paths = [v.path for v in sw.vary]
+    grid = list(itertools.product(*[v.grid() for v in sw.vary]))
+    header = ["index"] + paths + result_columns(base_scn)
+    rows = RowsFile(out_dir / "rows.csv", header)
+    todo = [(i, (sw.base, dict(zip(paths, point)))) for i, point in enumerate(grid) if i not in rows.rows]
+    if limit is not None:
+        todo = todo[:limit]
+    done = len(rows.rows)
+    if progress:
+        progress(done, len(grid))
+    results = _dask_map(todo, address, workers) if (dask or address) else _local_map(todo, workers)
+    try:
+        for i, res in results:
+            rows.add(i, {**dict(zip(paths, grid[i])), **res})
+            done += 1
+            if progress:
+                progress(done, len(grid))
+    finally:
+        rows.close()
+    records = rows.records()
+    summary = {"sweep": sw.name, "mode": sw.mode, "rows": "rows.csv", "n_rows": len(records),
+               "n_grid": len(grid), "complete": len(records) == len(grid), "vary": paths,
+               "status_counts": _counts(records, "status" if len(base_scn.walkers) == 1 else f"{base_scn.walkers[0].name}.status")}
+    if "sync.locked" in header:
+        summary["locked_fraction"] = float(np.mean([r["sync.locked"] == "True" for r in records])) if records else None
+    atomic_write_json(out_dir / "summary.json", summary)
+    return summary
+
+
+def _counts(records, key):
+    out = {}
+    for r in records:
+        out[r[key]] = out.get(r[key], 0) + 1
+    return out
+
+

@@ -1,0 +1,113 @@
+"""Sweeps: grids, continuation with hysteresis, resumption, Dask = local, bad definitions."""
+
+import csv
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from scenarios.schema import ScenarioError, parse_scenario
+from scenarios.sweep import run_sweep
+
+BASE = {"name": "b", "duration": 6.0, "walkers": [{"name": "a"}]}
+
+
+def _sweep(**kw):
+    return {"name": "s", "kind": "sweep", "base": BASE, "vary": [{"path": "walkers.0.u0", "values": [5.0, 5.5]}], **kw}
+
+
+def _rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def test_small_continuation_finds_hysteresis(tmp_path):
+    """u0 up from the walk finds walk -> run; back down, run -> walk at a lower u0; on each branch
+    stride length rises and stride period falls with u0."""
+    sw = parse_scenario(yaml.safe_dump({
+        "name": "h", "kind": "sweep", "mode": "continuation",
+        "base": {"name": "b", "duration": 1.0, "walkers": [{"name": "a", "u0": 5.5}]},
+        "vary": [{"path": "walkers.0.u0", "from": 6.6, "to": 8.1, "step": 0.3}],
+        "continuation": {"hold": 8.0, "settle": 6.0, "down_to": 6.0}}))
+    s = run_sweep(sw, tmp_path)
+    assert s["complete"]
+    w2r, r2w = s["walk_to_run_u0"], s["run_to_walk_u0"]
+    assert w2r is not None and r2w is not None and r2w < w2r
+    assert 7.5 <= w2r <= 8.1 and 6.0 <= r2w <= 7.2
+    rows = [r for r in s["per_value"] if not r["fell"]]
+    for direction in ("up", "down"):
+        for gait in ("walk", "run"):
+            branch = sorted((r["u0"], r["stride_length"], r["stride_period"]) for r in rows
+                            if r["direction"] == direction and r["gait"] == gait)
+            for (u_a, L_a, T_a), (u_b, L_b, T_b) in zip(branch, branch[1:]):
+                assert L_b > L_a and T_b < T_a, (direction, gait, branch)
+    assert (tmp_path / "bifurcation.png").exists()
+
+
+def test_grid_from_to_step_and_product(tmp_path):
+    sw = parse_scenario(yaml.safe_dump(_sweep(vary=[{"path": "walkers.0.u0", "from": 5.25, "to": 5.75, "step": 0.25},
+                                                    {"path": "walkers.0.start.spread", "values": [0.2, 0.3]}])))
+    s = run_sweep(sw, tmp_path, workers=2)
+    rows = _rows(tmp_path / "rows.csv")
+    assert s["n_rows"] == 6 and [r["index"] for r in rows] == [str(i) for i in range(6)]
+    assert [r["walkers.0.u0"] for r in rows] == ["5.25", "5.25", "5.5", "5.5", "5.75", "5.75"]
+    assert [r["walkers.0.start.spread"] for r in rows] == ["0.2", "0.3"] * 3
+    assert all(r["status"] == "ok" for r in rows)
+
+
+def test_interrupted_sweep_resumes_without_redoing_rows(tmp_path):
+    doc = yaml.safe_dump(_sweep(vary=[{"path": "walkers.0.u0", "values": [4.8, 5.1, 5.4, 5.7, 6.0]}]))
+    full = run_sweep(parse_scenario(doc), tmp_path / "full", workers=2)
+    part = run_sweep(parse_scenario(doc), tmp_path / "part", workers=2, limit=2)
+    assert part["n_rows"] == 2 and not part["complete"]
+    with open(tmp_path / "part" / "rows.csv", "a") as f:
+        f.write("4,5.7,ok,")  # a torn line, as a crash mid-write leaves it
+    done_before = {r["index"]: r for r in _rows(tmp_path / "part" / "rows.csv") if r["index"] != "4"}
+    calls = []
+    import scenarios.sweep as sweep_mod
+    real = sweep_mod._local_map
+
+    def spy(tasks, workers):
+        calls.extend(i for i, _ in tasks)
+        yield from real(tasks, workers)
+
+    sweep_mod._local_map = spy
+    try:
+        resumed = run_sweep(parse_scenario(doc), tmp_path / "part", workers=2)
+    finally:
+        sweep_mod._local_map = real
+    assert resumed["complete"]
+    assert sorted(calls) == sorted(set(range(5)) - {int(i) for i in done_before})
+    assert _rows(tmp_path / "part" / "rows.csv") == _rows(tmp_path / "full" / "rows.csv")
+    del full
+
+
+def test_dask_local_cluster_gives_the_same_rows(tmp_path):
+    pytest.importorskip("distributed")
+    doc = yaml.safe_dump(_sweep(vary=[{"path": "walkers.0.u0", "values": [5.2, 5.8]}]))
+    run_sweep(parse_scenario(doc), tmp_path / "local", workers=2)
+    run_sweep(parse_scenario(doc), tmp_path / "dask", workers=2, dask=True)
+    assert _rows(tmp_path / "local" / "rows.csv") == _rows(tmp_path / "dask" / "rows.csv")
+
+
+@pytest.mark.parametrize("vary,words", [
+    ([{"path": "walkers.0.u9", "values": [1.0]}], "unknown parameter path 'walkers.0.u9'"),
+    ([{"path": "walkers.3.u0", "values": [1.0]}], "unknown parameter path 'walkers.3.u0'"),
+    ([{"path": "terrain.colour", "values": [1.0]}], "unknown parameter path 'terrain.colour'"),
+    ([{"path": "walkers.0.u0", "values": []}], "the grid is empty"),
+    ([{"path": "walkers.0.u0", "from": 5.0, "to": 6.0, "step": -0.1}], "wrong sign"),
+    ([{"path": "walkers.0.u0", "from": 5.0, "to": 6.0}], "from, to and step"),
+    ([{"path": "walkers.0.params.l1", "values": [-0.5]}], "l1 must be > 0"),
+])
+def test_bad_sweeps_rejected(vary, words, tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(_sweep(vary=vary)))
+    proc = subprocess.run([sys.executable, "-m", "scenarios.cli", "validate", str(path)], capture_output=True, text=True)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert any(l.startswith(f"{path}:") and "vary" in l and words in l for l in proc.stderr.splitlines()), proc.stderr
+
+
+def test_continuation_needs_a_walker_parameter():
+    with pytest.raises(ScenarioError, match="continuation varies a walker parameter"):
+        parse_scenario(yaml.safe_dump(_sweep(mode="continuation", vary=[{"path": "terrain.type", "values": [1.0]}])))
