@@ -34,9 +34,25 @@ def test_examples_exist():
             "sinusoid_long", "running"} <= names
 
 
+def _short_sweep(sw):
+    data = sw.model_dump(by_alias=True)
+    for v in data["vary"]:
+        grid = sw.vary[0].grid() if v is data["vary"][0] else [v["values"] or [v["from"]]][0]
+        v.update({"values": list(grid[:2]), "from": None, "to": None, "step": None})
+    data["base"]["duration"] = 2.0
+    data["continuation"] = {"hold": 2.0, "settle": 2.0, "down_to": None}
+    return type(sw).model_validate(data)
+
+
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
 def test_example_validates_and_short_version_runs(path, tmp_path):
+    from scenarios.sweep import run_sweep
+
     scn = load_scenario(path)
+    if scn.kind == "sweep":
+        summary = run_sweep(_short_sweep(scn), tmp_path, workers=2)
+        assert summary["complete"] and (tmp_path / "rows.csv").exists()
+        return
     short = _short(scn)
     short.output.rerun = False
     short.output.figures = False
