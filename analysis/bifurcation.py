@@ -71,7 +71,8 @@ def hysteresis_plot(records, pname, path, title=""):
         ax.set_ylabel(label)
         for x in fell:
             ax.axvline(x, color="k", lw=0.6, ls=":")
-    axes[0].legend(fontsize=8)
+    if axes[0].get_legend_handles_labels()[0]:
+        axes[0].legend(fontsize=8)
     axes[-1].set_xlabel(pname + ("  (dotted: fell)" if fell else ""))
     fig.suptitle(title or f"gait against {pname}")
     return _save(fig, path)

@@ -70,39 +70,47 @@ def _clean(obj):
     return obj
 
 
+def simulate_scenario(scn: Scenario, progress=None):
+    """Run a scenario without writing anything: (summary, runs, system), where runs is a list
+    of (walker name, Trajectory) and system the CoupledSystem (its coupling signals)."""
+    walkers = build_walkers(scn)
+    system = CoupledSystem(walkers, build_coupling(scn))
+    system.run(scn.duration, progress)
+    runs = [(w.name, w.trajectory) for w in walkers]
+    t_end = scn.analysis.end
+    summary = {"scenario": scn.name, "duration": scn.duration, "dt": scn.dt, "seed": scn.seed,
+               "walkers": {}, "files": {}}
+    for name, tr in runs:
+        s = gait.summary(tr, scn.analysis.start, t_end)
+        s["reason"] = tr.reason
+        summary["walkers"][name] = s
+    if len(runs) > 1:
+        summary["sync"] = {}
+        for i, (na, ta) in enumerate(runs):
+            for nb, tb in runs[i + 1:]:
+                summary["sync"][f"{na}~{nb}"] = sync.pair_sync(ta, tb, scn.analysis.start, t_end)
+    return _clean(summary), runs, system
+
+
 def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict:
     """Run and write every output; returns the summary written to summary.json."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    walkers = build_walkers(scn)
-    terrain = walkers[0].terrain
-    system = CoupledSystem(walkers, build_coupling(scn))
-    system.run(scn.duration, progress)
-    runs = [(w.name, w.trajectory) for w in walkers]
+    summary, runs, system = simulate_scenario(scn, progress)
+    terrain = system.walkers[0].terrain
     coupling_signals = None
     if scn.coupling is not None:
         coupling_signals = {}
         for name, sig in system.signals.items():
             coupling_signals[f"{name}/pulse"] = (sig[:, 0], sig[:, 1], [f"{name} pulse input"])
             coupling_signals[f"{name}/u0_adjustment"] = (sig[:, 0], sig[:, 2], [f"{name} u0 adjustment"])
-    t_end = scn.analysis.end
-    summary = {"scenario": scn.name, "duration": scn.duration, "dt": scn.dt, "seed": scn.seed,
-               "walkers": {}, "files": {}}
     stride_rows = []
     for name, tr in runs:
-        s = gait.summary(tr, scn.analysis.start, t_end)
-        s["reason"] = tr.reason
-        summary["walkers"][name] = s
         for foot in (0, 1):
             for row in gait.strides(tr, foot):
                 stride_rows.append([name, "right" if foot == 0 else "left", *map(float, row)])
         if tr.status != "ok":
             log(f"{scn.name}: walker {name} {tr.status}: {tr.reason}")
-    if len(runs) > 1:
-        summary["sync"] = {}
-        for i, (na, ta) in enumerate(runs):
-            for nb, tb in runs[i + 1:]:
-                summary["sync"][f"{na}~{nb}"] = sync.pair_sync(ta, tb, scn.analysis.start, t_end)
     atomic_write_csv(out_dir / "strides.csv",
                      ["walker", "foot", "start_time", "period", "length", "stance_time", "speed"], stride_rows)
     summary["files"]["strides"] = "strides.csv"
@@ -128,6 +136,5 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
         for name, tr in runs:
             f = figures.traces(name, tr, out_dir / f"traces_{name}.png", max(0.0, tr.t[-1] - 5.0), tr.t[-1])
             summary["files"][f"traces_{name}"] = f.name
-    summary = _clean(summary)
     atomic_write_json(out_dir / "summary.json", summary)
     return summary

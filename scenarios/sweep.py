@@ -173,15 +173,10 @@ def result_row(scn: Scenario, summary: dict) -> dict:
 
 def run_point(base: dict, assignment: dict) -> dict:
     """Run one grid point (in a worker process) and return its result columns."""
-    import tempfile
-
-    from .runner import run_scenario
+    from .runner import simulate_scenario
 
     scn = point_scenario(base, assignment)
-    scn.output.rerun = False
-    scn.output.figures = False
-    with tempfile.TemporaryDirectory() as d:
-        summary = run_scenario(scn, Path(d), log=lambda m: None)
+    summary, _, _ = simulate_scenario(scn)
     return result_row(scn, summary)
 
 
