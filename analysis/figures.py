@@ -135,3 +135,37 @@ def sync_plot(runs, path, coupling_start=None, title=""):
         ax.legend(fontsize=7, loc="best")
     fig.suptitle(title + ("  (dashed: coupling on)" if coupling_start is not None else ""))
     return _save(fig, path)
+
+
+def _edges(v):
+    """Cell edges around grid values (midpoints inside, half a spacing outside)."""
+    v = np.asarray(v, dtype=float)
+    if len(v) == 1:
+        return np.array([v[0] - 0.5, v[0] + 0.5])
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.r_[v[0] - (mid[0] - v[0]), mid, v[-1] + (v[-1] - mid[-1])]
+
+
+def entrainment_map(records, xkey, ykey, path, title=""):
+    """Locked / not locked over two swept parameters (an Arnold tongue): colour = PLV, a dot
+    where the pair is locked, a cross where a walker fell."""
+    xs = sorted({float(r[xkey]) for r in records})
+    ys = sorted({float(r[ykey]) for r in records})
+    plv = np.full((len(ys), len(xs)), np.nan)
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for r in records:
+        i, j = ys.index(float(r[ykey])), xs.index(float(r[xkey]))
+        plv[i, j] = float(r["sync.plv"]) if r["sync.plv"] not in ("", None) else np.nan
+    im = ax.pcolormesh(_edges(xs), _edges(ys), plv, vmin=0, vmax=1, cmap="viridis")
+    fig.colorbar(im, ax=ax, label="phase-locking value")
+    for r in records:
+        x, y = float(r[xkey]), float(r[ykey])
+        fell = any(r[k] != "ok" for k in r if k.endswith(".status"))
+        if fell:
+            ax.plot(x, y, "x", color="red", ms=8)
+        elif r["sync.locked"] == "True":
+            ax.plot(x, y, "o", color="white", ms=5, mec="k")
+    ax.set_xlabel(xkey)
+    ax.set_ylabel(ykey)
+    ax.set_title(title + "  (o locked, x fell)")
+    return _save(fig, path)

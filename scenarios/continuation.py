@@ -29,7 +29,7 @@ def _grid(sw):
 
 
 def _target(sw):
-    parts = sw.vary[0].path.split(".")
+    parts = sw.vary[0].paths[0].split(".")
     return int(parts[1]), ("u0" if parts[2] == "u0" else parts[3])
 
 
@@ -107,7 +107,7 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
         rows.close()
     records = rows.records()
     summary = {"sweep": sw.name, "mode": "continuation", "rows": "rows.csv", "n_rows": len(records),
-               "n_grid": len(points), "complete": len(records) == len(points), "vary": [sw.vary[0].path],
+               "n_grid": len(points), "complete": len(records) == len(points), "vary": [sw.vary[0].column],
                "hold": hold, **headline(records, pname)}
     if summary["complete"]:
         hysteresis_plot(records, pname, out_dir / "bifurcation.png", title=sw.name)

@@ -33,7 +33,10 @@ SYNC_KEYS = ("locked", "plv", "relative_phase_deg", "period_ratio", "dx_max_late
 
 
 class Vary(Strict):
-    path: str = Field(description="dot path into the base scenario, e.g. walkers.0.u0 or walkers.1.params.l1")
+    path: str | list[str] = Field(description="dot path into the base scenario, e.g. walkers.0.u0 or "
+                                              "walkers.1.params.l1; a list moves several fields together")
+    scale: list[float] | None = Field(None, description="with a list of paths: path k is set to scale[k] x value")
+    label: str | None = Field(None, description="column name of this axis (default: the path)")
     values: list[float] | None = None
     from_: float | None = Field(None, alias="from")
     to: float | None = None
@@ -41,6 +44,8 @@ class Vary(Strict):
 
     @model_validator(mode="after")
     def _grid(self):
+        if self.scale is not None and len(self.scale) != len(self.paths):
+            raise ValueError(f"scale has {len(self.scale)} entries for {len(self.paths)} paths")
         ranged = (self.from_, self.to, self.step)
         if self.values is None and any(v is None for v in ranged):
             raise ValueError("give either values or from, to and step")
@@ -52,6 +57,19 @@ class Vary(Strict):
             if self.step == 0 or (self.to - self.from_) * self.step < 0:
                 raise ValueError(f"step {self.step} has the wrong sign to go from {self.from_} to {self.to}")
         return self
+
+    @property
+    def paths(self) -> list[str]:
+        return [self.path] if isinstance(self.path, str) else list(self.path)
+
+    @property
+    def column(self) -> str:
+        return self.label or self.paths[0]
+
+    def assignment(self, value) -> dict:
+        """The fields this axis sets for one of its values."""
+        scale = self.scale or [1.0] * len(self.paths)
+        return {p: (value if s == 1.0 else s * value) for p, s in zip(self.paths, scale)}
 
     def grid(self) -> list[float]:
         if self.values is not None:
@@ -129,25 +147,27 @@ def sweep_problems(sw: Sweep) -> list[tuple[tuple, str]]:
         grid = v.grid()
         for value in (grid[0], grid[-1]):
             try:
-                point_scenario(sw.base, {v.path: value})
+                point_scenario(sw.base, v.assignment(value))
             except KeyError as e:
-                problems.append((("vary", i, "path"), f"unknown parameter path {v.path!r} ({e.args[0]})"))
+                problems.append((("vary", i, "path"), f"unknown parameter path {e.args[0]}"))
                 break
             except ValidationError as e:
                 extra = [err for err in e.errors() if err["type"] == "extra_forbidden"]
                 if extra:
                     where = ".".join(str(p) for p in extra[0]["loc"])
-                    problems.append((("vary", i, "path"), f"unknown parameter path {v.path!r} ({where}: no such key)"))
+                    problems.append((("vary", i, "path"), f"unknown parameter path {where!r} (no such key)"))
                 else:
                     msgs = "; ".join(err["msg"].removeprefix("Value error, ") for err in e.errors())
                     problems.append((("vary", i, "path"), f"{v.path} = {value} is not accepted: {msgs}"))
                 break
         if sw.mode == "continuation":
-            parts = v.path.split(".")
+            parts = v.paths[0].split(".")
             if not (parts[0] == "walkers" and len(parts) >= 3 and
                     ((len(parts) == 3 and parts[2] == "u0") or (len(parts) == 4 and parts[2] == "params"))):
                 problems.append((("vary", i, "path"), "continuation varies a walker parameter "
                                  f"(walkers.N.u0 or walkers.N.params.NAME), not {v.path!r}"))
+            elif len(v.paths) > 1:
+                problems.append((("vary", i, "path"), "continuation varies one path"))
     return problems
 
 
@@ -268,11 +288,18 @@ def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: boo
 
         return run_continuation(sw, out_dir, progress=progress, limit=limit)
     base_scn = Scenario.model_validate(sw.base)
-    paths = [v.path for v in sw.vary]
+    columns = [v.column for v in sw.vary]
     grid = list(itertools.product(*[v.grid() for v in sw.vary]))
-    header = ["index"] + paths + result_columns(base_scn)
+
+    def assignment(point):
+        out = {}
+        for v, value in zip(sw.vary, point):
+            out.update(v.assignment(value))
+        return out
+
+    header = ["index"] + columns + result_columns(base_scn)
     rows = RowsFile(out_dir / "rows.csv", header)
-    todo = [(i, (sw.base, dict(zip(paths, point)))) for i, point in enumerate(grid) if i not in rows.rows]
+    todo = [(i, (sw.base, assignment(point))) for i, point in enumerate(grid) if i not in rows.rows]
     if limit is not None:
         todo = todo[:limit]
     done = len(rows.rows)
@@ -281,7 +308,7 @@ def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: boo
     results = _dask_map(todo, address, workers) if (dask or address) else _local_map(todo, workers)
     try:
         for i, res in results:
-            rows.add(i, {**dict(zip(paths, grid[i])), **res})
+            rows.add(i, {**dict(zip(columns, grid[i])), **res})
             done += 1
             if progress:
                 progress(done, len(grid))
@@ -289,18 +316,27 @@ def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: boo
         rows.close()
     records = rows.records()
     summary = {"sweep": sw.name, "mode": sw.mode, "rows": "rows.csv", "n_rows": len(records),
-               "n_grid": len(grid), "complete": len(records) == len(grid), "vary": paths,
-               "status_counts": _counts(records, "status" if len(base_scn.walkers) == 1 else f"{base_scn.walkers[0].name}.status")}
+               "n_grid": len(grid), "complete": len(records) == len(grid), "vary": columns,
+               "status_counts": _status_counts(records)}
     if "sync.locked" in header:
         summary["locked_fraction"] = float(np.mean([r["sync.locked"] == "True" for r in records])) if records else None
+        if len(columns) == 2 and summary["complete"]:
+            from analysis.figures import entrainment_map
+
+            entrainment_map(records, columns[0], columns[1], out_dir / "entrainment_map.png", title=sw.name)
+            summary["figure"] = "entrainment_map.png"
     atomic_write_json(out_dir / "summary.json", summary)
     return summary
 
 
-def _counts(records, key):
+def _status_counts(records):
+    """Runs by outcome: "ok" when every walker is, else the first walker's trouble by name."""
     out = {}
     for r in records:
-        out[r[key]] = out.get(r[key], 0) + 1
+        bad = [(k.removesuffix("status").rstrip(".") or "walker", r[k]) for k in r
+               if k.endswith("status") and r[k] != "ok"]
+        key = "ok" if not bad else f"{bad[0][1]} ({bad[0][0]})"
+        out[key] = out.get(key, 0) + 1
     return out
 
 

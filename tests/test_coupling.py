@@ -123,3 +123,38 @@ def test_tonic_clamp_is_respected():
     system.run(2.0)
     hip_drive = b.trajectory.drive[:, :4]
     assert hip_drive.max() == pytest.approx(6.5) and b.trajectory.drive[:, 4:].max() == pytest.approx(5.5)
+
+
+def test_chain_of_four_locks_every_neighbour_pair():
+    """A row of four walkers with legs 0, 3, 6, 9% longer, each coupled to its neighbours:
+    the lock propagates along the row (all neighbour pairs locked within ±20° and 0.1 m)."""
+    from scenarios.runner import simulate_scenario
+    from scenarios.schema import load_scenario
+    from pathlib import Path
+
+    scn = load_scenario(Path(__file__).resolve().parents[1] / "scenarios" / "examples" / "chain_of_four.yaml")
+    summary, _, _ = simulate_scenario(scn)
+    assert all(s["status"] == "ok" for s in summary["walkers"].values())
+    for pair in ("w0~w1", "w1~w2", "w2~w3"):
+        s = summary["sync"][pair]
+        assert s["locked"] and abs(s["relative_phase_deg"]) < 20 and s["dx_max_late"] < 0.1, (pair, s)
+
+
+def test_entrainment_map_short(tmp_path):
+    """The shipped Arnold-tongue sweep on a 2 x 2 corner: strong coupling locks a 4% leg
+    mismatch, no coupling does not."""
+    from scenarios.schema import load_scenario
+    from scenarios.sweep import run_sweep
+    from pathlib import Path
+
+    sw = load_scenario(Path(__file__).resolve().parents[1] / "scenarios" / "examples" / "entrainment_map.yaml")
+    data = sw.model_dump(by_alias=True)
+    data["vary"][0]["values"] = [1.04]
+    data["vary"][1]["values"] = [0.0, 1.0]
+    data["base"]["duration"] = 30.0
+    summary = run_sweep(type(sw).model_validate(data), tmp_path, workers=2)
+    import csv
+
+    rows = {r["coupling_strength"]: r for r in csv.DictReader(open(tmp_path / "rows.csv"))}
+    assert rows["1.0"]["sync.locked"] == "True" and rows["0.0"]["sync.locked"] == "False"
+    assert summary["complete"] and summary["locked_fraction"] == 0.5
