@@ -145,20 +145,25 @@ def sweep_problems(sw: Sweep) -> list[tuple[tuple, str]]:
     problems = []
     for i, v in enumerate(sw.vary):
         grid = v.grid()
+        bad = False
         for value in (grid[0], grid[-1]):
-            try:
-                point_scenario(sw.base, v.assignment(value))
-            except KeyError as e:
-                problems.append((("vary", i, "path"), f"unknown parameter path {e.args[0]}"))
-                break
-            except ValidationError as e:
-                extra = [err for err in e.errors() if err["type"] == "extra_forbidden"]
-                if extra:
-                    where = ".".join(str(p) for p in extra[0]["loc"])
-                    problems.append((("vary", i, "path"), f"unknown parameter path {where!r} (no such key)"))
-                else:
-                    msgs = "; ".join(err["msg"].removeprefix("Value error, ") for err in e.errors())
-                    problems.append((("vary", i, "path"), f"{v.path} = {value} is not accepted: {msgs}"))
+            for path, field_value in v.assignment(value).items():
+                try:
+                    point_scenario(sw.base, {path: field_value})
+                except KeyError as e:
+                    problems.append((("vary", i, "path"), f"unknown parameter path {path!r} ({e.args[0]})"))
+                    bad = True
+                except ValidationError as e:
+                    extra = [err for err in e.errors() if err["type"] == "extra_forbidden"]
+                    if extra:
+                        problems.append((("vary", i, "path"), f"unknown parameter path {path!r} (no such key)"))
+                    else:
+                        msgs = "; ".join(err["msg"].removeprefix("Value error, ") for err in e.errors())
+                        problems.append((("vary", i, "path"), f"{path} = {field_value} is not accepted: {msgs}"))
+                    bad = True
+                if bad:
+                    break
+            if bad:
                 break
         if sw.mode == "continuation":
             parts = v.paths[0].split(".")
