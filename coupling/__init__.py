@@ -6,3 +6,11 @@ from .rules import PulseRule, TonicRule
 from .system import CoupledSystem, Coupling
 
 __all__ = ["CoupledSystem", "Coupling", "Edge", "PulseRule", "TonicRule", "chain", "leader_follower", "mutual"]
+
+try:  # make pettingzoo.make("parallel", "entrain/two_walkers-v0") work once coupling is imported
+    import pettingzoo as _pz
+
+    _pz.register("parallel", "entrain/two_walkers-v0", entry_point="coupling.env:parallel_env")
+    _pz.register("aec", "entrain/two_walkers-v0", entry_point="coupling.env:env")
+except (ImportError, AttributeError):  # an older PettingZoo without a registry
+    pass

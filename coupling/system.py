@@ -119,7 +119,7 @@ def simulate_coupled(Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, t0, dt, n_
     alpha = dt / cp[C_TAU_V] if cp[C_TAU_V] > 0.0 else 1.0
     done = n_steps
     for s in range(n_steps):
-        t = t0 + s * dt
+        t = (step0 + s) * dt  # from the global step: the same whatever the chunking
         _coupling_inputs(t, Y, status, BASE, DRIVE, LAST_TD, VS, listener, source, pulse_gain,
                          tonic_gain, offset, targets, cp, sig)
         full = False

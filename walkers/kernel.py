@@ -15,6 +15,7 @@ set of pure functions over arrays.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -60,8 +61,9 @@ def weight_matrix(p: WalkerParams) -> np.ndarray:
     return w
 
 
+@functools.lru_cache(maxsize=1024)
 def pack_params(p: WalkerParams) -> np.ndarray:
-    """Flatten a WalkerParams into the kernel's parameter vector."""
+    """Flatten a WalkerParams into the kernel's parameter vector (cached; read-only)."""
     b, j, gr, t, n, f = p.body, p.joints, p.ground, p.torques, p.neural, p.feedback
     out = np.zeros(NPARAM)
     out[:21] = (b.M, b.m1, b.l1, b.I1, b.m2, b.l2, b.I2, b.g, j.b1, j.b2, j.bk, j.kk, gr.kg, gr.bg,
@@ -74,6 +76,7 @@ def pack_params(p: WalkerParams) -> np.ndarray:
     out[P_TAUP:P_TAUP + 4] = n.tau_prime_hip
     out[P_TAUP + 4:P_TAUP + 12] = n.tau_prime_knee_ankle
     out[P_W_FE], out[P_W_RL], out[P_W_HKA] = n.w_fe, n.w_rl, n.w_hka
+    out.flags.writeable = False
     return out
 
 
@@ -522,7 +525,7 @@ def simulate(Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, t0, dt, n_steps, s
     y1 = np.empty(NSTATE)
     aux = np.empty(NAUX)
     for s in range(n_steps):
-        t = t0 + s * dt
+        t = (step0 + s) * dt  # from the global step: the same whatever the chunking
         full = False
         for w in range(Y.shape[0]):
             if status[w] == RUNNING:

@@ -51,18 +51,27 @@ def _heights(xs, code, tp, px, py):
     return out
 
 
-_EMPTY = np.zeros(2)
-
-
 class Terrain:
-    """Base class: subclasses define ``packed()`` → (code, tp, px, py)."""
+    """Base class: subclasses define ``_pack()`` → (code, tp, px, py)."""
+
+    def _pack(self):
+        raise NotImplementedError
 
     def packed(self):
-        raise NotImplementedError
+        """(code, tp, px, py) for the kernel; computed once per terrain."""
+        cached = self.__dict__.get("_packed")
+        if cached is None:
+            cached = self._pack()
+            for a in cached[1:]:
+                a.flags.writeable = False
+            self.__dict__["_packed"] = cached  # frozen dataclass: bypass __setattr__
+        return cached
 
     def height(self, x):
         """y_g(x) for a scalar or an array of x (m)."""
         code, tp, px, py = self.packed()
+        if np.ndim(x) == 0:
+            return float(terrain_height(float(x), code, tp, px, py))
         xs = np.atleast_1d(np.asarray(x, dtype=float))
         h = _heights(xs.ravel(), code, tp, px, py).reshape(xs.shape)
         return float(h[0]) if np.ndim(x) == 0 else h
@@ -76,8 +85,8 @@ class Terrain:
 class Flat(Terrain):
     """Level floor at y = 0."""
 
-    def packed(self):
-        return SLOPE, np.array([0.0, _NO_START]), _EMPTY, _EMPTY
+    def _pack(self):
+        return SLOPE, np.array([0.0, _NO_START]), np.zeros(2), np.zeros(2)
 
 
 @dataclass(frozen=True)
@@ -87,8 +96,8 @@ class Slope(Terrain):
     grade: float
     start: float | None = None
 
-    def packed(self):
-        return SLOPE, np.array([self.grade, _NO_START if self.start is None else self.start]), _EMPTY, _EMPTY
+    def _pack(self):
+        return SLOPE, np.array([self.grade, _NO_START if self.start is None else self.start]), np.zeros(2), np.zeros(2)
 
 
 @dataclass(frozen=True)
@@ -103,9 +112,9 @@ class Sinusoid(Terrain):
         if not self.wavelength > 0:
             raise ValueError(f"terrain wavelength must be > 0, got {self.wavelength}")
 
-    def packed(self):
+    def _pack(self):
         s = _NO_START if self.start is None else self.start
-        return SINUSOID, np.array([self.amplitude, self.wavelength, s]), _EMPTY, _EMPTY
+        return SINUSOID, np.array([self.amplitude, self.wavelength, s]), np.zeros(2), np.zeros(2)
 
 
 @dataclass(frozen=True)
@@ -122,7 +131,7 @@ class Profile(Terrain):
             raise ValueError("terrain profile x values must be strictly increasing")
         object.__setattr__(self, "points", tuple(map(tuple, pts.tolist())))
 
-    def packed(self):
+    def _pack(self):
         pts = np.asarray(self.points, dtype=float)
         return PROFILE, np.zeros(1), np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
 
@@ -144,7 +153,7 @@ class Bumps(Terrain):
         if self.height_max < 0:
             raise ValueError(f"terrain bump height must be >= 0, got {self.height_max}")
 
-    def packed(self):
+    def _pack(self):
         n = max(1, int(math.ceil(self.length / self.width)))
         amps = np.random.default_rng(self.seed).uniform(0.0, self.height_max, n)
         per = 16

@@ -21,11 +21,28 @@ class Trajectory:
 
     params: WalkerParams
     dt: float
-    rows: np.ndarray = field(default_factory=lambda: np.zeros((0, kernel.NRECCOL)))
-    event_rows: np.ndarray = field(default_factory=lambda: np.zeros((0, kernel.NEVCOL)))
     status: str = "ok"
     fall_time: float | None = None
     reason: str = ""
+    _row_chunks: list = field(default_factory=list, repr=False)
+    _event_chunks: list = field(default_factory=list, repr=False)
+
+    @property
+    def rows(self) -> np.ndarray:
+        """(n, NRECCOL) samples: time, state, aux, drive (chunks joined on first use)."""
+        return self._joined("_row_chunks", kernel.NRECCOL)
+
+    @property
+    def event_rows(self) -> np.ndarray:
+        """(n, NEVCOL) events: time, foot, kind, anchor x, anchor y, state."""
+        return self._joined("_event_chunks", kernel.NEVCOL)
+
+    def _joined(self, name, ncol):
+        chunks = getattr(self, name)
+        if len(chunks) != 1:
+            joined = np.concatenate(chunks) if chunks else np.zeros((0, ncol))
+            chunks[:] = [joined]
+        return chunks[0]
 
     # --- sampled signals -----------------------------------------------------------------
     @property
@@ -111,10 +128,11 @@ class Trajectory:
 
     # --- building ----------------------------------------------------------------------------
     def append(self, rows, event_rows):
+        """Add samples and events (O(1): joined lazily)."""
         if len(rows):
-            self.rows = np.concatenate([self.rows, rows])
+            self._row_chunks.append(rows)
         if len(event_rows):
-            self.event_rows = np.concatenate([self.event_rows, event_rows])
+            self._event_chunks.append(event_rows)
 
     def sample_at(self, t):
         """Index of the sample nearest to time t."""

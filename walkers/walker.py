@@ -55,6 +55,9 @@ class Walker:
         for ch in self.schedule:
             self.params.with_overrides(ch.set)  # fail now on an unknown parameter name
         self.state: WalkerState = initial(self.params, self.terrain, self.start)
+        # input from above the rhythm generator (e.g. an agent's action), added to the tonic
+        # drive of each of the 12 neurons
+        self.supraspinal = np.zeros(12)
         self.status = kernel.RUNNING
         self.trajectory = Trajectory(self.params, self.dt)
 
@@ -63,8 +66,8 @@ class Walker:
         return params_at(self.params, self.schedule, t)
 
     def drive_at(self, t: float) -> np.ndarray:
-        """Tonic input of each of the 12 neurons (u0 for all of them)."""
-        return np.full(12, self.params_at(t).u0)
+        """Tonic input of each of the 12 neurons: u0 plus the supraspinal input."""
+        return self.params_at(t).u0 + self.supraspinal
 
     def ext_at(self, t: float) -> np.ndarray:
         return push_forces(self.pushes, t)
