@@ -136,5 +136,10 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
         for name, tr in runs:
             f = figures.traces(name, tr, out_dir / f"traces_{name}.png", max(0.0, tr.t[-1] - 5.0), tr.t[-1])
             summary["files"][f"traces_{name}"] = f.name
+            a = scn.analysis.start if scn.analysis.start is not None else 0.5 * tr.t[-1]
+            f = figures.phase_portraits(name, tr, out_dir / f"limit_cycle_{name}.png", a, tr.t[-1])
+            summary["files"][f"limit_cycle_{name}"] = f.name
+            f = figures.convergence(name, tr, out_dir / f"steps_{name}.png")
+            summary["files"][f"steps_{name}"] = f.name
     atomic_write_json(out_dir / "summary.json", summary)
     return summary

@@ -97,3 +97,16 @@ def test_running_gait_is_classified_as_run():
         assert s["gait"] == "run"
     else:
         assert s["gait"] in ("walk", None)
+
+
+def test_running_at_8_is_held_and_8_3_from_rest_falls():
+    """Ramped to u0 = 8.0 the walker runs steadily (flight phases, faster, longer, quicker
+    strides); started from rest at the paper's 8.3 it falls within two seconds."""
+    from walkers import ParamChange
+
+    tr = Walker(schedule=[ParamChange(2.0, {"u0": 8.0}, 8.0)]).run(30.0)
+    s = gait.summary(tr, 18.0, 30.0)
+    assert tr.status == "ok" and s["gait"] == "run" and s["flight"] > 0.1 and s["double_support"] == 0.0
+    assert s["speed"] > 1.8 and s["stride_length"] > 1.7 and s["stride_period"] < 1.0
+    rest = Walker(WalkerParams(u0=8.3)).run(5.0)
+    assert rest.status == "fell" and rest.fall_time < 2.5

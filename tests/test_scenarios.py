@@ -81,7 +81,8 @@ output: {rerun: true, log_rate: 50}
 def test_outputs_written_and_no_temporary_files_left(two_walker_run):
     out, summary = two_walker_run
     names = {p.name for p in out.iterdir()}
-    assert {"summary.json", "strides.csv", "pair.rrd", "sticks.png", "traces_a.png", "traces_b.png"} <= names
+    assert {"summary.json", "strides.csv", "pair.rrd", "sticks.png", "traces_a.png", "traces_b.png",
+            "limit_cycle_a.png", "steps_b.png", "sync.png"} <= names
     assert not [n for n in names if ".tmp" in n]
     for key in ("fell", "fall_time", "status", "speed", "stride_length", "stride_period", "duty_factor",
                 "double_support", "flight", "n_strides", "gait"):
