@@ -146,69 +146,66 @@ def _edges(v):
     return np.r_[v[0] - (mid[0] - v[0]), mid, v[-1] + (v[-1] - mid[-1])]
 
 
-def entrainment_map(records, xkey, ykey, path, title=""):
-    """Locked / not locked over two swept parameters (an Arnold tongue): colour = PLV, a dot
-    where the pair is locked, a cross where a walker fell."""
+def outcome_map(records, xkey, ykey, value_key, path, title="", label=None, vmin=None, vmax=None,
+                mark_key=None):
+    """A two-parameter sweep as a map: colour = ``value_key``, a cross where a walker fell, a
+    dot where ``mark_key`` is true (e.g. sync.locked)."""
     xs = sorted({float(r[xkey]) for r in records})
     ys = sorted({float(r[ykey]) for r in records})
-    plv = np.full((len(ys), len(xs)), np.nan)
+    grid = np.full((len(ys), len(xs)), np.nan)
     fig, ax = plt.subplots(figsize=(7, 5))
+    if len(xs) > 1 and xs[0] > 0 and xs[-1] / xs[0] >= 8:
+        edges_x = np.exp(_edges(np.log(xs)))
+    else:
+        edges_x = _edges(xs)
+    if len(ys) > 1 and ys[0] > 0 and ys[-1] / ys[0] >= 8:
+        edges_y = np.exp(_edges(np.log(ys)))
+    else:
+        edges_y = _edges(ys)
     for r in records:
         i, j = ys.index(float(r[ykey])), xs.index(float(r[xkey]))
-        plv[i, j] = float(r["sync.plv"]) if r["sync.plv"] not in ("", None) else np.nan
-    im = ax.pcolormesh(_edges(xs), _edges(ys), plv, vmin=0, vmax=1, cmap="viridis")
-    fig.colorbar(im, ax=ax, label="phase-locking value")
+        grid[i, j] = float(r[value_key]) if r[value_key] not in ("", None) else np.nan
+    im = ax.pcolormesh(edges_x, edges_y, grid, vmin=vmin, vmax=vmax, cmap="viridis")
+    fig.colorbar(im, ax=ax, label=label or value_key)
     for r in records:
         x, y = float(r[xkey]), float(r[ykey])
-        fell = any(r[k] != "ok" for k in r if k.endswith(".status"))
-        if fell:
+        if any(r[k] != "ok" for k in r if k.endswith("status")):
             ax.plot(x, y, "x", color="red", ms=8)
-        elif r["sync.locked"] == "True":
+        elif mark_key and r[mark_key] == "True":
             ax.plot(x, y, "o", color="white", ms=5, mec="k")
+    for vals, setter in ((xs, ax.set_xscale), (ys, ax.set_yscale)):
+        if len(vals) > 1 and vals[0] > 0 and vals[-1] / vals[0] >= 8:  # wide positive range: log
+            setter("log")
     ax.set_xlabel(xkey)
     ax.set_ylabel(ykey)
-    ax.set_title(title + "  (o locked, x fell)")
+    ax.set_title(title + ("  (o locked, x fell)" if mark_key else "  (x fell)"))
     return _save(fig, path)
 
 
-def phase_portraits(name, tr, path, t_from, t_to):
-    """Limit cycle of body and nervous system over [t_from, t_to]: thigh angle against its rate,
-    knee angle against thigh angle, and the hip neurons' u1 against u3 (paper Fig. 5 / 10)."""
-    m = (tr.t >= t_from) & (tr.t <= t_to)
-    q, qd, u = tr.q[m], tr.qd[m], tr.u[m]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
-    axes[0].plot(q[:, 2] - np.pi / 2, qd[:, 2], color=RIGHT, lw=0.8, label="right")
-    axes[0].plot(q[:, 3] - np.pi / 2, qd[:, 3], color=LEFT, lw=0.8, label="left")
-    axes[0].set_xlabel("thigh angle − π/2 (rad)")
-    axes[0].set_ylabel("thigh angular rate (rad/s)")
-    axes[0].legend(fontsize=7)
-    axes[1].plot(q[:, 2] - np.pi / 2, q[:, 2] - q[:, 4], color=RIGHT, lw=0.8)
-    axes[1].plot(q[:, 3] - np.pi / 2, q[:, 3] - q[:, 5], color=LEFT, lw=0.8)
-    axes[1].set_xlabel("thigh angle − π/2 (rad)")
-    axes[1].set_ylabel("knee angle x5 − x11 (rad)")
-    axes[2].plot(u[:, 0], u[:, 2], color="0.2", lw=0.8)
-    axes[2].set_xlabel("u1 (right hip flexor)")
-    axes[2].set_ylabel("u3 (left hip flexor)")
-    fig.suptitle(f"{name}: limit cycle, t = {t_from:.0f}–{t_to:.0f} s")
-    fig.tight_layout()
-    return _save(fig, path)
+def survival_map(records, xkey, ykey, over, path, title=""):
+    """Fraction of runs that did not fall, over two axes, pooling the third (e.g. seeds)."""
+    pooled = {}
+    for r in records:
+        key = (float(r[xkey]), float(r[ykey]))
+        pooled.setdefault(key, []).append(all(r[k] == "ok" for k in r if k.endswith("status")))
+    rows = [{xkey: x, ykey: y, "survived": float(np.mean(v)), "status": "ok"} for (x, y), v in pooled.items()]
+    n = max(len(v) for v in pooled.values())
+    return outcome_map(rows, xkey, ykey, "survived", path, f"{title}: survival over {n} {over}",
+                       "fraction survived", 0.0, 1.0)
 
 
-def convergence(name, tr, path):
-    """Step length and step time against step number from the start (how fast the gait
-    settles onto its limit cycle)."""
-    from . import gait
-
-    st = gait.steps(tr)
-    fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
-    n = np.arange(1, len(st) + 1)
-    for foot, c in ((0, RIGHT), (1, LEFT)):
-        sel = st[:, 1] == foot
-        axes[0].plot(n[sel], st[sel, 3], "o-", color=c, ms=3, label="right foot lands" if foot == 0 else "left foot lands")
-        axes[1].plot(n[sel], st[sel, 2], "o-", color=c, ms=3)
-    axes[0].set_ylabel("step length (m)")
-    axes[1].set_ylabel("step time (s)")
-    axes[1].set_xlabel("step number")
-    axes[0].legend(fontsize=7)
-    fig.suptitle(f"{name}: steps from the start")
+def sweep_profile(records, xkey, path, title=""):
+    """A one-parameter sweep: speed, stride length and period against it; falls marked."""
+    ok = [r for r in records if r.get("status") == "ok" and r.get("speed") not in ("", None)]
+    fell = [float(r[xkey]) for r in records if r.get("status") in ("fell", "diverged")]
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    x = [float(r[xkey]) for r in ok]
+    for ax, key, lab in zip(axes, ("speed", "stride_length", "stride_period"),
+                            ("speed (m/s)", "stride length (m)", "stride period (s)")):
+        ax.plot(x, [float(r[key]) for r in ok], "o-", ms=4)
+        for xf in fell:
+            ax.axvline(xf, color="red", lw=0.8, ls=":")
+        ax.set_ylabel(lab)
+    axes[-1].set_xlabel(xkey + ("  (red dotted: fell)" if fell else ""))
+    fig.suptitle(title)
     return _save(fig, path)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from analysis import figures, gait, sync
+from analysis import figures, gait, perturbation, sync
 from coupling import CoupledSystem, Coupling, Edge, PulseRule, TonicRule, chain, leader_follower, mutual
 from walkers import Bumps, Flat, ParamChange, Profile, Push, Sinusoid, Slope, Start, Walker
 
@@ -83,6 +83,11 @@ def simulate_scenario(scn: Scenario, progress=None):
     for name, tr in runs:
         s = gait.summary(tr, scn.analysis.start, t_end)
         s["reason"] = tr.reason
+        pushes = [p for p in scn.perturbations if p.walker == name]
+        if pushes:  # recovery from the walker's first push
+            rec = perturbation.recovery(tr, min(p.start for p in pushes))
+            rec.pop("steps_after")
+            s["recovery"] = rec
         summary["walkers"][name] = s
     if len(runs) > 1:
         summary["sync"] = {}

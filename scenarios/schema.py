@@ -13,7 +13,8 @@ from typing import Annotated, Literal, Union
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from walkers import BODIES, ParameterError, WalkerParams
+from walkers import ParameterError, WalkerParams
+from walkers.inputs import PUSH_TARGETS
 from walkers.walker import MAX_STABLE_DT
 
 
@@ -99,7 +100,7 @@ class WalkerSpec(Strict):
 
 class Perturbation(Strict):
     walker: str
-    body: Literal[BODIES]  # type: ignore[valid-type]
+    body: Literal[PUSH_TARGETS]  # type: ignore[valid-type]
     force: tuple[float, float] = Field(description="[fx, fy] in N")
     start: float = Field(ge=0, description="s")
     duration: float = Field(gt=0, description="s")

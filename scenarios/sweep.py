@@ -29,7 +29,13 @@ from .schema import Scenario, Strict
 
 GAIT_KEYS = ("status", "fall_time", "speed", "stride_length", "stride_period", "duty_factor",
              "double_support", "flight", "n_strides", "gait")
+RECOVERY_KEYS = ("recovered", "steps_to_recover", "recovery_time", "max_step_deviation")
 SYNC_KEYS = ("locked", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
+
+
+class StridePhase(Strict):
+    walker: int = Field(0, ge=0, description="index of the walker whose stride defines the phase")
+    after: float = Field(10.0, ge=0, description="the stride that begins with this walker's first right touchdown after this time (s)")
 
 
 class Vary(Strict):
@@ -37,6 +43,8 @@ class Vary(Strict):
                                               "walkers.1.params.l1; a list moves several fields together")
     scale: list[float] | None = Field(None, description="with a list of paths: path k is set to scale[k] x value")
     label: str | None = Field(None, description="column name of this axis (default: the path)")
+    stride_phase: StridePhase | None = Field(None, description="values are phases (0..1) of a stride of the "
+                                             "unperturbed base run, set as times (for push onsets)")
     values: list[float] | None = None
     from_: float | None = Field(None, alias="from")
     to: float | None = None
@@ -66,8 +74,11 @@ class Vary(Strict):
     def column(self) -> str:
         return self.label or self.paths[0]
 
-    def assignment(self, value) -> dict:
-        """The fields this axis sets for one of its values."""
+    def assignment(self, value, stride=None) -> dict:
+        """The fields this axis sets for one of its values; with ``stride_phase``, ``stride`` =
+        (start time, period) of the reference stride maps a phase to a time."""
+        if self.stride_phase is not None and stride is not None:
+            value = stride[0] + value * stride[1]
         scale = self.scale or [1.0] * len(self.paths)
         return {p: (value if s == 1.0 else s * value) for p, s in zip(self.paths, scale)}
 
@@ -127,7 +138,7 @@ def _set_path(data: dict, path: str, value):
 def point_scenario(base: dict, assignment: dict) -> Scenario:
     """The base scenario with the sweep's values set (validated). The base is completed with
     its defaults first, so that a path may name any field (e.g. integration.locate_events)."""
-    data = Scenario.model_validate(base).model_dump()
+    data = Scenario.model_validate(base).model_dump(mode="json")
     for path, value in assignment.items():
         _set_path(data, path, value)
     return Scenario.model_validate(data)
@@ -177,11 +188,21 @@ def sweep_problems(sw: Sweep) -> list[tuple[tuple, str]]:
 
 
 # --- rows -------------------------------------------------------------------------------------
+def _keys(scn: Scenario, name: str) -> list[str]:
+    pushed = any(p.walker == name for p in scn.perturbations)
+    return list(GAIT_KEYS) + (list(RECOVERY_KEYS) if pushed else [])
+
+
+def _walker_values(scn, summary, name):
+    s = summary["walkers"][name]
+    return {k: (s["recovery"][k] if k in RECOVERY_KEYS else s[k]) for k in _keys(scn, name)}
+
+
 def result_columns(scn: Scenario) -> list[str]:
     names = [w.name for w in scn.walkers]
     if len(names) == 1:
-        return list(GAIT_KEYS)
-    cols = [f"{n}.{k}" for n in names for k in GAIT_KEYS]
+        return _keys(scn, names[0])
+    cols = [f"{n}.{k}" for n in names for k in _keys(scn, n)]
     cols += [f"sync.{k}" for k in SYNC_KEYS]
     return cols
 
@@ -189,11 +210,29 @@ def result_columns(scn: Scenario) -> list[str]:
 def result_row(scn: Scenario, summary: dict) -> dict:
     names = [w.name for w in scn.walkers]
     if len(names) == 1:
-        return {k: summary["walkers"][names[0]][k] for k in GAIT_KEYS}
-    row = {f"{n}.{k}": summary["walkers"][n][k] for n in names for k in GAIT_KEYS}
+        return _walker_values(scn, summary, names[0])
+    row = {f"{n}.{k}": v for n in names for k, v in _walker_values(scn, summary, n).items()}
     pair = summary["sync"][f"{names[0]}~{names[1]}"]
     row.update({f"sync.{k}": pair[k] for k in SYNC_KEYS})
     return row
+
+
+def reference_stride(scn: Scenario, phase: StridePhase) -> tuple[float, float]:
+    """(start, period) of the stride of walker ``phase.walker`` that begins with its first right
+    touchdown after ``phase.after``, in the base scenario without its perturbations."""
+    from analysis import gait
+
+    from .runner import simulate_scenario
+
+    ref = scn.model_copy(deep=True)
+    ref.perturbations = []
+    ref.duration = phase.after + 4.0
+    _, runs, _ = simulate_scenario(ref)
+    td = gait.contacts(runs[phase.walker][1], 0)[:, 0]
+    td = td[np.isfinite(td) & (td > phase.after)]
+    if len(td) < 2:
+        raise ValueError(f"no complete stride after {phase.after} s in the base run to define the phase")
+    return float(td[0]), float(td[1] - td[0])
 
 
 def run_point(base: dict, assignment: dict) -> dict:
@@ -295,11 +334,12 @@ def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: boo
     base_scn = Scenario.model_validate(sw.base)
     columns = [v.column for v in sw.vary]
     grid = list(itertools.product(*[v.grid() for v in sw.vary]))
+    strides = {i: reference_stride(base_scn, v.stride_phase) for i, v in enumerate(sw.vary) if v.stride_phase}
 
     def assignment(point):
         out = {}
-        for v, value in zip(sw.vary, point):
-            out.update(v.assignment(value))
+        for i, (v, value) in enumerate(zip(sw.vary, point)):
+            out.update(v.assignment(value, strides.get(i)))
         return out
 
     header = ["index"] + columns + result_columns(base_scn)
@@ -325,13 +365,32 @@ def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: boo
                "status_counts": _status_counts(records)}
     if "sync.locked" in header:
         summary["locked_fraction"] = float(np.mean([r["sync.locked"] == "True" for r in records])) if records else None
-        if len(columns) == 2 and summary["complete"]:
-            from analysis.figures import entrainment_map
-
-            entrainment_map(records, columns[0], columns[1], out_dir / "entrainment_map.png", title=sw.name)
-            summary["figure"] = "entrainment_map.png"
+    if summary["complete"] and records:
+        summary["figure"] = _sweep_figure(sw, columns, header, records, out_dir)
     atomic_write_json(out_dir / "summary.json", summary)
     return summary
+
+
+def _sweep_figure(sw, columns, header, records, out_dir):
+    """The study's figure: a map for two axes, a profile for one."""
+    from analysis import figures
+
+    if len(columns) == 2:
+        if "sync.plv" in header:
+            key, label, lim, mark = "sync.plv", "phase-locking value", (0, 1), "sync.locked"
+        elif "recovery_time" in header:
+            key, label, lim, mark = "recovery_time", "recovery time (s)", (None, None), None
+        else:
+            key, label, lim, mark = "speed", "speed (m/s)", (None, None), None
+        figures.outcome_map(records, columns[0], columns[1], key, out_dir / "map.png", sw.name, label, *lim, mark)
+        return "map.png"
+    if len(columns) == 3:
+        figures.survival_map(records, columns[0], columns[1], columns[2], out_dir / "map.png", sw.name)
+        return "map.png"
+    if len(columns) == 1 and "speed" in header:
+        figures.sweep_profile(records, columns[0], out_dir / "profile.png", sw.name)
+        return "profile.png"
+    return None
 
 
 def _status_counts(records):

@@ -125,3 +125,18 @@ def test_kernel_synapses_match_the_weight_matrix():
         u, v = y[12:24], y[24:36]
         expected = (-u + W @ np.maximum(u, 0) - params.neural.beta * v + drive) / tau
         np.testing.assert_allclose(dy[12:24], expected, rtol=1e-12, atol=1e-12)
+
+
+def test_terrain_shapes():
+    from walkers import Bumps, Profile, Sinusoid, Slope
+
+    assert Slope(0.05).height(2.0) == pytest.approx(0.1) and Slope(0.05).height(-2.0) == pytest.approx(-0.1)
+    assert Slope(0.05, start=3.0).height(2.0) == 0.0 and Slope(0.05, start=3.0).height(5.0) == pytest.approx(0.1)
+    assert Sinusoid(0.1, 2.0).height(0.5) == pytest.approx(0.1) and Sinusoid(0.1, 2.0).height(-0.5) == pytest.approx(-0.1)
+    assert Sinusoid(0.1, 2.0, start=1.0).height(0.5) == 0.0 and Sinusoid(0.1, 2.0, start=1.0).height(1.5) == pytest.approx(0.1)
+    p = Profile(((0.0, 0.0), (2.0, 1.0)))
+    assert p.height(1.0) == pytest.approx(0.5) and p.height(-1.0) == 0.0 and p.height(3.0) == 1.0
+    b = Bumps(0.02, 0.5, seed=3)
+    h = b.height(np.linspace(0, 50, 2001))
+    assert h.min() >= 0 and 0.01 < h.max() <= 0.02 and np.array_equal(h, Bumps(0.02, 0.5, seed=3).height(np.linspace(0, 50, 2001)))
+    assert not np.array_equal(h, Bumps(0.02, 0.5, seed=4).height(np.linspace(0, 50, 2001)))

@@ -9,12 +9,16 @@ import numpy as np
 from .params import WalkerParams
 
 BODIES = ("trunk", "right_thigh", "left_thigh", "right_shank", "left_shank")
+# a push may also name the swing leg's segment, resolved when the push starts
+PUSH_TARGETS = BODIES + ("swing_thigh", "swing_shank")
 
 
 @dataclass(frozen=True)
 class Push:
     """An external force (fx, fy) in N on a body's centre of mass (the hip for the trunk),
-    from ``start`` for ``duration`` seconds."""
+    from ``start`` for ``duration`` seconds. ``swing_thigh``/``swing_shank`` mean the leg that
+    is in swing when the push starts (the foot off the floor; with both feet down or none,
+    the leg whose ankle is further back)."""
 
     body: str
     force: tuple[float, float]
@@ -22,8 +26,8 @@ class Push:
     duration: float
 
     def __post_init__(self):
-        if self.body not in BODIES:
-            raise ValueError(f"push body must be one of {BODIES}, got {self.body!r}")
+        if self.body not in PUSH_TARGETS:
+            raise ValueError(f"push body must be one of {PUSH_TARGETS}, got {self.body!r}")
         if not self.duration > 0:
             raise ValueError(f"push duration must be > 0, got {self.duration}")
         if len(self.force) != 2:
@@ -68,12 +72,13 @@ def params_at(base: WalkerParams, schedule, t: float) -> WalkerParams:
     return current
 
 
-def push_forces(pushes, t: float) -> np.ndarray:
-    """External forces on the five bodies at time t, laid out as the kernel's ``ext``."""
+def push_forces(pushes, t: float, resolve=lambda i, p: p.body) -> np.ndarray:
+    """External forces on the five bodies at time t, laid out as the kernel's ``ext``;
+    ``resolve(i, push)`` names the body of push i (for the swing-leg targets)."""
     ext = np.zeros(2 * len(BODIES))
-    for p in pushes:
+    for i, p in enumerate(pushes):
         if p.start <= t < p.end:
-            k = BODIES.index(p.body)
+            k = BODIES.index(resolve(i, p))
             ext[2 * k] += p.force[0]
             ext[2 * k + 1] += p.force[1]
     return ext

@@ -14,19 +14,20 @@ import numpy as np
 from numba import njit
 
 SLOPE, SINUSOID, PROFILE = 0, 1, 2
-_NO_START = -1e300  # "starts at -infinity": the terrain shape holds everywhere
 
 
 @njit(cache=True, inline="always")
 def terrain_height(x, code, tp, px, py):
-    """Floor height at x. code SLOPE: tp = (grade, start); SINUSOID: tp = (amplitude,
-    wavelength, start); PROFILE: piecewise linear through (px, py), flat beyond the ends."""
+    """Floor height at x. code SLOPE: tp = (grade, start, flat_before); SINUSOID: tp =
+    (amplitude, wavelength, start, flat_before); the shape is measured from x = start and, if
+    flat_before is 1, the floor is flat (y = 0) before it. PROFILE: piecewise linear through
+    (px, py), flat beyond the ends."""
     if code == SLOPE:
         d = x - tp[1]
-        return tp[0] * d if d > 0.0 else 0.0
+        return 0.0 if (d < 0.0 and tp[2] != 0.0) else tp[0] * d
     if code == SINUSOID:
         d = x - tp[2]
-        return tp[0] * math.sin(2.0 * math.pi * d / tp[1]) if d > 0.0 else 0.0
+        return 0.0 if (d < 0.0 and tp[3] != 0.0) else tp[0] * math.sin(2.0 * math.pi * d / tp[1])
     n = px.shape[0]
     if x <= px[0]:
         return py[0]
@@ -86,23 +87,26 @@ class Flat(Terrain):
     """Level floor at y = 0."""
 
     def _pack(self):
-        return SLOPE, np.array([0.0, _NO_START]), np.zeros(2), np.zeros(2)
+        return SLOPE, np.array([0.0, 0.0, 0.0]), np.zeros(2), np.zeros(2)
 
 
 @dataclass(frozen=True)
 class Slope(Terrain):
-    """Constant grade (rise/run, 0.05 = 5% uphill) beyond x = start (m); flat before it."""
+    """Constant grade (rise/run, 0.05 = 5% uphill) beyond x = start (m), flat before it; with
+    no start, the slope holds everywhere (through y = 0 at x = 0)."""
 
     grade: float
     start: float | None = None
 
     def _pack(self):
-        return SLOPE, np.array([self.grade, _NO_START if self.start is None else self.start]), np.zeros(2), np.zeros(2)
+        flat_before = 0.0 if self.start is None else 1.0
+        return SLOPE, np.array([self.grade, self.start or 0.0, flat_before]), np.zeros(2), np.zeros(2)
 
 
 @dataclass(frozen=True)
 class Sinusoid(Terrain):
-    """y = amplitude·sin(2π(x − start)/wavelength) beyond x = start (m); flat before it."""
+    """y = amplitude·sin(2π(x − start)/wavelength) beyond x = start (m), flat before it; with no
+    start, the waves hold everywhere (phase 0 at x = 0)."""
 
     amplitude: float
     wavelength: float
@@ -113,8 +117,8 @@ class Sinusoid(Terrain):
             raise ValueError(f"terrain wavelength must be > 0, got {self.wavelength}")
 
     def _pack(self):
-        s = _NO_START if self.start is None else self.start
-        return SINUSOID, np.array([self.amplitude, self.wavelength, s]), np.zeros(2), np.zeros(2)
+        flat_before = 0.0 if self.start is None else 1.0
+        return SINUSOID, np.array([self.amplitude, self.wavelength, self.start or 0.0, flat_before]), np.zeros(2), np.zeros(2)
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,7 @@ import numpy as np
 
 from . import kernel
 from .inputs import ParamChange, Push, breakpoints, params_at, push_forces
+from .kinematics import ankles
 from .params import ParameterError, WalkerParams
 from .start import Start, WalkerState, initial
 from .terrain import Flat, Terrain
@@ -58,6 +59,7 @@ class Walker:
         # input from above the rhythm generator (e.g. an agent's action), added to the tonic
         # drive of each of the 12 neurons
         self.supraspinal = np.zeros(12)
+        self._swing_sides: dict[int, str] = {}
         self.status = kernel.RUNNING
         self.trajectory = Trajectory(self.params, self.dt)
 
@@ -70,7 +72,23 @@ class Walker:
         return self.params_at(t).u0 + self.supraspinal
 
     def ext_at(self, t: float) -> np.ndarray:
-        return push_forces(self.pushes, t)
+        return push_forces(self.pushes, t, self._push_body)
+
+    def swing_leg(self) -> str:
+        """"right" or "left": the leg off the floor now; with both feet down (or none), the
+        one whose ankle is further back — the next to swing."""
+        active = self.state.active
+        if active[0] != active[1]:
+            return "right" if active[0] == 0 else "left"
+        feet = ankles(self.state.y[:6], self.params.body)
+        return "right" if feet[0, 0] < feet[1, 0] else "left"
+
+    def _push_body(self, i, push) -> str:
+        if not push.body.startswith("swing_"):
+            return push.body
+        if i not in self._swing_sides:  # resolved once, when the push starts
+            self._swing_sides[i] = self.swing_leg()
+        return f"{self._swing_sides[i]}_{push.body.removeprefix('swing_')}"
 
     @property
     def running(self) -> bool:

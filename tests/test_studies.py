@@ -1,0 +1,71 @@
+"""Short versions of the perturbation and terrain studies (paper §6-2, §6-3)."""
+
+import csv
+from pathlib import Path
+
+import pytest
+
+from analysis import perturbation
+from scenarios.schema import load_scenario
+from scenarios.sweep import run_sweep
+from walkers import Push, Slope, Walker
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "scenarios" / "examples"
+
+
+def _short(name, **vary_values):
+    sw = load_scenario(EXAMPLES / f"{name}.yaml")
+    data = sw.model_dump(by_alias=True)
+    for v in data["vary"]:
+        key = v["label"] or (v["path"] if isinstance(v["path"], str) else v["path"][0])
+        if key in vary_values:
+            v.update({"values": vary_values[key], "from": None, "to": None, "step": None})
+    return type(sw).model_validate(data)
+
+
+def test_swing_shank_push_survived_across_the_swing_and_recovers(tmp_path):
+    """200 N forward on the swing shank for 0.2 s (Fig. 6): survived and recovered within 8
+    steps at onsets through the stride (the shipped study finds a fall only for a push in the
+    last eighth, just before that foot lands)."""
+    sw = _short("push_phases_swing", onset_phase=[0.125, 0.25, 0.5, 0.75])
+    s = run_sweep(sw, tmp_path, workers=2)
+    rows = list(csv.DictReader(open(tmp_path / "rows.csv")))
+    assert s["complete"] and len(rows) == 4
+    for r in rows:
+        assert r["status"] == "ok" and r["recovered"] == "True", r
+        assert 0 < int(r["steps_to_recover"]) <= 8
+    assert (tmp_path / "profile.png").exists()
+
+
+def test_swing_leg_is_the_foot_off_the_floor():
+    w = Walker(pushes=[Push("swing_shank", (200.0, 0.0), 10.3, 0.2)])
+    w.run(10.31)
+    assert w._swing_sides == {0: "left"} and w.state.active.tolist() == [1, 0]
+
+
+def test_large_push_falls_with_its_time():
+    tr = Walker(pushes=[Push("trunk", (700.0, 0.0), 10.0, 0.2)]).run(20.0)
+    assert tr.status == "fell" and 10.0 < tr.fall_time < 13.0 and f"{tr.fall_time:.4f}" in tr.reason
+    rec = perturbation.recovery(tr, 10.0)
+    assert rec["recovered"] is False and rec["steps_to_recover"] is None
+
+
+@pytest.mark.parametrize("grade", [-0.05, 0.05])
+def test_five_percent_slopes_walkable(grade):
+    tr = Walker(terrain=Slope(grade, start=5.0)).run(30.0)
+    assert tr.status == "ok" and tr.q[-1, 0] > 30.0
+
+
+@pytest.mark.parametrize("grade", [-0.25, 0.15])
+def test_steep_slopes_fall_with_time(grade):
+    tr = Walker(terrain=Slope(grade, start=5.0)).run(30.0)
+    assert tr.status == "fell" and tr.fall_time is not None and "hip" in tr.reason
+
+
+def test_slope_sweep_short(tmp_path):
+    s = run_sweep(_short("slope_sweep_enter", **{"terrain.grade": [-0.05, 0.0, 0.05, 0.15]}), tmp_path, workers=2)
+    rows = {r["terrain.grade"]: r for r in csv.DictReader(open(tmp_path / "rows.csv"))}
+    assert [rows[g]["status"] for g in ("-0.05", "0.0", "0.05", "0.15")] == ["ok", "ok", "ok", "fell"]
+    # walking downhill is faster with longer strides, uphill slower and shorter
+    assert float(rows["-0.05"]["stride_length"]) > float(rows["0.0"]["stride_length"]) > float(rows["0.05"]["stride_length"])
+    assert s["status_counts"] == {"ok": 3, "fell (walker)": 1}
