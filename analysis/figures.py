@@ -209,3 +209,46 @@ def sweep_profile(records, xkey, path, title=""):
     axes[-1].set_xlabel(xkey + ("  (red dotted: fell)" if fell else ""))
     fig.suptitle(title)
     return _save(fig, path)
+
+
+def phase_portraits(name, tr, path, t_from, t_to):
+    """Limit cycle of body and nervous system over [t_from, t_to]: thigh angle against its rate,
+    knee angle against thigh angle, and the hip neurons' u1 against u3 (paper Fig. 5 / 10)."""
+    m = (tr.t >= t_from) & (tr.t <= t_to)
+    q, qd, u = tr.q[m], tr.qd[m], tr.u[m]
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    axes[0].plot(q[:, 2] - np.pi / 2, qd[:, 2], color=RIGHT, lw=0.8, label="right")
+    axes[0].plot(q[:, 3] - np.pi / 2, qd[:, 3], color=LEFT, lw=0.8, label="left")
+    axes[0].set_xlabel("thigh angle − π/2 (rad)")
+    axes[0].set_ylabel("thigh angular rate (rad/s)")
+    axes[0].legend(fontsize=7)
+    axes[1].plot(q[:, 2] - np.pi / 2, q[:, 2] - q[:, 4], color=RIGHT, lw=0.8)
+    axes[1].plot(q[:, 3] - np.pi / 2, q[:, 3] - q[:, 5], color=LEFT, lw=0.8)
+    axes[1].set_xlabel("thigh angle − π/2 (rad)")
+    axes[1].set_ylabel("knee angle x5 − x11 (rad)")
+    axes[2].plot(u[:, 0], u[:, 2], color="0.2", lw=0.8)
+    axes[2].set_xlabel("u1 (right hip flexor)")
+    axes[2].set_ylabel("u3 (left hip flexor)")
+    fig.suptitle(f"{name}: limit cycle, t = {t_from:.0f}–{t_to:.0f} s")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def convergence(name, tr, path):
+    """Step length and step time against step number from the start (how fast the gait
+    settles onto its limit cycle)."""
+    from . import gait
+
+    st = gait.steps(tr)
+    fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    n = np.arange(1, len(st) + 1)
+    for foot, c in ((0, RIGHT), (1, LEFT)):
+        sel = st[:, 1] == foot
+        axes[0].plot(n[sel], st[sel, 3], "o-", color=c, ms=3, label="right foot lands" if foot == 0 else "left foot lands")
+        axes[1].plot(n[sel], st[sel, 2], "o-", color=c, ms=3)
+    axes[0].set_ylabel("step length (m)")
+    axes[1].set_ylabel("step time (s)")
+    axes[1].set_xlabel("step number")
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"{name}: steps from the start")
+    return _save(fig, path)
