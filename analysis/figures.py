@@ -252,3 +252,21 @@ def convergence(name, tr, path):
     axes[0].legend(fontsize=7)
     fig.suptitle(f"{name}: steps from the start")
     return _save(fig, path)
+
+
+def return_map(name, obs, path, title=""):
+    """Stride-to-stride return map L(n+1) against L(n) and the right thigh's angle and rate
+    at each touchdown (obs from analysis.chaos.stride_observables)."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    L = obs[:, 1]
+    axes[0].plot(L[:-1], L[1:], ".", ms=4)
+    axes[0].set_xlabel("stride length L(n) (m)")
+    axes[0].set_ylabel("L(n+1) (m)")
+    axes[1].plot(obs[:, 4] - np.pi / 2, obs[:, 5], ".", ms=4, color=RIGHT)
+    axes[1].set_xlabel("right thigh angle − π/2 at touchdown (rad)")
+    axes[1].set_ylabel("its rate (rad/s)")
+    for ax in axes:
+        ax.ticklabel_format(useOffset=False)
+    fig.suptitle(title or f"{name}: return map over {len(L)} strides")
+    fig.tight_layout()
+    return _save(fig, path)

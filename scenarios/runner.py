@@ -6,6 +6,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
+
 from analysis import figures, gait, perturbation, sync
 from coupling import CoupledSystem, Coupling, Edge, PulseRule, TonicRule, chain, leader_follower, mutual
 from walkers import Bumps, Flat, ParamChange, Profile, Push, Sinusoid, Slope, Start, Walker
@@ -89,6 +91,15 @@ def simulate_scenario(scn: Scenario, progress=None):
             rec.pop("steps_after")
             s["recovery"] = rec
         summary["walkers"][name] = s
+    if scn.analysis.dynamics:
+        from analysis import chaos
+
+        for w in walkers:
+            if w.running:
+                dyn = chaos.gait_dynamics(w)
+                if "observables" in dyn:  # time, stride length, period, hip height, thigh angle, rate
+                    dyn["stride_observables"] = dyn.pop("observables").tolist()
+                summary["walkers"][w.name]["dynamics"] = dyn
     if len(runs) > 1:
         summary["sync"] = {}
         for i, (na, ta) in enumerate(runs):
@@ -146,5 +157,9 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
             summary["files"][f"limit_cycle_{name}"] = f.name
             f = figures.convergence(name, tr, out_dir / f"steps_{name}.png")
             summary["files"][f"steps_{name}"] = f.name
+            obs = summary["walkers"][name].get("dynamics", {}).get("stride_observables")
+            if obs and len(obs) > 2:
+                f = figures.return_map(name, np.array(obs), out_dir / f"return_map_{name}.png")
+                summary["files"][f"return_map_{name}"] = f.name
     atomic_write_json(out_dir / "summary.json", summary)
     return summary

@@ -90,6 +90,18 @@ class Walker:
             self._swing_sides[i] = self.swing_leg()
         return f"{self._swing_sides[i]}_{push.body.removeprefix('swing_')}"
 
+    def clone(self, state: WalkerState | None = None, record_interval: float = 0.05, dt: float | None = None,
+              locate_events: bool | None = None) -> "Walker":
+        """An autonomous copy (same parameters, terrain and integration unless dt/locate_events
+        are given; no pushes or schedule) starting from ``state`` (default: this walker's), with
+        its own empty trajectory."""
+        w = Walker(self.params_at(self.state.t), self.terrain, self.start, dt=dt or self.dt, method=self.method,
+                   locate_events=self.locate_events if locate_events is None else locate_events,
+                   fall_height=self.fall_height, record_interval=record_interval, name=self.name)
+        w.state = (state or self.state).copy()
+        w.supraspinal = self.supraspinal.copy()
+        return w
+
     @property
     def running(self) -> bool:
         return self.status == kernel.RUNNING

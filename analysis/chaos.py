@@ -1,0 +1,234 @@
+"""Stride-to-stride dynamics: Poincaré section at right touchdowns, recurrence, Floquet
+multipliers of the stride map, the largest Lyapunov exponent, and a gait classification that
+asks the three to agree.
+
+The section: the moment the right ankle touches the floor (event-located). The section state
+is the walker's state without hip x (the flat floor is invariant under translation) plus the
+left contact anchor relative to the hip — the hybrid system's full state there.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from walkers import kernel
+from walkers.start import WalkerState
+
+
+# --- observables -----------------------------------------------------------------------------
+def stride_observables(tr):
+    """(n, 6) per right touchdown: time, stride length (to the next), stride period, hip
+    height, right thigh angle x5 and its rate — from event-located touchdowns."""
+    e = tr.events("touchdown", 0)
+    if len(e) < 2:
+        return np.zeros((0, 6))
+    t, ax = e[:, 0], e[:, 3]
+    st = e[:, 5:]
+    return np.column_stack([t[:-1], np.diff(ax), np.diff(t), st[:-1, 1], st[:-1, 2], st[:-1, 8]])
+
+
+def recurrence_period(series, rtol=2e-3, max_period=16):
+    """Smallest k with |s[n+k] − s[n]| ≤ rtol·mean|s| for every n, or None (no period up to
+    max_period)."""
+    s = np.asarray(series, dtype=float)
+    scale = rtol * np.abs(s).mean()
+    for k in range(1, max_period + 1):
+        if len(s) > 2 * k and np.abs(s[k:] - s[:-k]).max() <= scale:
+            return k
+    return None
+
+
+# --- section states ----------------------------------------------------------------------------
+def section_state(y, anchors, active):
+    """The 38-vector of the section: y without hip x, then the left anchor relative to the hip
+    (x, y) and its active flag."""
+    out = np.empty(kernel.NSTATE + 2)
+    out[:kernel.NSTATE - 1] = y[1:]
+    out[kernel.NSTATE - 1] = anchors[2] - y[0]
+    out[kernel.NSTATE] = anchors[3]
+    out[kernel.NSTATE + 1] = active[1]
+    return out
+
+
+def _walker_state(z, walker):
+    """Back from a section vector to a WalkerState at hip x = 0, the right foot just down."""
+    y = np.empty(kernel.NSTATE)
+    y[0] = 0.0
+    y[1:] = z[:kernel.NSTATE - 1]
+    from walkers.kinematics import ankles
+
+    feet = ankles(y[:6], walker.params.body)
+    xr = feet[0, 0]
+    y[1] -= feet[0, 1] - walker.terrain.height(xr)  # on the section: the right ankle on the floor
+    anchors = np.array([xr, walker.terrain.height(xr), z[kernel.NSTATE - 1], z[kernel.NSTATE]])
+    active = np.array([1, int(round(z[kernel.NSTATE + 1]))], dtype=np.int64)
+    return WalkerState(y, anchors, active, 0.0)
+
+
+MIN_STRIDE = 0.3  # s; a right touchdown sooner than this after the section is a bounce
+
+
+def _next_section(walker, state, k=1, horizon=3.0):
+    """Advance a copy of ``walker`` from ``state`` to its k-th next right touchdown; the section
+    vector there and the time taken, or (None, None) if it fell."""
+    w = walker.clone(state)
+    found = []
+    t_limit = horizon * k
+    while len(found) < k and w.running and w.state.t < t_limit:
+        w.run(0.25)
+        ev = w.trajectory.events("touchdown", 0)
+        found = ev[ev[:, 0] > MIN_STRIDE]
+    if len(found) < k:
+        return None, None
+    row = found[k - 1]
+    y = row[5:]
+    left = w.trajectory.events(None, 1)
+    left = left[left[:, 0] <= row[0]]
+    active_l = 1 if len(left) and left[-1, 2] == 1.0 else 0
+    anchors = np.array([row[3], row[4], left[-1, 3] if len(left) else 0.0, left[-1, 4] if len(left) else 0.0])
+    return section_state(y, anchors, [1, active_l]), float(row[0])
+
+
+def section_at_last_touchdown(tr):
+    """Section vector at the trajectory's last right touchdown (its left anchor from the events).
+    Time along the stride map then starts from 0 at that touchdown."""
+    e = tr.event_rows
+    rt = e[(e[:, 1] == 0) & (e[:, 2] == 1.0)]
+    row = rt[-1]
+    left = e[(e[:, 1] == 1) & (e[:, 0] <= row[0])]
+    active_l = 1 if len(left) and left[-1, 2] == 1.0 else 0
+    anchors = np.array([row[3], row[4], left[-1, 3] if len(left) else 0.0, left[-1, 4] if len(left) else 0.0])
+    return section_state(row[5:], anchors, [1, active_l])
+
+
+ANALYSIS_DT = 2.5e-5  # s; see the note below
+FD_EPS = 1e-4
+# Benettin's separation for the walker: at 1e-4 the estimate is dominated by rare jumps of the
+# companion's section state (-0.09/s for the standard walk, whose multipliers give -0.96/s);
+# at 1e-3 it is -0.65/s. Negative either way, but not yet quantitatively right: see README.
+LYAPUNOV_D0 = 1e-3
+
+
+def floquet_multipliers(walker, z0, k=1, eps=FD_EPS):
+    """Eigenvalues of the k-stride map's Jacobian at section state z0 (central differences in
+    each of the continuous section coordinates), largest modulus first. One eigenvalue near 0
+    belongs to the direction along the flow (it only shifts the time of arrival).
+
+    Note: with fixed-step RK4 the stride map jumps by the truncation error whenever an event
+    passes a grid point (the contact dynamics are stiff); at dt = 2.5e-4 the jumps are ~1e-4,
+    at 2.5e-5 ~1e-7. Give a walker with dt <= ANALYSIS_DT and eps well above the jumps: at
+    dt = 2.5e-5, eps = 1e-4 reproduces the decay seen in a free run (leading |mu| = 0.32 for
+    the standard walk) while eps = 1e-5, or dt = 1e-4, does not."""
+    n = kernel.NSTATE + 1  # continuous coordinates (the contact flag stays as it is)
+    J = np.zeros((n, n))
+    for j in range(n):
+        h = eps * max(1.0, abs(z0[j]))
+        zp, zm = z0.copy(), z0.copy()
+        zp[j] += h
+        zm[j] -= h
+        fp, _ = _next_section(walker, _walker_state(zp, walker), k)
+        fm, _ = _next_section(walker, _walker_state(zm, walker), k)
+        if fp is None or fm is None:
+            raise RuntimeError("a perturbed stride fell: the gait is not on a stable cycle here")
+        J[:, j] = (fp[:n] - fm[:n]) / (2 * h)
+    mu = np.linalg.eigvals(J)
+    return mu[np.argsort(-np.abs(mu))]
+
+
+# --- Lyapunov exponents -------------------------------------------------------------------------
+def largest_lyapunov(advance, perturb, separation, state, dim, d0=1e-6, n_iter=200, transient=0, seed=0):
+    """Benettin's method: follow a companion d0 away and renormalize after every iteration.
+    advance(state) -> (state, elapsed time); perturb(state, d) -> a state at separation d;
+    separation(a, b) -> vector of length dim (with neutral directions projected out).
+    Returns (exponent per unit time, running estimates)."""
+    for _ in range(transient):
+        state, _ = advance(state)
+    d = np.random.default_rng(seed).normal(size=dim)
+    companion = perturb(state, d0 * d / np.linalg.norm(d))
+    total, elapsed, estimates = 0.0, 0.0, []
+    for _ in range(n_iter):
+        start = np.linalg.norm(separation(state, companion))  # = d0 unless perturb projects
+        state, dt = advance(state)
+        companion, _ = advance(companion)
+        d = separation(state, companion)
+        dist = np.linalg.norm(d)
+        total += math.log(dist / start)
+        elapsed += dt
+        estimates.append(total / elapsed)
+        companion = perturb(state, d0 * d / dist)
+    return estimates[-1], np.array(estimates)
+
+
+def walker_lyapunov(walker, z0, d0=LYAPUNOV_D0, n_strides=100):
+    """Largest Lyapunov exponent (1/s) of a walker's gait, from section state z0 (a right
+    touchdown). Both trajectories run in the full hybrid state (body, neurons, contact anchor);
+    they are compared, and the companion renormalized, at each one's next right touchdown —
+    on the Poincaré section, which removes the direction along the flow, with hip x (the
+    translation on flat ground) left out. Comparing on the section also keeps the separation
+    from being measured across a contact event (a few µs apart, which inflates it ~1000×).
+    As for the multipliers, use dt <= ANALYSIS_DT and d0 above the map's jumps."""
+    n = kernel.NSTATE + 1
+
+    def advance(z):
+        z1, t = _next_section(walker, _walker_state(z, walker))
+        if z1 is None:
+            raise RuntimeError("a trajectory fell during the Lyapunov estimate")
+        return z1, t
+
+    def perturb(z, d):  # onto the section: the companion's right ankle on the floor too
+        out = z.copy()
+        out[:n] += d
+        st = _walker_state(out, walker)
+        return section_state(st.y, st.anchors, st.active)
+
+    return largest_lyapunov(advance, perturb, lambda a, b: (b - a)[:n], z0, n, d0, n_strides)
+
+
+# --- one gait, three signals ----------------------------------------------------------------------
+def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAPUNOV_D0,
+                  lyapunov_strides=40):
+    """Classify the gait a walker is on (from its current state; a copy runs at ``dt`` with
+    located events): recurrence over ``n_strides`` after ``transient`` s, Floquet multipliers
+    of the k-stride map (k = the period found, else 1) and the largest Lyapunov exponent.
+    Returns the summary.json keys gait_class, period, floquet_multipliers ([re, im], largest
+    modulus first, the flow's ~0 left out), lyapunov_per_s, with signals_agree, the stride
+    observables (for return maps) and the status."""
+    w = walker.clone(dt=dt, locate_events=True)
+    w.run(transient)
+    if w.running:
+        w.trajectory = type(w.trajectory)(w.params, w.dt)
+        w.run(n_strides * 1.25)
+    tr = w.trajectory
+    if not w.running:
+        return {"status": tr.status, "gait_class": None, "reason": tr.reason}
+    obs = stride_observables(tr)[-n_strides:]
+    period = recurrence_period(obs[:, 1])
+    z0 = section_at_last_touchdown(tr)
+    mu = floquet_multipliers(w, z0, k=period or 1)
+    lam, _ = walker_lyapunov(w, z0, d0, lyapunov_strides)
+    mu = mu[np.abs(mu) > 1e-3]
+    cls, agree = classify(period, mu, lam)
+    return {"status": "ok", "gait_class": cls, "period": period,
+            "floquet_multipliers": [[float(m.real), float(m.imag)] for m in mu[:8]],
+            "lyapunov_per_s": float(lam), "signals_agree": agree, "n_strides": int(len(obs)),
+            "stride_length_range": [float(obs[:, 1].min()), float(obs[:, 1].max())],
+            "observables": obs}
+
+
+# --- classification -------------------------------------------------------------------------------
+def classify(period, multipliers, lyapunov_per_s, lyap_tol=0.02):
+    """Gait class from the three signals: period-k (recurrence finds k, every multiplier but
+    the flow's inside the unit circle, exponent < 0), quasi-periodic (no period, exponent ≈ 0,
+    largest multipliers on the unit circle), chaotic (no period, exponent > 0). Returns
+    (class, agreement: whether the three signals agree)."""
+    mods = np.sort(np.abs(multipliers))[::-1]
+    lead = mods[0] if len(mods) else math.nan  # the caller leaves out the flow's ~0
+    if period is not None:
+        agree = lead < 1.0 and lyapunov_per_s < 0
+        return f"period-{period}", bool(agree)
+    if lyapunov_per_s > lyap_tol:
+        return "chaotic", bool(lead > 1.0)
+    agree = abs(lyapunov_per_s) <= lyap_tol and abs(lead - 1.0) < 0.05
+    return "quasi-periodic", bool(agree)

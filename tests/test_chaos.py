@@ -1,0 +1,67 @@
+"""Stride-to-stride dynamics: the Lyapunov estimator on systems with known exponents, the
+recurrence classifier, and the walker's gaits (period-1 default walk, period-2 window)."""
+
+import numpy as np
+import pytest
+
+from analysis import chaos
+from walkers import ParamChange, Walker, WalkerParams
+
+
+def _rk4(f, y, T, dt):
+    for _ in range(int(round(T / dt))):
+        k1 = f(y)
+        k2 = f(y + 0.5 * dt * k1)
+        k3 = f(y + 0.5 * dt * k2)
+        k4 = f(y + dt * k3)
+        y = y + dt * (k1 + 2 * k2 + 2 * k3 + k4) / 6
+    return y
+
+
+def _flow_lyapunov(f, y0, dt, n_iter=300, transient=0):
+    return chaos.largest_lyapunov(lambda s: (_rk4(f, s, 0.5, dt), 0.5), lambda a, d: a + d,
+                                  lambda a, b: b - a, np.asarray(y0, float), len(y0), 1e-8, n_iter, transient)[0]
+
+
+def test_lyapunov_of_lorenz_system():
+    lorenz = lambda y: np.array([10 * (y[1] - y[0]), y[0] * (28 - y[2]) - y[1], y[0] * y[1] - 8 / 3 * y[2]])
+    assert _flow_lyapunov(lorenz, [1.0, 1.0, 20.0], 0.005, 400, transient=20) == pytest.approx(0.906, abs=0.06)
+
+
+@pytest.mark.parametrize("zeta,omega", [(0.1, 2.0), (0.3, 1.0)])
+def test_lyapunov_of_damped_oscillator(zeta, omega):
+    osc = lambda y: np.array([y[1], -2 * zeta * omega * y[1] - omega**2 * y[0]])
+    assert _flow_lyapunov(osc, [1.0, 0.0], 0.01, 200) == pytest.approx(-zeta * omega, abs=0.02)
+
+
+def test_recurrence_period():
+    n = np.arange(200)
+    assert chaos.recurrence_period(1.0 + 0.01 * (n % 2)) == 2
+    assert chaos.recurrence_period(1.0 + 0.01 * np.sin(2 * np.pi * n / 3)) == 3
+    assert chaos.recurrence_period(np.full(200, 1.48)) == 1
+    assert chaos.recurrence_period(1.0 + 0.01 * np.sin(2 * np.pi * n * (np.sqrt(5) - 1) / 2)) is None
+
+
+def test_default_walk_is_period_1_by_all_three_signals():
+    w = Walker()
+    w.run(20.0)
+    d = chaos.gait_dynamics(w, transient=10.0, n_strides=60, lyapunov_strides=25)
+    assert d["gait_class"] == "period-1" and d["period"] == 1
+    mods = np.hypot(*np.array(d["floquet_multipliers"]).T)
+    assert mods.max() < 1.0 and 0.2 < mods.max() < 0.5  # a free run decays by ~0.3 per stride
+    assert d["lyapunov_per_s"] < 0
+    assert d["signals_agree"]
+
+
+def test_period_2_window_knee_ankle_tau():
+    """Raised to 0.062 s (from the walk, as in scenarios/examples/chaos_period2.yaml), the
+    knee/ankle time constant gives a sustained period-2 gait (70 s here without a fall): the
+    recurrence finds period 2 and the 2-stride map's multipliers are inside the unit circle."""
+    w = Walker(dt=1e-4, locate_events=True, schedule=[ParamChange(5.0, {"tau_knee_ankle": 0.062}, 20.0)])
+    w.run(45.0)
+    assert w.running
+    d = chaos.gait_dynamics(w, transient=5.0, n_strides=20, lyapunov_strides=2)
+    assert d["status"] == "ok" and d["period"] == 2 and d["gait_class"] == "period-2"
+    lo, hi = d["stride_length_range"]
+    assert hi - lo > 0.05  # a real alternation (a period-1 walk varies by ~1e-5 m here)
+    assert np.hypot(*np.array(d["floquet_multipliers"]).T).max() < 1.0
