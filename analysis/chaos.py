@@ -3,8 +3,8 @@ multipliers of the stride map, the largest Lyapunov exponent, and a gait classif
 asks the three to agree.
 
 The section: the moment the right ankle touches the floor (event-located). The section state
-is the walker's state without hip x (the flat floor is invariant under translation) plus the
-left contact anchor relative to the hip — the hybrid system's full state there.
+is the walker's state plus the left contact anchor relative to the hip — the hybrid system's
+full state there; on flat ground hip x is left out (the floor is invariant under translation).
 """
 
 from __future__ import annotations
@@ -18,15 +18,19 @@ from walkers.start import WalkerState
 
 
 # --- observables -----------------------------------------------------------------------------
+OBSERVABLES = ("time", "stride_length", "stride_period", "hip_height", "thigh_angle", "thigh_rate", "touchdown_x")
+
+
 def stride_observables(tr):
-    """(n, 6) per right touchdown: time, stride length (to the next), stride period, hip
-    height, right thigh angle x5 and its rate — from event-located touchdowns."""
+    """(n, 7) per right touchdown (columns OBSERVABLES): time, stride length (to the next),
+    stride period, hip height, right thigh angle x5 and its rate, and where the foot landed —
+    from event-located touchdowns."""
     e = tr.events("touchdown", 0)
     if len(e) < 2:
-        return np.zeros((0, 6))
+        return np.zeros((0, 7))
     t, ax = e[:, 0], e[:, 3]
     st = e[:, 5:]
-    return np.column_stack([t[:-1], np.diff(ax), np.diff(t), st[:-1, 1], st[:-1, 2], st[:-1, 8]])
+    return np.column_stack([t[:-1], np.diff(ax), np.diff(t), st[:-1, 1], st[:-1, 2], st[:-1, 8], ax[:-1]])
 
 
 def recurrence_period(series, rtol=2e-3, max_period=16):
@@ -41,29 +45,44 @@ def recurrence_period(series, rtol=2e-3, max_period=16):
 
 
 # --- section states ----------------------------------------------------------------------------
+NSEC = kernel.NSTATE + 2  # hip x, the rest of the state, left anchor (x rel. hip, y); then the flag
+
+
 def section_state(y, anchors, active):
-    """The 38-vector of the section: y without hip x, then the left anchor relative to the hip
-    (x, y) and its active flag."""
-    out = np.empty(kernel.NSTATE + 2)
-    out[:kernel.NSTATE - 1] = y[1:]
-    out[kernel.NSTATE - 1] = anchors[2] - y[0]
-    out[kernel.NSTATE] = anchors[3]
-    out[kernel.NSTATE + 1] = active[1]
+    """The 39-vector of the section: the state, the left anchor relative to the hip (x, y) and
+    its active flag."""
+    out = np.empty(NSEC + 1)
+    out[:kernel.NSTATE] = y
+    out[kernel.NSTATE] = anchors[2] - y[0]
+    out[kernel.NSTATE + 1] = anchors[3]
+    out[NSEC] = active[1]
     return out
 
 
+def continuous_coordinates(walker):
+    """Indices of the section coordinates that are compared and perturbed: all but the
+    contact flag, and on flat ground not hip x either (the floor is translation invariant)."""
+    from walkers.terrain import Flat
+
+    first = 1 if isinstance(walker.terrain, Flat) else 0
+    return np.arange(first, NSEC)
+
+
 def _walker_state(z, walker):
-    """Back from a section vector to a WalkerState at hip x = 0, the right foot just down."""
-    y = np.empty(kernel.NSTATE)
-    y[0] = 0.0
-    y[1:] = z[:kernel.NSTATE - 1]
+    """Back from a section vector to a WalkerState, the right foot just down (on flat ground
+    at hip x = 0)."""
+    from walkers.terrain import Flat
+
+    y = np.array(z[:kernel.NSTATE], dtype=float)
+    if isinstance(walker.terrain, Flat):
+        y[0] = 0.0
     from walkers.kinematics import ankles
 
     feet = ankles(y[:6], walker.params.body)
     xr = feet[0, 0]
     y[1] -= feet[0, 1] - walker.terrain.height(xr)  # on the section: the right ankle on the floor
-    anchors = np.array([xr, walker.terrain.height(xr), z[kernel.NSTATE - 1], z[kernel.NSTATE]])
-    active = np.array([1, int(round(z[kernel.NSTATE + 1]))], dtype=np.int64)
+    anchors = np.array([xr, walker.terrain.height(xr), y[0] + z[kernel.NSTATE], z[kernel.NSTATE + 1]])
+    active = np.array([1, int(round(z[NSEC]))], dtype=np.int64)
     return WalkerState(y, anchors, active, 0.0)
 
 
@@ -121,10 +140,10 @@ def floquet_multipliers(walker, z0, k=1, eps=FD_EPS):
     at 2.5e-5 ~1e-7. Give a walker with dt <= ANALYSIS_DT and eps well above the jumps: at
     dt = 2.5e-5, eps = 1e-4 reproduces the decay seen in a free run (leading |mu| = 0.32 for
     the standard walk) while eps = 1e-5, or dt = 1e-4, does not."""
-    n = kernel.NSTATE + 1  # continuous coordinates (the contact flag stays as it is)
-    J = np.zeros((n, n))
-    for j in range(n):
-        h = eps * max(1.0, abs(z0[j]))
+    idx = continuous_coordinates(walker)
+    J = np.zeros((len(idx), len(idx)))
+    for col, j in enumerate(idx):
+        h = eps * max(1.0, abs(z0[j])) if j else eps
         zp, zm = z0.copy(), z0.copy()
         zp[j] += h
         zm[j] -= h
@@ -132,7 +151,7 @@ def floquet_multipliers(walker, z0, k=1, eps=FD_EPS):
         fm, _ = _next_section(walker, _walker_state(zm, walker), k)
         if fp is None or fm is None:
             raise RuntimeError("a perturbed stride fell: the gait is not on a stable cycle here")
-        J[:, j] = (fp[:n] - fm[:n]) / (2 * h)
+        J[:, col] = (fp[idx] - fm[idx]) / (2 * h)
     mu = np.linalg.eigvals(J)
     return mu[np.argsort(-np.abs(mu))]
 
@@ -169,7 +188,7 @@ def walker_lyapunov(walker, z0, d0=LYAPUNOV_D0, n_strides=100):
     translation on flat ground) left out. Comparing on the section also keeps the separation
     from being measured across a contact event (a few µs apart, which inflates it ~1000×).
     As for the multipliers, use dt <= ANALYSIS_DT and d0 above the map's jumps."""
-    n = kernel.NSTATE + 1
+    idx = continuous_coordinates(walker)
 
     def advance(z):
         z1, t = _next_section(walker, _walker_state(z, walker))
@@ -179,11 +198,11 @@ def walker_lyapunov(walker, z0, d0=LYAPUNOV_D0, n_strides=100):
 
     def perturb(z, d):  # onto the section: the companion's right ankle on the floor too
         out = z.copy()
-        out[:n] += d
+        out[idx] += d
         st = _walker_state(out, walker)
         return section_state(st.y, st.anchors, st.active)
 
-    return largest_lyapunov(advance, perturb, lambda a, b: (b - a)[:n], z0, n, d0, n_strides)
+    return largest_lyapunov(advance, perturb, lambda a, b: (b - a)[idx], z0, len(idx), d0, n_strides)
 
 
 # --- one gait, three signals ----------------------------------------------------------------------
@@ -218,11 +237,15 @@ def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAP
 
 
 # --- classification -------------------------------------------------------------------------------
-def classify(period, multipliers, lyapunov_per_s, lyap_tol=0.02):
+LYAP_ZERO = 0.1  # 1/s: |exponent| below this counts as zero (the estimator's bias, see README)
+
+
+def classify(period, multipliers, lyapunov_per_s, lyap_tol=LYAP_ZERO):
     """Gait class from the three signals: period-k (recurrence finds k, every multiplier but
-    the flow's inside the unit circle, exponent < 0), quasi-periodic (no period, exponent ≈ 0,
-    largest multipliers on the unit circle), chaotic (no period, exponent > 0). Returns
-    (class, agreement: whether the three signals agree)."""
+    the flow's inside the unit circle, exponent < 0), quasi-periodic (no period, exponent ≈ 0),
+    chaotic (no period, exponent > 0, a multiplier outside the circle). For an aperiodic
+    orbit the multipliers at one touchdown are not invariants, so a quasi-periodic class
+    rests on the other two. Returns (class, whether the signals agree)."""
     mods = np.sort(np.abs(multipliers))[::-1]
     lead = mods[0] if len(mods) else math.nan  # the caller leaves out the flow's ~0
     if period is not None:
@@ -230,5 +253,4 @@ def classify(period, multipliers, lyapunov_per_s, lyap_tol=0.02):
         return f"period-{period}", bool(agree)
     if lyapunov_per_s > lyap_tol:
         return "chaotic", bool(lead > 1.0)
-    agree = abs(lyapunov_per_s) <= lyap_tol and abs(lead - 1.0) < 0.05
-    return "quasi-periodic", bool(agree)
+    return "quasi-periodic", bool(abs(lyapunov_per_s) <= lyap_tol)

@@ -254,10 +254,16 @@ def convergence(name, tr, path):
     return _save(fig, path)
 
 
-def return_map(name, obs, path, title=""):
-    """Stride-to-stride return map L(n+1) against L(n) and the right thigh's angle and rate
-    at each touchdown (obs from analysis.chaos.stride_observables)."""
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+def return_map(name, obs, path, title="", wavelength=None, start=0.0):
+    """Stride-to-stride return map L(n+1) against L(n), the right thigh's angle and rate at
+    each touchdown, and on a periodic floor L against the floor phase at touchdown (obs from
+    analysis.chaos.stride_observables)."""
+    fig, axes = plt.subplots(1, 3 if wavelength else 2, figsize=(16 if wavelength else 11, 4.5))
+    if wavelength:
+        phase = ((obs[:, 6] - start) / wavelength) % 1.0
+        axes[2].plot(phase, obs[:, 1], ".", ms=4, color=LEFT)
+        axes[2].set_xlabel("floor phase at touchdown (wavelengths)")
+        axes[2].set_ylabel("stride length (m)")
     L = obs[:, 1]
     axes[0].plot(L[:-1], L[1:], ".", ms=4)
     axes[0].set_xlabel("stride length L(n) (m)")

@@ -159,7 +159,9 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
             summary["files"][f"steps_{name}"] = f.name
             obs = summary["walkers"][name].get("dynamics", {}).get("stride_observables")
             if obs and len(obs) > 2:
-                f = figures.return_map(name, np.array(obs), out_dir / f"return_map_{name}.png")
+                wave = scn.terrain.wavelength if scn.terrain.type == "sinusoid" else None
+                f = figures.return_map(name, np.array(obs), out_dir / f"return_map_{name}.png",
+                                       wavelength=wave, start=getattr(scn.terrain, "start", None) or 0.0)
                 summary["files"][f"return_map_{name}"] = f.name
     atomic_write_json(out_dir / "summary.json", summary)
     return summary

@@ -65,3 +65,21 @@ def test_period_2_window_knee_ankle_tau():
     lo, hi = d["stride_length_range"]
     assert hi - lo > 0.05  # a real alternation (a period-1 walk varies by ~1e-5 m here)
     assert np.hypot(*np.array(d["floquet_multipliers"]).T).max() < 1.0
+
+
+def test_quasi_periodic_gait_on_a_sinusoidal_floor():
+    """On a 2 cm, 4 m sinusoidal floor (scenarios/examples/sinusoid_quasiperiodic.yaml) the
+    gait never repeats, the stride length follows the floor phase, and the exponent is ~0."""
+    from walkers import Sinusoid
+
+    w = Walker(terrain=Sinusoid(0.02, 4.0, start=3.0), dt=1e-4, locate_events=True)
+    w.run(30.0)
+    d = chaos.gait_dynamics(w, transient=5.0, n_strides=60, lyapunov_strides=20)
+    assert d["status"] == "ok" and d["period"] is None
+    assert d["gait_class"] == "quasi-periodic" and abs(d["lyapunov_per_s"]) < chaos.LYAP_ZERO
+    obs = d["observables"]
+    phase = ((obs[:, 6] - 3.0) / 4.0) % 1.0
+    order = np.argsort(phase)
+    L = obs[order, 1]
+    # a smooth function of the floor phase: neighbours in phase have neighbouring lengths
+    assert np.abs(np.diff(L)).max() < 0.25 * np.ptp(L) and np.ptp(L) > 0.1
