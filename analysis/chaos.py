@@ -101,25 +101,22 @@ def _next_section(walker, state, k=1, horizon=3.0):
         found = ev[ev[:, 0] > MIN_STRIDE]
     if len(found) < k:
         return None, None
-    row = found[k - 1]
-    y = row[5:]
-    left = w.trajectory.events(None, 1)
-    left = left[left[:, 0] <= row[0]]
-    active_l = 1 if len(left) and left[-1, 2] == 1.0 else 0
-    anchors = np.array([row[3], row[4], left[-1, 3] if len(left) else 0.0, left[-1, 4] if len(left) else 0.0])
-    return section_state(y, anchors, [1, active_l]), float(row[0])
+    return _section_at(w.trajectory.event_rows, found[k - 1]), float(found[k - 1][0])
 
 
-def section_at_last_touchdown(tr):
-    """Section vector at the trajectory's last right touchdown (its left anchor from the events).
-    Time along the stride map then starts from 0 at that touchdown."""
-    e = tr.event_rows
-    rt = e[(e[:, 1] == 0) & (e[:, 2] == 1.0)]
-    row = rt[-1]
-    left = e[(e[:, 1] == 1) & (e[:, 0] <= row[0])]
+def _section_at(event_rows, row):
+    """Section vector at the right touchdown ``row``; the left foot's contact and anchor come
+    from its last event before it."""
+    left = event_rows[(event_rows[:, 1] == 1) & (event_rows[:, 0] <= row[0])]
     active_l = 1 if len(left) and left[-1, 2] == 1.0 else 0
     anchors = np.array([row[3], row[4], left[-1, 3] if len(left) else 0.0, left[-1, 4] if len(left) else 0.0])
     return section_state(row[5:], anchors, [1, active_l])
+
+
+def section_at_last_touchdown(tr):
+    """Section vector at the trajectory's last right touchdown (time along the stride map then
+    starts from 0 there)."""
+    return _section_at(tr.event_rows, tr.events("touchdown", 0)[-1])
 
 
 ANALYSIS_DT = 2.5e-5  # s; see the note below

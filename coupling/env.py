@@ -254,14 +254,11 @@ class EntrainEnv(ParallelEnv):
 
     def _write_recording(self):
         if self.rerun_path and self.system is not None and self.cycles:
-            from scenarios.rerun_log import write_recording
+            from scenarios.rerun_log import coupling_series, write_recording
 
-            sig = {}
-            for name, s in self.system.signals.items():
-                sig[f"{name}/pulse"] = (s[:, 0], s[:, 1], [f"{name} pulse input"])
-                sig[f"{name}/u0_adjustment"] = (s[:, 0], s[:, 2], [f"{name} u0 adjustment"])
             runs = [(w.name, w.trajectory) for w in self.system.walkers]
-            write_recording(self.rerun_path, "episode", runs, self.system.walkers[0].terrain, sig)
+            write_recording(self.rerun_path, "episode", runs, self.system.walkers[0].terrain,
+                            coupling_series(self.system.signals))
 
     def close(self):
         self._write_recording()

@@ -62,6 +62,16 @@ def blueprint(walker_names, coupling: bool) -> rrb.Blueprint:
     )
 
 
+def coupling_series(signals: dict) -> dict:
+    """Rerun series of a CoupledSystem's coupling signals: each walker's pulse input and u0
+    adjustment against time."""
+    out = {}
+    for name, sig in signals.items():
+        out[f"{name}/pulse"] = (sig[:, 0], sig[:, 1], [f"{name} pulse input"])
+        out[f"{name}/u0_adjustment"] = (sig[:, 0], sig[:, 2], [f"{name} u0 adjustment"])
+    return out
+
+
 def write_recording(path: Path, name: str, runs, terrain, coupling_signals: dict | None = None) -> None:
     """Write ``path`` (.rrd) atomically. runs: list of (walker name, Trajectory)."""
     path = Path(path)

@@ -114,12 +114,6 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
     out_dir.mkdir(parents=True, exist_ok=True)
     summary, runs, system = simulate_scenario(scn, progress)
     terrain = system.walkers[0].terrain
-    coupling_signals = None
-    if scn.coupling is not None:
-        coupling_signals = {}
-        for name, sig in system.signals.items():
-            coupling_signals[f"{name}/pulse"] = (sig[:, 0], sig[:, 1], [f"{name} pulse input"])
-            coupling_signals[f"{name}/u0_adjustment"] = (sig[:, 0], sig[:, 2], [f"{name} u0 adjustment"])
     stride_rows = []
     for name, tr in runs:
         for foot in (0, 1):
@@ -131,9 +125,10 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
                      ["walker", "foot", "start_time", "period", "length", "stance_time", "speed"], stride_rows)
     summary["files"]["strides"] = "strides.csv"
     if scn.output.rerun:
-        from .rerun_log import write_recording
+        from .rerun_log import coupling_series, write_recording
 
-        write_recording(out_dir / f"{scn.name}.rrd", scn.name, runs, terrain, coupling_signals)
+        series = coupling_series(system.signals) if scn.coupling is not None else None
+        write_recording(out_dir / f"{scn.name}.rrd", scn.name, runs, terrain, series)
         summary["files"]["rerun"] = f"{scn.name}.rrd"
     if scn.output.figures:
         t_last = max(tr.t[-1] for _, tr in runs)
