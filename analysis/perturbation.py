@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from . import gait
@@ -46,6 +44,3 @@ def recovery(tr, push_start: float, tol: float = RECOVERY_TOL, n_ref: int = 6) -
     out["recovery_time"] = float(t_back - push_start)
     return out
 
-
-def _num(v):
-    return None if v is None or (isinstance(v, float) and not math.isfinite(v)) else v

@@ -101,7 +101,7 @@ def _coupling_inputs(t, Y, status, BASE, DRIVE, LAST_TD, VS, listener, source, p
 
 
 @njit(cache=True, error_model="numpy")
-def simulate_coupled(Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, t0, dt, n_steps, step0,
+def simulate_coupled(Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, dt, n_steps, step0,
                      record_every, method, locate, fall_height, tcode, tp, px, py, EVENTS, REC, n_rec,
                      listener, source, pulse_gain, tonic_gain, offset, targets, cp, LAST_TD, VS,
                      CREC, n_crec):
@@ -186,11 +186,11 @@ class CoupledSystem:
     def names(self):
         return [w.name for w in self.walkers]
 
-    def _stepper(self, Y, ANC, ACT, P, DRIVE, EXT, status, n_ev, T, t0, dt, n_steps, step0,
+    def _stepper(self, Y, ANC, ACT, P, DRIVE, EXT, status, n_ev, T, dt, n_steps, step0,
                  record_every, method, locate, fall_height, tcode, tp, px, py, EVENTS, REC, n_rec):
         CREC = np.empty((len(self.walkers), n_steps // record_every + 2, 1 + NCSIG))
         n_crec = np.zeros(len(self.walkers), dtype=np.int64)
-        done = simulate_coupled(Y, ANC, ACT, P, DRIVE, EXT, status, n_ev, T, t0, dt, n_steps, step0,
+        done = simulate_coupled(Y, ANC, ACT, P, DRIVE, EXT, status, n_ev, T, dt, n_steps, step0,
                                 record_every, method, locate, fall_height, tcode, tp, px, py, EVENTS,
                                 REC, n_rec, self._listener, self._source, self._pulse_gain,
                                 self._tonic_gain, self._offset, self._targets, self._cp,

@@ -55,7 +55,7 @@ def blueprint(walker_names, coupling: bool) -> rrb.Blueprint:
             rrb.Spatial2DView(origin="/world", name="walkers"),
             rrb.Horizontal(*plots),
             rrb.Horizontal(rrb.TextLogView(origin="/events", name="gait events"),
-                           rrb.TimeSeriesView(origin="/signals", contents=[f"/signals/*/u0"], name="u0 of all walkers")),
+                           rrb.TimeSeriesView(origin="/signals", contents=["/signals/*/u0"], name="u0 of all walkers")),
             row_shares=[3, 2, 1],
         ),
         collapse_panels=True,

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from analysis import chaos
-from walkers import ParamChange, Walker, WalkerParams
+from walkers import ParamChange, Walker
 
 
 def _rk4(f, y, T, dt):

@@ -512,7 +512,7 @@ def walker_step(w, s, t, dt, step0, record_every, method, locate, fall_height,
 
 
 @njit(cache=True, error_model="numpy")
-def simulate(Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, t0, dt, n_steps, step0, record_every,
+def simulate(Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, dt, n_steps, step0, record_every,
              method, locate, fall_height, tcode, tp, px, py, EVENTS, REC, n_rec):
     """Advance N independent walkers in lockstep by n_steps steps of dt.
 

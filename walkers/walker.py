@@ -3,7 +3,6 @@ advanced by the compiled kernel; ``run_lockstep`` advances several in one kernel
 
 from __future__ import annotations
 
-import time as _time
 from typing import Callable, Sequence
 
 import numpy as np
@@ -169,7 +168,7 @@ def run_lockstep(walkers: Sequence[Walker], duration: float, progress: Callable 
             EVENTS = np.empty((nw, int(64 * n_steps * dt) + 64, kernel.NEVCOL))
             n_rec = np.zeros(nw, dtype=np.int64)
             n_ev = np.zeros(nw, dtype=np.int64)
-            done = stepper(Y, ANC, ACT, P, DRIVE, EXT, status, n_ev, T, step_now * dt, dt, n_steps,
+            done = stepper(Y, ANC, ACT, P, DRIVE, EXT, status, n_ev, T, dt, n_steps,
                            step_now, record_every, method, locate, fall_height, tcode, tp, px, py,
                            EVENTS, REC, n_rec)
             step_now += done
