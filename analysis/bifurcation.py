@@ -76,3 +76,26 @@ def hysteresis_plot(records, pname, path, title=""):
     axes[-1].set_xlabel(pname + ("  (dotted: fell)" if fell else ""))
     fig.suptitle(title or f"gait against {pname}")
     return _save(fig, path)
+
+
+def bifurcation_diagram(records, pname, path, title=""):
+    """Every stride length of each held value's analysis window against the parameter: one
+    dot per value for a period-1 gait, k for period-k, a smear for quasi-periodic or chaotic."""
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for direction, style in (("down", dict(mfc="white", color="#d23c28", label="going down")),
+                             ("up", dict(color="#285ad2", label="going up"))):
+        xs, ys = [], []
+        for r in records:
+            if r["direction"] != direction or r["status"] != "ok" or not r.get("stride_lengths"):
+                continue
+            vals = [float(v) for v in r["stride_lengths"].split()]
+            xs += [float(r[pname])] * len(vals)
+            ys += vals
+        if xs:
+            ax.plot(xs, ys, "o", ms=3, ls="none", **style)
+    ax.set_xlabel(pname)
+    ax.set_ylabel("stride length (m)")
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8)
+    ax.set_title(title or f"stride length against {pname}")
+    return _save(fig, path)

@@ -8,7 +8,7 @@ import pickle
 from pathlib import Path
 
 from analysis import gait, sync
-from analysis.bifurcation import headline, hysteresis_plot
+from analysis.bifurcation import bifurcation_diagram, headline, hysteresis_plot
 from coupling import CoupledSystem
 
 from .outputs import atomic_write_bytes, atomic_write_json
@@ -54,7 +54,7 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
     wi, pname = _target(sw)
     points = _grid(sw)
     names = [w.name for w in base.walkers]
-    header = ["index", pname, "direction"] + list(GAIT_KEYS)
+    header = ["index", pname, "direction"] + list(GAIT_KEYS) + ["stride_lengths"]
     if len(names) > 1:
         header += [f"sync.{k}" for k in SYNC_KEYS]
     rows = RowsFile(out_dir / "rows.csv", header)
@@ -90,7 +90,10 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
                 t0 = walker.state.t
                 system.run(hold)
                 s = gait.summary(walker.trajectory, t0 + 0.5 * hold, t0 + hold)
-                row = {pname: value, "direction": direction, **{k: s[k] for k in GAIT_KEYS}}
+                st = gait.strides(walker.trajectory, 0)
+                st = st[(st[:, 0] >= t0 + 0.5 * hold) & (st[:, 0] + st[:, 1] <= t0 + hold)]
+                row = {pname: value, "direction": direction, **{k: s[k] for k in GAIT_KEYS},
+                       "stride_lengths": " ".join(f"{v:.6f}" for v in st[:, 2])}
                 if len(names) > 1:
                     pair = sync.pair_sync(system.walkers[0].trajectory, system.walkers[1].trajectory,
                                           t0 + 0.5 * hold, t0 + hold)
@@ -111,6 +114,8 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
                "hold": hold, **headline(records, pname)}
     if summary["complete"]:
         hysteresis_plot(records, pname, out_dir / "bifurcation.png", title=sw.name)
+        bifurcation_diagram(records, pname, out_dir / "bifurcation_diagram.png", title=sw.name)
         summary["figure"] = "bifurcation.png"
+        summary["diagram"] = "bifurcation_diagram.png"
     atomic_write_json(out_dir / "summary.json", summary)
     return summary

@@ -20,6 +20,7 @@ def test_standard_walk_figures(standard_walk):
     assert 0.08 <= s["double_support"] <= 0.16
     assert s["flight"] == 0.0 and s["gait"] == "walk"
     assert s["duty_factor"] == pytest.approx(0.56, abs=0.02)
+    assert standard_walk.t[-1] >= 119.9  # walked the whole 120 s without falling
     hip = standard_walk.q[standard_walk.t > 30, 1]
     assert 0.97 < hip.min() and hip.max() < 1.08
 
@@ -37,8 +38,15 @@ def test_converges_within_a_few_steps(standard_walk):
     assert first_ok <= 8, f"steps stay within 3% of the limit cycle only from step {first_ok}"
 
 
+def test_runge_kutta_gill_gives_the_same_gait(standard_walk):
+    gill = gait.summary(Walker(method="gill").run(60.0), 30.0, 60.0)
+    rk4 = gait.summary(standard_walk, 30.0, 60.0)
+    for key in ("speed", "stride_length", "stride_period"):
+        assert gill[key] == pytest.approx(rk4[key], rel=1e-3)
+
+
 def test_other_leg_in_front_same_gait(standard_walk):
-    left = gait.summary(Walker(start=Start(lead="left")).run(60.0))
+    left = gait.summary(Walker(start=Start(lead="left")).run(120.0))
     right = gait.summary(standard_walk)
     for key in ("speed", "stride_length", "stride_period", "double_support"):
         assert left[key] == pytest.approx(right[key], rel=1e-3)

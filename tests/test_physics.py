@@ -74,7 +74,7 @@ def test_energy_check_sees_dissipation():
 
 
 def test_reduced_coordinates_keep_joints_together(standard_walk):
-    """Over the whole walk the 14 coordinates satisfy the joint constraints (reduced
+    """Over the whole 120 s walk the 14 coordinates satisfy the joint constraints (reduced
     coordinates: no drift by construction)."""
     assert standard_walk.residual.max() < 1e-12
 

@@ -42,7 +42,10 @@ def test_small_continuation_finds_hysteresis(tmp_path):
                             if r["direction"] == direction and r["gait"] == gait)
             for (u_a, L_a, T_a), (u_b, L_b, T_b) in zip(branch, branch[1:]):
                 assert L_b > L_a and T_b < T_a, (direction, gait, branch)
-    assert (tmp_path / "bifurcation.png").exists()
+    assert (tmp_path / "bifurcation.png").exists() and (tmp_path / "bifurcation_diagram.png").exists()
+    rows = list(csv.DictReader(open(tmp_path / "rows.csv")))
+    ok = [r for r in rows if r["status"] == "ok"]
+    assert ok and all(len(r["stride_lengths"].split()) >= 2 for r in ok)  # every stride kept
 
 
 def test_grid_from_to_step_and_product(tmp_path):
