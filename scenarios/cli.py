@@ -9,12 +9,25 @@ import sys
 EXIT_BAD_INPUT = 2
 
 
+def _note_first_compile():
+    """Say so when the compiled kernel is not cached yet (the first run on a machine)."""
+    from pathlib import Path
+
+    import walkers
+
+    cache = Path(walkers.__file__).parent / "__pycache__"
+    if not list(cache.glob("kernel.simulate-*.nbi")):
+        print("entrain: compiling the simulation kernel — the first run on this machine takes "
+              "about a minute; later runs load it in under a second", file=sys.stderr, flush=True)
+
+
 def _walk(args) -> int:
     from analysis import gait
     from walkers import ParameterError, Start, Walker, WalkerParams
 
     from .progress import Progress
 
+    _note_first_compile()
     try:
         params = WalkerParams(u0=args.u0)
         walker = Walker(params, start=Start(lead=args.lead), dt=args.dt,
@@ -76,6 +89,7 @@ def _run(args) -> int:
     if err:
         return err
     out = Path(args.out) if args.out else Path("runs") / scn.name
+    _note_first_compile()
     if scn.kind == "sweep":
         from .sweep import run_sweep
 
