@@ -18,7 +18,7 @@ def _note_first_compile():
     cache = Path(walkers.__file__).parent / "__pycache__"
     if not list(cache.glob("kernel.simulate-*.nbi")):
         print("entrain: compiling the simulation kernel — the first run on this machine takes "
-              "about a minute; later runs load it in under a second", file=sys.stderr, flush=True)
+              "10-20 s; later runs load it in under a second", file=sys.stderr, flush=True)
 
 
 def _walk(args) -> int:

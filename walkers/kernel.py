@@ -305,30 +305,21 @@ def rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, dy, aux):
         dy[6 + i] = a[i]
 
 
-# the same function inlined into the RK4 stages (saves the call overhead of its twelve array
-# arguments, ~15% of a step); the Gill path and outside callers use the plain one, which keeps
-# the cold compile short
-_rhs_inlined = njit(cache=True, error_model="numpy", inline="always")(rhs.py_func)
-
-
 @njit(cache=True, error_model="numpy")
 def step(y, h, method, p, drive, ext, anc, active, tcode, tp, px, py, out, k, tmp, aux):
     """One Runge–Kutta step of size h from y into out. k: (4, NSTATE) scratch, tmp: NSTATE."""
     n = y.shape[0]
-    if method == RK4:
-        _rhs_inlined(y, p, drive, ext, anc, active, tcode, tp, px, py, k[0], aux)
-    else:
-        rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, k[0], aux)
+    rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, k[0], aux)
     if method == RK4:
         for i in range(n):
             tmp[i] = y[i] + 0.5 * h * k[0, i]
-        _rhs_inlined(tmp, p, drive, ext, anc, active, tcode, tp, px, py, k[1], aux)
+        rhs(tmp, p, drive, ext, anc, active, tcode, tp, px, py, k[1], aux)
         for i in range(n):
             tmp[i] = y[i] + 0.5 * h * k[1, i]
-        _rhs_inlined(tmp, p, drive, ext, anc, active, tcode, tp, px, py, k[2], aux)
+        rhs(tmp, p, drive, ext, anc, active, tcode, tp, px, py, k[2], aux)
         for i in range(n):
             tmp[i] = y[i] + h * k[2, i]
-        _rhs_inlined(tmp, p, drive, ext, anc, active, tcode, tp, px, py, k[3], aux)
+        rhs(tmp, p, drive, ext, anc, active, tcode, tp, px, py, k[3], aux)
         for i in range(n):
             out[i] = y[i] + h * (k[0, i] + 2.0 * (k[1, i] + k[2, i]) + k[3, i]) / 6.0
     else:  # Runge–Kutta–Gill
