@@ -305,6 +305,8 @@ def rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, dy, aux):
         dy[6 + i] = a[i]
 
 
+# (Tried: inlining rhs into the stages makes one walker ~15% faster but the coupled loop ~30%
+# slower and the cold compile 2.5x longer; kept as calls.)
 @njit(cache=True, error_model="numpy")
 def step(y, h, method, p, drive, ext, anc, active, tcode, tp, px, py, out, k, tmp, aux):
     """One Runge–Kutta step of size h from y into out. k: (4, NSTATE) scratch, tmp: NSTATE."""
