@@ -12,21 +12,13 @@ import tempfile
 import time
 from pathlib import Path
 
+from common import median_seconds, print_table
 from coupling import CoupledSystem, Coupling, chain
 from scenarios.runner import run_scenario
 from scenarios.schema import load_scenario
 from walkers import Start, Walker, run_lockstep
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def _median(fn, repeats):
-    out = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t)
-    return statistics.median(out)
 
 
 def _coupled(n, duration):
@@ -43,14 +35,14 @@ def main(argv=None):
     run_lockstep([Walker()], 0.01)
     dur = 20.0
     rows = []
-    t_one = _median(lambda: Walker().run(dur), args.repeats)
+    t_one = median_seconds(lambda: Walker().run(dur), args.repeats)
     rows.append(("one walker, uncoupled", f"{dur / t_one:.0f} sim-s/s"))
-    t_two_free = _median(lambda: run_lockstep([Walker(name="a"), Walker(name="b")], dur), args.repeats)
+    t_two_free = median_seconds(lambda: run_lockstep([Walker(name="a"), Walker(name="b")], dur), args.repeats)
     rows.append(("two walkers, uncoupled, lockstep", f"{dur / t_two_free:.0f} sim-s/s"))
-    t_two = _median(lambda: _coupled(2, dur), args.repeats)
+    t_two = median_seconds(lambda: _coupled(2, dur), args.repeats)
     rows.append(("two walkers, coupled (pulse + tonic)", f"{dur / t_two:.0f} sim-s/s"))
     rows.append(("coupling overhead vs uncoupled pair", f"{100 * (t_two / t_two_free - 1):+.0f} %"))
-    t_four = _median(lambda: _coupled(4, dur), args.repeats)
+    t_four = median_seconds(lambda: _coupled(4, dur), args.repeats)
     rows.append(("four walkers, chain-coupled", f"{dur / t_four:.0f} sim-s/s"))
 
     scn = load_scenario(ROOT / "scenarios" / "examples" / "side_by_side.yaml")
@@ -71,10 +63,7 @@ def main(argv=None):
     rows.append(("side_by_side, 60 s, Rerun off", f"{t_off:.2f} s"))
     rows.append(("side_by_side, 60 s, Rerun on (log_rate 100 Hz)", f"{t_on:.2f} s"))
     rows.append(("Rerun logging overhead", f"{100 * (t_on / t_off - 1):+.1f} %"))
-    width = max(len(r[0]) for r in rows)
-    print(f"coupling benchmark — dt = 2.5e-4, {dur:g} s runs, median of {args.repeats}")
-    for name, value in rows:
-        print(f"  {name:<{width}}  {value:>14}")
+    print_table(f"coupling benchmark — dt = 2.5e-4, {dur:g} s runs, median of {args.repeats}", rows, 14)
 
 
 if __name__ == "__main__":

@@ -14,7 +14,8 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import time
+
+from common import median_seconds, print_table
 
 _SNIPPET = "import time; t=time.perf_counter(); from walkers import Walker; Walker().run(0.01); print(time.perf_counter()-t)"
 
@@ -23,15 +24,6 @@ def _child_seconds(cache_dir: str) -> float:
     env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
     out = subprocess.run([sys.executable, "-c", _SNIPPET], env=env, capture_output=True, text=True, check=True)
     return float(out.stdout.strip().splitlines()[-1])
-
-
-def _median_time(fn, repeats):
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
 
 
 def main(argv=None):
@@ -46,18 +38,19 @@ def main(argv=None):
 
     from walkers import Flat, Start, Walker, WalkerParams, reference
 
-    Walker().run(0.01)
-    Walker(locate_events=True).run(0.01)
+    Walker().run(2.0)  # warm up (caches, clock) before timing
+    Walker(locate_events=True).run(2.0)
     dur = args.duration
-    t_plain = _median_time(lambda: Walker().run(dur), args.repeats)
-    t_loc = _median_time(lambda: Walker(locate_events=True).run(dur), args.repeats)
+    t_plain = median_seconds(lambda: Walker().run(dur), args.repeats)
+    t_loc = median_seconds(lambda: Walker(locate_events=True).run(dur), args.repeats)
     dt = 2.5e-4
     n_steps = dur / dt
     us_step = 1e6 * t_plain / n_steps
 
     # the readable reference (numpy eq. 3 + Baumgarte), RK4 at the same dt, a short stretch
     ref_dur = 0.1
-    t_ref = _median_time(lambda: reference.simulate_reference(WalkerParams(), Flat(), Start(), ref_dur, dt),
+    reference.simulate_reference(WalkerParams(), Flat(), Start(), 0.001, dt)  # warm-up (compiles rhs for it)
+    t_ref = median_seconds(lambda: reference.simulate_reference(WalkerParams(), Flat(), Start(), ref_dur, dt),
                          max(1, args.repeats // 2))
     us_step_ref = 1e6 * t_ref / (ref_dur / dt)
 
@@ -71,10 +64,7 @@ def main(argv=None):
         ("compile, cold cache (new process: import + compile + 0.01 s)", f"{cold:.2f} s"),
         ("load, warm cache (new process: import + load + 0.01 s)", f"{warm:.2f} s"),
     ]
-    width = max(len(r[0]) for r in rows)
-    print(f"walker benchmark — dt = {dt}, {dur:g} s walks, median of {args.repeats}")
-    for name, value in rows:
-        print(f"  {name:<{width}}  {value:>10}")
+    print_table(f"walker benchmark — dt = {dt}, {dur:g} s walks, median of {args.repeats}", rows, 10)
 
 
 if __name__ == "__main__":
