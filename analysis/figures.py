@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from walkers.kinematics import coordinates  # noqa: E402
+from walkers.kinematics import coordinates, joints  # noqa: E402
 
 RIGHT, LEFT = "#d23c28", "#285ad2"
 
@@ -26,19 +26,6 @@ def _save(fig, path):
     return path
 
 
-def leg_points(tr, idx):
-    """(hip, right knee, right ankle, left knee, left ankle) positions at sample indices idx."""
-    x = coordinates(tr.q[idx], tr.params.body)
-    b = tr.params.body
-    hip = x[:, 0:2]
-    out = [hip]
-    for thigh, shank in ((2, 8), (5, 11)):
-        knee = np.c_[x[:, thigh] + 0.5 * b.l1 * np.cos(x[:, thigh + 2]), x[:, thigh + 1] - 0.5 * b.l1 * np.sin(x[:, thigh + 2])]
-        ank = np.c_[x[:, shank] + 0.5 * b.l2 * np.cos(x[:, shank + 2]), x[:, shank + 1] - 0.5 * b.l2 * np.sin(x[:, shank + 2])]
-        out += [knee, ank]
-    return out
-
-
 def draw_sticks(ax, tr, t_from, t_to, every=0.1, y_offset=0.0, terrain=None, alpha=0.8):
     """Stick figures of one walker every ``every`` seconds in [t_from, t_to], at their positions."""
     times = np.arange(t_from, t_to + 1e-9, every)
@@ -46,7 +33,7 @@ def draw_sticks(ax, tr, t_from, t_to, every=0.1, y_offset=0.0, terrain=None, alp
     if not len(times):
         return
     idx = np.array([tr.sample_at(t) for t in times])
-    hip, kr, ar, kl, al = leg_points(tr, idx)
+    hip, kr, ar, kl, al = np.moveaxis(joints(tr.q[idx], tr.params.body), -2, 0)
     off = np.array([0.0, y_offset])
     for i in range(len(idx)):
         for knee, ank, c in ((kl, al, LEFT), (kr, ar, RIGHT)):

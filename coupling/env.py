@@ -267,7 +267,7 @@ class EntrainEnv(ParallelEnv):
 
 def render_rgb(walkers, width=640, height=240) -> np.ndarray:
     """Stick figures of the walkers (one row each), as an (H, W, 3) uint8 image."""
-    from analysis.figures import leg_points
+    from walkers.kinematics import joints
 
     img = np.full((height, width, 3), 255, dtype=np.uint8)
     n = len(walkers)
@@ -282,11 +282,7 @@ def render_rgb(walkers, width=640, height=240) -> np.ndarray:
     for row, w in enumerate(walkers):
         y0 = row_h * (row + 1) - 4
         img[min(height - 1, y0), :] = (120, 120, 120)
-        from walkers.trajectory import Trajectory
-
-        tr = Trajectory(w.params, w.dt)
-        tr.append(np.concatenate([[w.state.t], w.state.y, np.zeros(22)])[None, :], np.zeros((0, 41)))
-        hip, kr, ar, kl, al = (a[0] for a in leg_points(tr, np.array([0])))
+        hip, kr, ar, kl, al = joints(w.state.y[:6], w.params.body)
         for (knee, ank), c in zip(((kr, ar), (kl, al)), colors):
             for a, b in ((hip, knee), (knee, ank)):
                 pa, pb = to_px(a, row), to_px(b, row)

@@ -22,7 +22,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from walkers.kinematics import coordinates
+from walkers.kinematics import coordinates, joints
 
 RIGHT, LEFT = (220, 60, 40), (40, 90, 220)
 
@@ -98,15 +98,9 @@ def write_recording(path: Path, name: str, runs, terrain, coupling_signals: dict
 def _log_walker(rec, wname, tr):
     t = tr.t
     x = coordinates(tr.q, tr.params.body)
-    body = tr.params.body
-    hip = x[:, 0:2]
-    legs = {}
-    for side, (thigh, shank) in (("right", (2, 8)), ("left", (5, 11))):
-        knee = np.c_[x[:, thigh] + 0.5 * body.l1 * np.cos(x[:, thigh + 2]),
-                     x[:, thigh + 1] - 0.5 * body.l1 * np.sin(x[:, thigh + 2])]
-        ank = np.c_[x[:, shank] + 0.5 * body.l2 * np.cos(x[:, shank + 2]),
-                    x[:, shank + 1] - 0.5 * body.l2 * np.sin(x[:, shank + 2])]
-        legs[side] = np.stack([hip, knee, ank], axis=1)
+    jp = joints(tr.q, tr.params.body)
+    hip = jp[:, 0]
+    legs = {"right": jp[:, [0, 1, 2]], "left": jp[:, [0, 3, 4]]}  # hip -> knee -> ankle
     idx = _time(t)
     for side, color in (("right", RIGHT), ("left", LEFT)):
         rec.log(f"world/{wname}/{side}_leg", rr.LineStrips2D.from_fields(colors=[color], radii=[0.02]), static=True)
@@ -115,7 +109,7 @@ def _log_walker(rec, wname, tr):
     rec.log(f"world/{wname}/trunk", rr.Points2D.from_fields(radii=[0.06], colors=[(30, 30, 30)],
                                                             labels=[wname], show_labels=[True]), static=True)
     rec.send_columns(f"world/{wname}/trunk", indexes=idx, columns=rr.Points2D.columns(positions=_flip(hip)))
-    ankles = np.stack([legs["right"][:, 2], legs["left"][:, 2]], axis=1).reshape(-1, 2)
+    ankles = jp[:, [2, 4]].reshape(-1, 2)
     down = tr.contact.reshape(-1)
     colors = np.where(down[:, None], np.array([[30, 200, 60, 255]]), np.array([[160, 160, 160, 120]])).astype(np.uint8)
     radii = np.where(down, 0.05, 0.025).astype(np.float32)

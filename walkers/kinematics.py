@@ -86,12 +86,20 @@ def constraint_residual(x, body: Body):
     ], axis=-1)
 
 
-def ankles(q, body: Body):
-    """Ankle positions (..., 2 feet, 2) from q: [right (x, y), left (x, y)]."""
+def joints(q, body: Body):
+    """Joint positions (..., 5, 2) from q: hip, right knee, right ankle, left knee, left ankle."""
     q = np.asarray(q, dtype=float)
     X, Y, tR, tL, sR, sL = np.moveaxis(q, -1, 0)
-    out = np.empty(q.shape[:-1] + (2, 2))
+    out = np.empty(q.shape[:-1] + (5, 2))
+    out[..., 0, 0], out[..., 0, 1] = X, Y
     for k, (t, s) in enumerate(((tR, sR), (tL, sL))):
-        out[..., k, 0] = X + body.l1 * np.cos(t) + body.l2 * np.cos(s)
-        out[..., k, 1] = Y - body.l1 * np.sin(t) - body.l2 * np.sin(s)
+        knee_x, knee_y = X + body.l1 * np.cos(t), Y - body.l1 * np.sin(t)
+        out[..., 1 + 2 * k, 0], out[..., 1 + 2 * k, 1] = knee_x, knee_y
+        out[..., 2 + 2 * k, 0] = knee_x + body.l2 * np.cos(s)
+        out[..., 2 + 2 * k, 1] = knee_y - body.l2 * np.sin(s)
     return out
+
+
+def ankles(q, body: Body):
+    """Ankle positions (..., 2 feet, 2) from q: [right (x, y), left (x, y)]."""
+    return joints(q, body)[..., [2, 4], :]
