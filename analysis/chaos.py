@@ -68,6 +68,9 @@ def continuous_coordinates(walker):
     return np.arange(first, NSEC)
 
 
+SECTION_DEPTH = 1e-10  # m below the floor: in contact for the first step without doubt
+
+
 def _walker_state(z, walker):
     """Back from a section vector to a WalkerState, the right foot just down (on flat ground
     at hip x = 0)."""
@@ -80,7 +83,10 @@ def _walker_state(z, walker):
 
     feet = ankles(y[:6], walker.params.body)
     xr = feet[0, 0]
-    y[1] -= feet[0, 1] - walker.terrain.height(xr)  # on the section: the right ankle on the floor
+    # on the section: the right ankle a hair below the floor, as a located touchdown leaves it.
+    # Exactly on it, rounding decides whether the first RK stage feels the ground's damping
+    # (~300 N), which made the stride map jump by ~5e-4 at random (the old Lyapunov bias).
+    y[1] -= feet[0, 1] - walker.terrain.height(xr) + SECTION_DEPTH
     anchors = np.array([xr, walker.terrain.height(xr), y[0] + z[kernel.NSTATE], z[kernel.NSTATE + 1]])
     active = np.array([1, int(round(z[NSEC]))], dtype=np.int64)
     return WalkerState(y, anchors, active, 0.0)
@@ -119,12 +125,9 @@ def section_at_last_touchdown(tr):
     return _section_at(tr.event_rows, tr.events("touchdown", 0)[-1])
 
 
-ANALYSIS_DT = 2.5e-5  # s; see the note below
-FD_EPS = 1e-4
-# Benettin's separation for the walker: at 1e-4 the estimate is dominated by rare jumps of the
-# companion's section state (-0.09/s for the standard walk, whose multipliers give -0.96/s);
-# at 1e-3 it is -0.65/s. Negative either way, but not yet quantitatively right: see README.
-LYAPUNOV_D0 = 1e-3
+ANALYSIS_DT = 1e-4  # s; the copies that measure the dynamics run at this step, events located
+FD_EPS = 1e-5  # finite-difference step of the multipliers (1e-4..1e-6 agree to 1e-3)
+LYAPUNOV_D0 = 1e-6  # Benettin's separation (1e-4 and 1e-6 agree to 1e-4 /s)
 
 
 def floquet_multipliers(walker, z0, k=1, eps=FD_EPS):
@@ -132,11 +135,9 @@ def floquet_multipliers(walker, z0, k=1, eps=FD_EPS):
     each of the continuous section coordinates), largest modulus first. One eigenvalue near 0
     belongs to the direction along the flow (it only shifts the time of arrival).
 
-    Note: with fixed-step RK4 the stride map jumps by the truncation error whenever an event
-    passes a grid point (the contact dynamics are stiff); at dt = 2.5e-4 the jumps are ~1e-4,
-    at 2.5e-5 ~1e-7. Give a walker with dt <= ANALYSIS_DT and eps well above the jumps: at
-    dt = 2.5e-5, eps = 1e-4 reproduces the decay seen in a free run (leading |mu| = 0.32 for
-    the standard walk) while eps = 1e-5, or dt = 1e-4, does not."""
+    The stride map is smooth to below 1e-9 (tests/test_chaos.py): contact is a discrete mode
+    inside the kernel and the section state starts just past the floor, so neither a located
+    lift-off nor the section's own touchdown lets rounding decide whether the ground acts."""
     idx = continuous_coordinates(walker)
     J = np.zeros((len(idx), len(idx)))
     for col, j in enumerate(idx):
@@ -154,37 +155,45 @@ def floquet_multipliers(walker, z0, k=1, eps=FD_EPS):
 
 
 # --- Lyapunov exponents -------------------------------------------------------------------------
-def largest_lyapunov(advance, perturb, separation, state, dim, d0=1e-6, n_iter=200, transient=0, seed=0):
+def largest_lyapunov(advance, perturb, separation, state, dim, d0=1e-6, n_iter=200, transient=0, seed=0,
+                     align=0):
     """Benettin's method: follow a companion d0 away and renormalize after every iteration.
     advance(state) -> (state, elapsed time); perturb(state, d) -> a state at separation d;
     separation(a, b) -> vector of length dim (with neutral directions projected out).
-    Returns (exponent per unit time, running estimates)."""
+    ``transient`` iterations move the state alone first; the first ``align`` renormalized
+    iterations are not counted (the separation turns toward the leading direction then; a
+    random start can grow or shrink many-fold in one iteration, non-normally).
+    Returns (exponent per unit time, running estimates over the counted iterations)."""
     for _ in range(transient):
         state, _ = advance(state)
     d = np.random.default_rng(seed).normal(size=dim)
     companion = perturb(state, d0 * d / np.linalg.norm(d))
     total, elapsed, estimates = 0.0, 0.0, []
-    for _ in range(n_iter):
+    for i in range(align + n_iter):
         start = np.linalg.norm(separation(state, companion))  # = d0 unless perturb projects
         state, dt = advance(state)
         companion, _ = advance(companion)
         d = separation(state, companion)
         dist = np.linalg.norm(d)
-        total += math.log(dist / start)
-        elapsed += dt
-        estimates.append(total / elapsed)
+        if i >= align:
+            total += math.log(dist / start)
+            elapsed += dt
+            estimates.append(total / elapsed)
         companion = perturb(state, d0 * d / dist)
     return estimates[-1], np.array(estimates)
 
 
-def walker_lyapunov(walker, z0, d0=LYAPUNOV_D0, n_strides=100):
-    """Largest Lyapunov exponent (1/s) of a walker's gait, from section state z0 (a right
-    touchdown). Both trajectories run in the full hybrid state (body, neurons, contact anchor);
-    they are compared, and the companion renormalized, at each one's next right touchdown —
-    on the Poincaré section, which removes the direction along the flow, with hip x (the
-    translation on flat ground) left out. Comparing on the section also keeps the separation
-    from being measured across a contact event (a few µs apart, which inflates it ~1000×).
-    As for the multipliers, use dt <= ANALYSIS_DT and d0 above the map's jumps."""
+LYAPUNOV_ALIGN = 5  # strides before the walker's exponent is accumulated
+
+
+def walker_lyapunov(walker, z0, d0=LYAPUNOV_D0, n_strides=100, align=LYAPUNOV_ALIGN, seed=0):
+    """Largest non-trivial Lyapunov exponent (1/s) of a walker's gait, from section state z0
+    (a right touchdown). Both trajectories run in the full hybrid state (body, neurons,
+    contact anchors); they are compared, and the companion renormalized, at each one's own
+    next right touchdown — on the Poincaré section, which projects out the neutral direction
+    along the flow (a shift in time), with hip x (the translation on flat ground) left out.
+    (Comparing at equal times instead would measure the separation across contact events a
+    few µs apart, where the state's derivative jumps.)"""
     idx = continuous_coordinates(walker)
 
     def advance(z):
@@ -199,7 +208,8 @@ def walker_lyapunov(walker, z0, d0=LYAPUNOV_D0, n_strides=100):
         st = _walker_state(out, walker)
         return section_state(st.y, st.anchors, st.active)
 
-    return largest_lyapunov(advance, perturb, lambda a, b: (b - a)[idx], z0, len(idx), d0, n_strides)
+    return largest_lyapunov(advance, perturb, lambda a, b: (b - a)[idx], z0, len(idx), d0, n_strides,
+                            seed=seed, align=align)
 
 
 # --- one gait, three signals ----------------------------------------------------------------------

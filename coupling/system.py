@@ -14,11 +14,15 @@ from typing import Callable, Sequence
 import numpy as np
 from numba import njit
 
-from walkers import kernel
+from walkers import kernel, terrain
+from walkers.jitcache import drop_stale
 from walkers.walker import Walker, run_lockstep
 
+from . import rules
 from .graph import Edge, mutual
 from .rules import RECT, SHAPES, PulseRule, TonicRule, pulse_value, ramp_factor
+
+drop_stale(__file__, kernel.__file__, terrain.__file__, rules.__file__)
 
 NCSIG = 3  # coupling signals recorded per walker: pulse input, u0 adjustment, smoothed speed
 

@@ -48,9 +48,53 @@ def test_default_walk_is_period_1_by_all_three_signals():
     d = chaos.gait_dynamics(w, transient=10.0, n_strides=60, lyapunov_strides=25)
     assert d["gait_class"] == "period-1" and d["period"] == 1
     mods = np.hypot(*np.array(d["floquet_multipliers"]).T)
-    assert mods.max() < 1.0 and 0.2 < mods.max() < 0.5  # a free run decays by ~0.3 per stride
-    assert d["lyapunov_per_s"] < 0
+    assert mods.max() < 1.0 and 0.3 < mods.max() < 0.4  # a free run forgets ~0.36 per stride
+    # the exponent is what the leading multiplier implies: ln|mu| per stride period (1.121 s)
+    assert d["lyapunov_per_s"] == pytest.approx(np.log(mods.max()) / 1.121, abs=0.12)
     assert d["signals_agree"]
+
+
+@pytest.fixture(scope="module")
+def walk_section():
+    """A standard walk after 20 s, and its section state at a right touchdown, at two dt."""
+    base = Walker()
+    base.run(20.0)
+    out = {}
+    for dt in (2.5e-4, 1e-4):
+        w = base.clone(dt=dt, locate_events=True)
+        w.run(5.0)
+        out[dt] = (w, chaos.section_at_last_touchdown(w.trajectory))
+    return out
+
+
+def test_stride_map_is_smooth(walk_section):
+    """The time to the next right touchdown along a line of section states 2e-5 long is a
+    smooth function: no jumps from events meeting grid points or from rounding at contact
+    (these once made it jump by ~4e-6 s at random and biased the Lyapunov exponent)."""
+    w, z0 = walk_section[2.5e-4]
+    idx = chaos.continuous_coordinates(w)
+    d = np.random.default_rng(1).normal(size=len(idx))
+    d /= np.linalg.norm(d)
+    times = []
+    for s in np.linspace(-1e-5, 1e-5, 21):
+        z = z0.copy()
+        z[idx] += s * d
+        times.append(chaos._next_section(w, chaos._walker_state(z, w))[1])
+    assert np.abs(np.diff(times, 2)).max() < 1e-9  # the slope here is ~1e-8 s per step
+
+
+def test_walker_lyapunov_independent_of_dt_and_separation(walk_section):
+    """Benettin on the walker at two dt and two initial separations: the same exponent, and
+    the one the leading Floquet multiplier implies (ln|mu| per stride)."""
+    estimates = {}
+    for dt, (w, z0) in walk_section.items():
+        mu = chaos.floquet_multipliers(w, z0)
+        implied = np.log(np.abs(mu[0])) / 1.121
+        for d0 in (1e-4, 1e-6):
+            estimates[dt, d0] = chaos.walker_lyapunov(w, z0, d0=d0, n_strides=40)[0]
+            assert estimates[dt, d0] == pytest.approx(implied, abs=0.06)
+    values = np.array(list(estimates.values()))
+    assert np.ptp(values) < 0.02, estimates
 
 
 def test_period_2_window_knee_ankle_tau():

@@ -21,8 +21,12 @@ import math
 import numpy as np
 from numba import njit
 
+from . import terrain
+from .jitcache import drop_stale
 from .params import KNEE_STOP_READINGS, HIP_VISCOSITY_FORMS, WalkerParams
 from .terrain import terrain_height
+
+drop_stale(__file__, terrain.__file__)
 
 NSTATE = 36
 NAUX = 10  # ground forces Fg1..Fg4, then torques Tr1..Tr6
@@ -214,7 +218,11 @@ def rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, dy, aux):
     l1, l2, kg, bg = p[P_l1], p[P_l2], p[P_kg], p[P_bg]
     ctR, stR, ctL, stL = math.cos(y[2]), math.sin(y[2]), math.cos(y[3]), math.sin(y[3])
     csR, ssR, csL, ssL = math.cos(y[4]), math.sin(y[4]), math.cos(y[5]), math.sin(y[5])
-    # ground reaction on each ankle (MODEL.md §4)
+    # ground reaction on each ankle (MODEL.md §4). Contact is a discrete mode: the force and
+    # the CPG gates gR, gL follow the foot's flag, which changes only between steps (or at a
+    # located event), never inside one. (Testing the gap at every RK stage instead made the
+    # stage that ends a located lift-off sub-step feel the ground or not by rounding: the
+    # stride map then jumped by ~1e-3 at random.)
     for foot in range(2):
         fx = 0.0
         fy = 0.0
@@ -225,15 +233,14 @@ def rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, dy, aux):
                 ct, st, cs, ss, td, sd = ctL, stL, csL, ssL, y[9], y[11]
             xa = y[0] + l1 * ct + l2 * cs
             ya = y[1] - l1 * st - l2 * ss
-            if ya < terrain_height(xa, tcode, tp, px, py):
-                vxa = y[6] - l1 * st * td - l2 * ss * sd
-                vya = y[7] - l1 * ct * td - l2 * cs * sd
-                fx = -kg * (xa - anc[2 * foot]) - bg * vxa
-                fy = -kg * (ya - anc[2 * foot + 1]) + (bg * -vya if vya < 0.0 else 0.0)
+            vxa = y[6] - l1 * st * td - l2 * ss * sd
+            vya = y[7] - l1 * ct * td - l2 * cs * sd
+            fx = -kg * (xa - anc[2 * foot]) - bg * vxa
+            fy = -kg * (ya - anc[2 * foot + 1]) + (bg * -vya if vya < 0.0 else 0.0)
         aux[2 * foot] = fx
         aux[2 * foot + 1] = fy
-    gR = 1.0 if aux[1] > 0.0 else 0.0
-    gL = 1.0 if aux[3] > 0.0 else 0.0
+    gR = 1.0 if active[0] else 0.0
+    gL = 1.0 if active[1] else 0.0
     # neuron outputs y_i = f(u_i), kept in dy's v-slots until the v-derivatives overwrite them
     yo = dy[24:36]
     for i in range(12):
