@@ -18,6 +18,15 @@ def _f(x):
         return None
 
 
+def _going(records, pname, direction) -> str:
+    """"going up" or "going down": which way the parameter moved on that pass (a grid can
+    run downward, as when continuing u0 down from the walk)."""
+    xs = [_f(r[pname]) for r in records if r["direction"] == direction]
+    xs = [x for x in xs if x is not None]
+    flip = len(xs) > 1 and xs[-1] < xs[0]
+    return ("going down" if flip else "going up") if direction == "up" else ("going up" if flip else "going down")
+
+
 def headline(records, pname: str) -> dict:
     """walk_to_run_<p>: first value going up at which the gait is a run; run_to_walk_<p>: first
     value going down at which it walks again; walk_min_<p>: lowest value at which walking
@@ -45,7 +54,10 @@ def headline(records, pname: str) -> dict:
         f"walk_min_{pname}": min(walks) if walks else None,
         f"run_max_{pname}": max(runs) if runs else None,
         f"coexistence_{pname}": [both[0], both[-1]] if both else None,
+        f"survived_{pname}": [min(walks + runs), max(walks + runs)] if walks + runs else None,
+        f"fell_at_{pname}": [_f(r[pname]) for r in records if r["status"] in ("fell", "diverged")],
         "per_value": [{pname: _f(r[pname]), "direction": r["direction"], "gait": r["gait"] or None,
+                       "period": _f(r.get("period")),
                        "speed": _f(r["speed"]), "stride_length": _f(r["stride_length"]),
                        "stride_period": _f(r["stride_period"]), "fell": r["status"] != "ok"} for r in records],
     }
@@ -55,10 +67,11 @@ def headline(records, pname: str) -> dict:
 def hysteresis_plot(records, pname, path, title=""):
     """Stride length, stride period and speed against the parameter, both directions."""
     fig, axes = plt.subplots(3, 1, figsize=(7, 9), sharex=True)
-    style = {("down", "walk"): dict(marker="o", color="#285ad2", mfc="white", ms=8, label="walk, going down"),
-             ("down", "run"): dict(marker="^", color="#d23c28", mfc="white", ms=8, label="run, going down"),
-             ("up", "walk"): dict(marker="o", color="#285ad2", mfc="#285ad2", ms=4, label="walk, going up"),
-             ("up", "run"): dict(marker="^", color="#d23c28", mfc="#d23c28", ms=4, label="run, going up")}
+    first, back = _going(records, pname, "up"), _going(records, pname, "down")
+    style = {("down", "walk"): dict(marker="o", color="#285ad2", mfc="white", ms=8, label=f"walk, {back}"),
+             ("down", "run"): dict(marker="^", color="#d23c28", mfc="white", ms=8, label=f"run, {back}"),
+             ("up", "walk"): dict(marker="o", color="#285ad2", mfc="#285ad2", ms=4, label=f"walk, {first}"),
+             ("up", "run"): dict(marker="^", color="#d23c28", mfc="#d23c28", ms=4, label=f"run, {first}")}
     for key, st in style.items():
         sel = [r for r in records if r["direction"] == key[0] and r["gait"] == key[1] and r["status"] == "ok"]
         if not sel:
@@ -82,8 +95,8 @@ def bifurcation_diagram(records, pname, path, title=""):
     """Every stride length of each held value's analysis window against the parameter: one
     dot per value for a period-1 gait, k for period-k, a smear for quasi-periodic or chaotic."""
     fig, ax = plt.subplots(figsize=(8, 5))
-    for direction, style in (("down", dict(mfc="white", color="#d23c28", label="going down")),
-                             ("up", dict(color="#285ad2", label="going up"))):
+    for direction, style in (("down", dict(mfc="white", color="#d23c28", label=_going(records, pname, "down"))),
+                             ("up", dict(color="#285ad2", label=_going(records, pname, "up")))):
         xs, ys = [], []
         for r in records:
             if r["direction"] != direction or r["status"] != "ok" or not r.get("stride_lengths"):

@@ -183,7 +183,7 @@ def largest_lyapunov(advance, perturb, separation, state, dim, d0=1e-6, n_iter=2
     return estimates[-1], np.array(estimates)
 
 
-LYAPUNOV_ALIGN = 5  # strides before the walker's exponent is accumulated
+LYAPUNOV_ALIGN = 10  # strides before the walker's exponent is accumulated
 
 
 def walker_lyapunov(walker, z0, d0=LYAPUNOV_D0, n_strides=100, align=LYAPUNOV_ALIGN, seed=0):
@@ -214,7 +214,7 @@ def walker_lyapunov(walker, z0, d0=LYAPUNOV_D0, n_strides=100, align=LYAPUNOV_AL
 
 # --- one gait, three signals ----------------------------------------------------------------------
 def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAPUNOV_D0,
-                  lyapunov_strides=40):
+                  lyapunov_strides=200):
     """Classify the gait a walker is on (from its current state; a copy runs at ``dt`` with
     located events): recurrence over ``n_strides`` after ``transient`` s, Floquet multipliers
     of the k-stride map (k = the period found, else 1) and the largest Lyapunov exponent.
@@ -244,19 +244,22 @@ def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAP
 
 
 # --- classification -------------------------------------------------------------------------------
-LYAP_ZERO = 0.1  # 1/s: |exponent| below this counts as zero (the estimator's bias, see README)
+LYAP_ZERO = 0.05  # 1/s: |exponent| below this counts as zero (200 strides resolve ~0.02/s)
+UNIT_CIRCLE_TOL = 1e-3  # finite-difference multipliers this close to 1 count as on the circle
 
 
 def classify(period, multipliers, lyapunov_per_s, lyap_tol=LYAP_ZERO):
-    """Gait class from the three signals: period-k (recurrence finds k, every multiplier but
-    the flow's inside the unit circle, exponent < 0), quasi-periodic (no period, exponent ≈ 0),
-    chaotic (no period, exponent > 0, a multiplier outside the circle). For an aperiodic
-    orbit the multipliers at one touchdown are not invariants, so a quasi-periodic class
-    rests on the other two. Returns (class, whether the signals agree)."""
+    """Gait class from the three signals: period-k (recurrence finds k; every multiplier but
+    the flow's inside the unit circle, up to the differences' accuracy; exponent not
+    positive), quasi-periodic (no period, exponent ≈ 0), chaotic (no period, exponent > 0, a
+    multiplier outside the circle). A weakly attracting cycle (a multiplier near 1, as for a
+    gait locked to a floor) has an exponent ≈ 0 that the estimate cannot sign; it counts as
+    agreeing. For an aperiodic orbit the multipliers at one touchdown are not invariants, so a
+    quasi-periodic class rests on the other two. Returns (class, whether the signals agree)."""
     mods = np.sort(np.abs(multipliers))[::-1]
     lead = mods[0] if len(mods) else math.nan  # the caller leaves out the flow's ~0
     if period is not None:
-        agree = lead < 1.0 and lyapunov_per_s < 0
+        agree = lead < 1.0 + UNIT_CIRCLE_TOL and lyapunov_per_s < lyap_tol
         return f"period-{period}", bool(agree)
     if lyapunov_per_s > lyap_tol:
         return "chaotic", bool(lead > 1.0)

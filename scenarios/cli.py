@@ -68,6 +68,13 @@ def _load(path):
         return None, EXIT_BAD_INPUT
 
 
+def _describe(scn) -> str:
+    if scn.kind == "sweep":
+        axes = ", ".join(f"{v.column} ({len(v.grid())} values)" for v in scn.vary)
+        return f"{scn.mode} sweep '{scn.name}' over {axes}"
+    return f"{scn.kind} '{scn.name}', {len(scn.walkers)} walker(s), {scn.duration} s"
+
+
 def _validate(args) -> int:
     status = 0
     for path in args.files:
@@ -75,7 +82,7 @@ def _validate(args) -> int:
         if err:
             status = err
         else:
-            print(f"{path}: ok ({scn.kind} '{scn.name}', {len(scn.walkers)} walker(s), {scn.duration} s)")
+            print(f"{path}: ok ({_describe(scn)})")
     return status
 
 

@@ -8,6 +8,7 @@ import pickle
 from pathlib import Path
 
 from analysis import gait, sync
+from analysis.chaos import recurrence_period
 from analysis.bifurcation import bifurcation_diagram, headline, hysteresis_plot
 from coupling import CoupledSystem
 
@@ -29,20 +30,41 @@ def _grid(sw):
 
 
 def _target(sw):
+    """(walker index, parameter name) for a walker parameter; (None, field) for the terrain's."""
     parts = sw.vary[0].paths[0].split(".")
+    if parts[0] == "terrain":
+        return None, parts[1]
     return int(parts[1]), ("u0" if parts[2] == "u0" else parts[3])
+
+
+def _set_value(system, wi, pname, value):
+    """Set the continued parameter: one walker's, or the floor under all of them (continued
+    at the first walker's hip, see Terrain.continued)."""
+    if wi is None:
+        w0 = system.walkers[0]
+        terrain = w0.terrain.continued(pname, value, float(w0.state.y[0]))
+        for w in system.walkers:
+            w.terrain = terrain
+    else:
+        system.walkers[wi].params = system.walkers[wi].params.with_overrides({pname: value})
+
+
+def _value_in(snap, wi, pname):
+    return float(getattr(snap["terrain"], pname) if wi is None else snap["walkers"][wi][2].get(pname))
 
 
 def _snapshot(system) -> dict:
     return {"walkers": [(w.state.copy(), w.status, w.params, w.trajectory.status, w.trajectory.fall_time,
                          w.trajectory.reason) for w in system.walkers],
-            "last_td": system._last_td.copy(), "vs": system._vs.copy()}
+            "last_td": system._last_td.copy(), "vs": system._vs.copy(), "terrain": system.walkers[0].terrain}
 
 
 def _restore(system, snap):
     for w, (state, status, params, tstatus, ftime, reason) in zip(system.walkers, snap["walkers"]):
         w.state, w.status, w.params = state.copy(), status, params
         w.trajectory = Trajectory(w.params, w.dt, status=tstatus, fall_time=ftime, reason=reason)
+    for w in system.walkers:
+        w.terrain = snap["terrain"]
     system._last_td[:] = snap["last_td"]
     system._vs[:] = snap["vs"]
 
@@ -54,13 +76,13 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
     wi, pname = _target(sw)
     points = _grid(sw)
     names = [w.name for w in base.walkers]
-    header = ["index", pname, "direction"] + list(GAIT_KEYS) + ["stride_lengths"]
+    header = ["index", pname, "direction"] + list(GAIT_KEYS) + ["period", "stride_lengths"]
     if len(names) > 1:
         header += [f"sync.{k}" for k in SYNC_KEYS]
     rows = RowsFile(out_dir / "rows.csv", header)
     snap_path = out_dir / "snapshot.pkl"
     system = CoupledSystem(build_walkers(base), build_coupling(base))
-    walker = system.walkers[wi]
+    walker = system.walkers[wi or 0]  # the one analysed
     hold = sw.continuation.hold
     state = {"good": None, "last": None}
     if rows.rows and snap_path.exists():
@@ -80,11 +102,11 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
             first_down = direction == "down" and (idx == 0 or points[idx - 1][1] == "up")
             if first_down and not all(w.running for w in system.walkers):
                 _restore(system, state["good"])  # come back down from the last state that stood
-            top_reached = float(state["good"]["walkers"][wi][2].get(pname))
+            top_reached = _value_in(state["good"], wi, pname)
             if not all(w.running for w in system.walkers) or (direction == "down" and value >= top_reached):
                 rows.add(idx, {pname: value, "direction": direction, "status": "not_reached"})
             else:
-                walker.params = walker.params.with_overrides({pname: value})
+                _set_value(system, wi, pname, value)
                 for w in system.walkers:  # analyse this hold only
                     w.trajectory = Trajectory(w.params, w.dt)
                 t0 = walker.state.t
@@ -93,6 +115,7 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
                 st = gait.strides(walker.trajectory, 0)
                 st = st[(st[:, 0] >= t0 + 0.5 * hold) & (st[:, 0] + st[:, 1] <= t0 + hold)]
                 row = {pname: value, "direction": direction, **{k: s[k] for k in GAIT_KEYS},
+                       "period": recurrence_period(st[:, 2]) if len(st) >= 4 else None,
                        "stride_lengths": " ".join(f"{v:.6f}" for v in st[:, 2])}
                 if len(names) > 1:
                     pair = sync.pair_sync(system.walkers[0].trajectory, system.walkers[1].trajectory,

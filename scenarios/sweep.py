@@ -178,10 +178,13 @@ def sweep_problems(sw: Sweep) -> list[tuple[tuple, str]]:
                 break
         if sw.mode == "continuation":
             parts = v.paths[0].split(".")
-            if not (parts[0] == "walkers" and len(parts) >= 3 and
-                    ((len(parts) == 3 and parts[2] == "u0") or (len(parts) == 4 and parts[2] == "params"))):
+            walker_param = parts[0] == "walkers" and len(parts) >= 3 and (
+                (len(parts) == 3 and parts[2] == "u0") or (len(parts) == 4 and parts[2] == "params"))
+            terrain_param = len(parts) == 2 and parts[0] == "terrain" and parts[1] not in ("type", "start", "seed")
+            if not (walker_param or terrain_param):
                 problems.append((("vary", i, "path"), "continuation varies a walker parameter "
-                                 f"(walkers.N.u0 or walkers.N.params.NAME), not {v.path!r}"))
+                                 "(walkers.N.u0 or walkers.N.params.NAME) or a terrain parameter "
+                                 f"(terrain.NAME, e.g. terrain.amplitude), not {v.path!r}"))
             elif len(v.paths) > 1:
                 problems.append((("vary", i, "path"), "continuation varies one path"))
     return problems

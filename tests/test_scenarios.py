@@ -33,6 +33,13 @@ def test_examples_exist():
             "sinusoid_long", "running"} <= names
 
 
+def test_cli_validates_every_example():
+    proc = subprocess.run([sys.executable, "-m", "scenarios.cli", "validate", *map(str, EXAMPLES)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
+    assert sum(": ok (" in line for line in proc.stdout.splitlines()) == len(EXAMPLES)
+
+
 def _short_sweep(sw):
     data = sw.model_dump(by_alias=True)
     for v in data["vary"]:

@@ -3,6 +3,7 @@
 import csv
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from analysis import perturbation
@@ -41,6 +42,25 @@ def test_swing_leg_is_the_foot_off_the_floor():
     w = Walker(pushes=[Push("swing_shank", (200.0, 0.0), 10.3, 0.2)])
     w.run(10.31)
     assert w._swing_sides == {0: "left"} and w.state.active.tolist() == [1, 0]
+
+
+def test_push_between_grid_points_acts_on_the_steps_it_spans():
+    """A push starting between two grid points acts over the steps its start and end round
+    to (it once started only at its end, and lasted until the next chunk). Same for a swing
+    leg target, resolved when the push starts."""
+    def run(start, body="trunk"):
+        w = Walker(pushes=[Push(body, (288.0, 0.0), start, 0.2)])
+        w.run(10.5)
+        return w
+    on_grid = run(10.0).trajectory.rows
+    assert np.array_equal(run(10.0000321).trajectory.rows, on_grid)  # rounds to 10.0
+    assert run(10.3001, "swing_shank")._swing_sides == {0: "left"}  # the left foot is up at 10.3
+    hip_vx = lambda w: w.trajectory.rows[:, 1 + 6]
+    quiet = Walker()
+    quiet.run(10.5)
+    kick = hip_vx(run(10.0)) - hip_vx(quiet)
+    t = on_grid[:, 0]
+    assert np.abs(kick[t <= 10.0]).max() == 0 and kick[(t > 10.05) & (t < 10.2)].min() > 0.01
 
 
 def test_large_push_falls_with_its_time():

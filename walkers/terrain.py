@@ -8,7 +8,7 @@ so Python and the kernel never disagree about the floor.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numba import njit
@@ -77,6 +77,13 @@ class Terrain:
         h = _heights(xs.ravel(), code, tp, px, py).reshape(xs.shape)
         return float(h[0]) if np.ndim(x) == 0 else h
 
+    def continued(self, field: str, value: float, x: float) -> "Terrain":
+        """This floor with ``field`` set to ``value``, for a continuation that changes it under
+        a walker standing at x: subclasses keep the floor's phase at x where that matters."""
+        if field not in self.__dataclass_fields__ or field == "start":
+            raise ValueError(f"terrain {type(self).__name__} has no parameter {field!r} to continue")
+        return replace(self, **{field: value})
+
     def slope(self, x, dx=1e-6):
         """dy_g/dx by central difference (exact for the piecewise-linear shapes away from kinks)."""
         return (np.asarray(self.height(np.asarray(x) + dx)) - np.asarray(self.height(np.asarray(x) - dx))) / (2 * dx)
@@ -119,6 +126,14 @@ class Sinusoid(Terrain):
     def _pack(self):
         flat_before = 0.0 if self.start is None else 1.0
         return SINUSOID, np.array([self.amplitude, self.wavelength, self.start or 0.0, flat_before]), np.zeros(2), np.zeros(2)
+
+    def continued(self, field, value, x):
+        """A new wavelength keeps the wave's phase at x (the floor under the walker stays put;
+        the waves ahead stretch), by moving ``start``: flat floor appears only behind x."""
+        if field != "wavelength":
+            return super().continued(field, value, x)
+        origin = self.start or 0.0
+        return replace(self, wavelength=value, start=x - (x - origin) * value / self.wavelength)
 
 
 @dataclass(frozen=True)

@@ -153,13 +153,15 @@ def run_lockstep(walkers: Sequence[Walker], duration: float, progress: Callable 
     for cut in cuts:
         if not any(w.running for w in walkers):
             break
-        t0 = step_now * dt
+        # inputs are read at the middle of the chunk's first step: an input that starts or ends
+        # between grid points then acts on exactly the steps its rounded times (the cuts) bound
+        t_in = (step_now + 0.5) * dt
         Y = np.stack([w.state.y for w in walkers])
         ANC = np.stack([w.state.anchors for w in walkers])
         ACT = np.stack([w.state.active for w in walkers])
-        P = np.stack([kernel.pack_params(w.params_at(t0)) for w in walkers])
-        DRIVE = np.stack([w.drive_at(t0) for w in walkers])
-        EXT = np.stack([w.ext_at(t0) for w in walkers])
+        P = np.stack([kernel.pack_params(w.params_at(t_in)) for w in walkers])
+        DRIVE = np.stack([w.drive_at(t_in) for w in walkers])
+        EXT = np.stack([w.ext_at(t_in) for w in walkers])
         status = np.array([w.status for w in walkers], dtype=np.int64)
         T = np.array([w.state.t for w in walkers])
         n_steps = cut - step_now

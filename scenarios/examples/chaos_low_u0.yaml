@@ -1,9 +1,10 @@
-# Paper §6-5: an aperiodic gait at low tonic input. From the standard walk u0 is lowered from
-# 5.5 to 3.8 over 20 s: the stride length alternates long/short with an amplitude that drifts
-# slowly (1.155 to 1.205 m) and never repeats over 100 strides; the return map is a thin
-# line of slope -1. The multipliers at a touchdown are real, near -1 (-1.09, -1.00) and the
-# exponent weakly positive (+0.08/s): classified "chaotic" — a candidate, not confirmed (the
-# walker's Lyapunov estimate is biased, see README).
+# Paper §6-5 / Fig. 12 on flat ground: a quasi-periodic gait (a torus) at low tonic input.
+# From the standard walk u0 is lowered from 5.5 to 3.8 over 20 s. Going down in u0
+# (bifurcation_u0_low.yaml) the walk is period-1 to ~3.9 (a multiplier pair at |0.95| near -1),
+# period-2 at 3.85 (the 2-stride map's complex pair at |0.99|: about to cross the unit circle),
+# and from 3.82 to 3.7 quasi-periodic: the long/short alternation's amplitude is modulated
+# slowly and never repeats over 400 strides (stride 1.154-1.205 m), exponent +0.011/s (~0).
+# A Neimark-Sacker bifurcation of the period-2 cycle. Sustained for the 100 s here.
 name: chaos_low_u0
 duration: 100.0
 dt: 1.0e-4

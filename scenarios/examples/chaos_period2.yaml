@@ -1,11 +1,9 @@
 # Paper §6-5 / Fig. 12: a period-2 gait. From the standard walk the knee and ankle
-# oscillators' time constant tau is raised from 0.025 to 0.062 s over 20 s: the gait settles
-# on a period-2 cycle (stride lengths alternate 1.109 / 1.261 m), sustained to the end.
-# analysis.dynamics classifies it at dt = 2.5e-5 with recurrence, the 2-stride map's Floquet
-# multipliers (all inside the unit circle) and the Lyapunov exponent (negative).
-# (At tau = 0.060 the converged gait is still period-1, with a multiplier at -0.75: it is
-# close to the flip. Integrated at dt = 1e-4 it already looks period-2 — a discretization
-# effect the analysis step avoids.)
+# oscillators' time constant tau is raised from 0.025 to 0.062 s over 20 s: the gait settles,
+# slowly (near the flip the alternation grows by a few mm per stride for ~60 s), on a period-2
+# cycle: stride lengths alternate 1.109 / 1.261 m, sustained to the end. analysis.dynamics
+# classifies it with recurrence (period 2 over 100 strides), the 2-stride map's Floquet
+# multipliers (leading 0.65, real) and the Lyapunov exponent (-0.19/s = ln 0.65 per 2 strides).
 name: chaos_period2
 duration: 100.0
 dt: 1.0e-4
