@@ -214,7 +214,7 @@ def walker_lyapunov(walker, z0, d0=LYAPUNOV_D0, n_strides=100, align=LYAPUNOV_AL
 
 # --- one gait, three signals ----------------------------------------------------------------------
 def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAPUNOV_D0,
-                  lyapunov_strides=200):
+                  lyapunov_strides=1000):
     """Classify the gait a walker is on (from its current state; a copy runs at ``dt`` with
     located events): recurrence over ``n_strides`` after ``transient`` s, Floquet multipliers
     of the k-stride map (k = the period found, else 1) and the largest Lyapunov exponent.
@@ -244,7 +244,7 @@ def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAP
 
 
 # --- classification -------------------------------------------------------------------------------
-LYAP_ZERO = 0.05  # 1/s: |exponent| below this counts as zero (200 strides resolve ~0.02/s)
+LYAP_ZERO = 0.05  # 1/s: |exponent| below this counts as zero (1000 strides resolve ~0.01/s)
 UNIT_CIRCLE_TOL = 1e-3  # finite-difference multipliers this close to 1 count as on the circle
 
 

@@ -72,7 +72,7 @@ def _clean(obj):
     return obj
 
 
-def simulate_scenario(scn: Scenario, progress=None):
+def simulate_scenario(scn: Scenario, progress=None, log=None):
     """Run a scenario without writing anything: (summary, runs, system), where runs is a list
     of (walker name, Trajectory) and system the CoupledSystem (its coupling signals)."""
     walkers = build_walkers(scn)
@@ -96,6 +96,9 @@ def simulate_scenario(scn: Scenario, progress=None):
 
         for w in walkers:
             if w.running:
+                if log:
+                    log(f"{w.name}: classifying the gait (recurrence over 100 strides, Floquet multipliers, "
+                        "Lyapunov exponent over 1000 strides; one to two minutes)")
                 dyn = chaos.gait_dynamics(w)
                 if "observables" in dyn:  # time, stride length, period, hip height, thigh angle, rate
                     dyn["stride_observables"] = dyn.pop("observables").tolist()
@@ -112,7 +115,7 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
     """Run and write every output; returns the summary written to summary.json."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    summary, runs, system = simulate_scenario(scn, progress)
+    summary, runs, system = simulate_scenario(scn, progress, log)
     terrain = system.walkers[0].terrain
     stride_rows = []
     for name, tr in runs:

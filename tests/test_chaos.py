@@ -1,11 +1,15 @@
 """Stride-to-stride dynamics: the Lyapunov estimator on systems with known exponents, the
 recurrence classifier, and the walker's gaits (period-1 default walk, period-2 window)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from analysis import chaos
-from walkers import ParamChange, Walker
+from scenarios.runner import build_walkers
+from scenarios.schema import load_scenario
+from walkers import Walker
 
 
 def _rk4(f, y, T, dt):
@@ -97,28 +101,46 @@ def test_walker_lyapunov_independent_of_dt_and_separation(walk_section):
     assert np.ptp(values) < 0.02, estimates
 
 
+EXAMPLES = Path(__file__).resolve().parents[1] / "scenarios" / "examples"
+
+
+def _shipped_gait(name, **kw):
+    """The walker of a shipped scenario run for its whole duration (>= 60 s past the change),
+    then classified: 100 strides of recurrence after a further transient, multipliers, and
+    the exponent."""
+    scn = load_scenario(EXAMPLES / f"{name}.yaml")
+    assert scn.duration >= 60.0
+    w = build_walkers(scn)[0]
+    w.run(scn.duration)
+    assert w.running, w.trajectory.reason
+    return chaos.gait_dynamics(w, **{"transient": 10.0, "n_strides": 100, "lyapunov_strides": 60, **kw})
+
+
 def test_period_2_window_knee_ankle_tau():
-    """Raised to 0.062 s (from the walk, as in scenarios/examples/chaos_period2.yaml), the
-    knee/ankle time constant gives a sustained period-2 gait (70 s here without a fall): the
-    recurrence finds period 2 and the 2-stride map's multipliers are inside the unit circle."""
-    w = Walker(dt=1e-4, locate_events=True, schedule=[ParamChange(5.0, {"tau_knee_ankle": 0.062}, 20.0)])
-    w.run(45.0)
-    assert w.running
-    d = chaos.gait_dynamics(w, transient=5.0, n_strides=20, lyapunov_strides=2)
-    assert d["status"] == "ok" and d["period"] == 2 and d["gait_class"] == "period-2"
+    """chaos_period2.yaml (knee/ankle tau raised to 0.062 s): period 2 by all three signals."""
+    d = _shipped_gait("chaos_period2")
+    assert d["status"] == "ok" and d["period"] == 2 and d["gait_class"] == "period-2" and d["signals_agree"]
     lo, hi = d["stride_length_range"]
-    assert hi - lo > 0.05  # a real alternation (a period-1 walk varies by ~1e-5 m here)
-    assert np.hypot(*np.array(d["floquet_multipliers"]).T).max() < 1.0
+    assert hi - lo > 0.1  # a real alternation (1.11 / 1.26 m)
+    mods = np.hypot(*np.array(d["floquet_multipliers"]).T)
+    assert mods.max() < 1.0
+    # the exponent is what the 2-stride map's leading multiplier implies
+    assert d["lyapunov_per_s"] == pytest.approx(np.log(mods.max()) / (2 * 1.163), abs=0.05)
+
+
+def test_quasi_periodic_window_on_flat_ground_at_low_u0():
+    """chaos_low_u0.yaml (u0 lowered to 3.8): no period over 100 strides, exponent ~0."""
+    d = _shipped_gait("chaos_low_u0")
+    assert d["status"] == "ok" and d["period"] is None
+    assert d["gait_class"] == "quasi-periodic" and abs(d["lyapunov_per_s"]) < chaos.LYAP_ZERO
+    lo, hi = d["stride_length_range"]
+    assert hi - lo > 0.02  # a modulated long/short alternation, not a converging period-1
 
 
 def test_quasi_periodic_gait_on_a_sinusoidal_floor():
-    """On a 2 cm, 4 m sinusoidal floor (scenarios/examples/sinusoid_quasiperiodic.yaml) the
-    gait never repeats, the stride length follows the floor phase, and the exponent is ~0."""
-    from walkers import Sinusoid
-
-    w = Walker(terrain=Sinusoid(0.02, 4.0, start=3.0), dt=1e-4, locate_events=True)
-    w.run(30.0)
-    d = chaos.gait_dynamics(w, transient=5.0, n_strides=60, lyapunov_strides=20)
+    """sinusoid_quasiperiodic.yaml (2 cm, 4 m): the gait never repeats, the stride length
+    follows the floor phase, and the exponent is ~0."""
+    d = _shipped_gait("sinusoid_quasiperiodic")
     assert d["status"] == "ok" and d["period"] is None
     assert d["gait_class"] == "quasi-periodic" and abs(d["lyapunov_per_s"]) < chaos.LYAP_ZERO
     obs = d["observables"]

@@ -24,17 +24,19 @@ def _short(name, **vary_values):
     return type(sw).model_validate(data)
 
 
-def test_swing_shank_push_survived_across_the_swing_and_recovers(tmp_path):
-    """200 N forward on the swing shank for 0.2 s (Fig. 6): survived and recovered within 8
-    steps at onsets through the stride (the shipped study finds a fall only for a push in the
-    last eighth, just before that foot lands)."""
-    sw = _short("push_phases_swing", onset_phase=[0.125, 0.25, 0.5, 0.75])
+def test_swing_shank_push_survived_at_every_onset_and_recovers(tmp_path):
+    """200 N forward on the swing shank for 0.2 s (Fig. 6), at the eight onsets of the shipped
+    study: survived and recovered within 6 steps at every one, and onsets half a stride apart
+    (the other leg swinging) recover alike (the gait is mirror symmetric)."""
+    sw = load_scenario(EXAMPLES / "push_phases_swing.yaml")
     s = run_sweep(sw, tmp_path, workers=2)
     rows = list(csv.DictReader(open(tmp_path / "rows.csv")))
-    assert s["complete"] and len(rows) == 4
+    assert s["complete"] and len(rows) == 8
     for r in rows:
         assert r["status"] == "ok" and r["recovered"] == "True", r
-        assert 0 < int(r["steps_to_recover"]) <= 8
+        assert 0 < int(r["steps_to_recover"]) <= 6
+    times = [float(r["recovery_time"]) for r in rows]
+    assert times[:4] == pytest.approx(times[4:], abs=1e-3)
     assert (tmp_path / "profile.png").exists()
 
 

@@ -426,11 +426,9 @@ def advance(y, t, dt, method, locate, p, drive, ext, anc, active, tcode, tp, px,
     (event times are multiples of dt). With ``locate`` the step is split where an ankle
     crosses the floor, found by the Illinois (regula falsi) method on the sub-step length, so
     that RK4 never steps across a contact change and event times are exact to ~1e-12 s.
-    (Splitting also at the other kinks, knee stop, neuron thresholds, ground damping, was
-    tried and does not reduce the remaining ~1e-5 s stride-to-stride jitter at dt = 2.5e-4.
-    Its cause: the stiff contact dynamics (rates ~1e3/s) make RK4's truncation error depend on
-    how the step grid falls around each event, so the stride map jumps by ~(rate·dt)^5 when an
-    event passes a grid point; the jumps shrink steeply with dt: ~1e-7 s at dt = 1e-4.)
+    Inside a step the contact mode is fixed (see rhs), so the stride map is smooth: a period-1
+    walk at dt = 2.5e-4 repeats its stride period to 7e-7 s (5e-8 s at 1e-4); without
+    location, to 5e-4 s (events snap to the grid).
     """
     remaining = dt
     tt = t
