@@ -198,6 +198,34 @@ def sweep_profile(records, xkey, path, title=""):
     return _save(fig, path)
 
 
+def recovery_plot(records, xkey, path, title="", tol=0.05):
+    """Step length after the push (relative to the steady step) against step number, one line
+    per run coloured by the swept value; a run that fell ends in a cross. The ±tol band is the
+    recovery criterion."""
+    fig, ax = plt.subplots(figsize=(8, 5))
+    runs = [r for r in records if r.get("steps_after")]
+    values = [float(r[xkey]) for r in runs]
+    cmap = plt.get_cmap("viridis")
+    lo, hi = (min(values), max(values)) if values else (0.0, 1.0)
+    for r, v in zip(runs, values):
+        rel = [float(x) for x in r["steps_after"].split()]
+        n = np.arange(1, len(rel) + 1)
+        color = cmap((v - lo) / (hi - lo) if hi > lo else 0.5)
+        fell = r.get("status") != "ok"
+        ax.plot(n, rel, "-" if not fell else "--", color=color, lw=1.2,
+                label=f"{xkey} {v:g}" + (" (fell)" if fell else ""))
+        if fell:
+            ax.plot(n[-1], rel[-1], "x", color="red", ms=9, mew=2)
+    ax.axhspan(1 - tol, 1 + tol, color="0.9", zorder=0)
+    ax.axhline(1.0, color="0.5", lw=0.6)
+    ax.set_xlabel("step after the push")
+    ax.set_ylabel("step length / steady step length")
+    if runs:
+        ax.legend(fontsize=7, ncol=2)
+    ax.set_title(title + (f"  (grey: ±{tol:.0%}, the recovery band)" if title else ""))
+    return _save(fig, path)
+
+
 def phase_portraits(name, tr, path, t_from, t_to):
     """Limit cycle of body and nervous system over [t_from, t_to]: thigh angle against its rate,
     knee angle against thigh angle, and the hip neurons' u1 against u3 (paper Fig. 5 / 10)."""

@@ -98,11 +98,13 @@ def _run(args) -> int:
     out = Path(args.out) if args.out else Path("runs") / scn.name
     _note_first_compile()
     if scn.kind == "sweep":
-        from .sweep import run_sweep
+        from .sweep import rows_table, run_sweep
 
         unit = "values" if scn.mode == "continuation" else "runs"
         summary = run_sweep(scn, out, workers=args.workers, dask=args.dask, address=args.address,
                             progress=Progress(scn.name, unit=unit, min_total=0))
+        if (out / "rows.csv").exists():
+            print(rows_table(out / "rows.csv", [v.column for v in scn.vary]))
         print(f"{scn.name}: {summary['n_rows']}/{summary['n_grid']} rows in {out}/rows.csv"
               + ("" if summary["complete"] else " (incomplete: run again to resume)"))
         for k, v in summary.items():

@@ -87,9 +87,7 @@ def simulate_scenario(scn: Scenario, progress=None, log=None):
         s["reason"] = tr.reason
         pushes = [p for p in scn.perturbations if p.walker == name]
         if pushes:  # recovery from the walker's first push
-            rec = perturbation.recovery(tr, min(p.start for p in pushes))
-            rec.pop("steps_after")
-            s["recovery"] = rec
+            s["recovery"] = perturbation.recovery(tr, min(p.start for p in pushes))
         summary["walkers"][name] = s
     if scn.analysis.dynamics:
         from analysis import chaos

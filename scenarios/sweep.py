@@ -29,7 +29,8 @@ from .schema import Scenario, Strict
 
 GAIT_KEYS = ("status", "fall_time", "speed", "stride_length", "stride_period", "duty_factor",
              "double_support", "flight", "n_strides", "gait")
-RECOVERY_KEYS = ("recovered", "steps_to_recover", "recovery_time", "max_step_deviation")
+RECOVERY_KEYS = ("recovered", "steps_to_recover", "recovery_time", "max_step_deviation", "steps_after")
+STEPS_KEPT = 15  # relative step lengths after a push kept per row (for the recovery plot)
 SYNC_KEYS = ("locked", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
 
 
@@ -198,7 +199,10 @@ def _keys(scn: Scenario, name: str) -> list[str]:
 
 def _walker_values(scn, summary, name):
     s = summary["walkers"][name]
-    return {k: (s["recovery"][k] if k in RECOVERY_KEYS else s[k]) for k in _keys(scn, name)}
+    out = {k: (s["recovery"][k] if k in RECOVERY_KEYS else s[k]) for k in _keys(scn, name)}
+    if "steps_after" in out:
+        out["steps_after"] = " ".join(f"{v:.5f}" for v in out["steps_after"][:STEPS_KEPT])
+    return out
 
 
 def result_columns(scn: Scenario) -> list[str]:
@@ -290,6 +294,37 @@ class RowsFile:
 
     def records(self) -> list[dict]:
         return [dict(zip(self.header, self.rows[i])) for i in sorted(self.rows)]
+
+
+TABLE_COLUMNS = ("direction", "status", "fall_time", "gait", "period", "speed", "stride_length", "stride_period",
+                 "steps_to_recover", "recovery_time", "sync.locked", "sync.plv")
+
+
+def rows_table(path: Path, axes: list[str], max_rows: int = 60) -> str:
+    """The rows file as a plain-text table: the swept columns and the results a reader looks
+    at first (every column is in the CSV); long sweeps show their first and last rows."""
+    with open(path, newline="") as f:
+        records = list(csv.DictReader(f))
+    if not records:
+        return "(no rows yet)"
+    header = [c for c in records[0] if c in axes] + [c for c in TABLE_COLUMNS if c in records[0]]
+    header += [c for c in records[0] if c.endswith(".status") and c not in header]
+
+    def cell(v):
+        try:
+            x = float(v)
+        except (TypeError, ValueError):
+            return v or "-"
+        return f"{x:.4g}" if x != int(x) or abs(x) >= 1e5 else f"{int(x)}"
+
+    shown = records if len(records) <= max_rows else records[:max_rows - 10] + [None] + records[-10:]
+    cells = [[cell(r[c]) for c in header] if r else ["..."] * len(header) for r in shown]
+    widths = [max(len(h), *(len(row[i]) for row in cells)) for i, h in enumerate(header)]
+    lines = ["  ".join(h.ljust(w) for h, w in zip(header, widths))]
+    lines += ["  ".join(v.ljust(w) for v, w in zip(row, widths)) for row in cells]
+    if len(records) > max_rows:
+        lines.append(f"({len(records)} rows; all of them, with every column, in {path})")
+    return "\n".join(lines)
 
 
 # --- executors --------------------------------------------------------------------------------
@@ -390,6 +425,9 @@ def _sweep_figure(sw, columns, header, records, out_dir):
     if len(columns) == 3:
         figures.survival_map(records, columns[0], columns[1], columns[2], out_dir / "map.png", sw.name)
         return "map.png"
+    if len(columns) == 1 and "steps_after" in header:
+        figures.recovery_plot(records, columns[0], out_dir / "recovery.png", sw.name)
+        return "recovery.png"
     if len(columns) == 1 and "speed" in header:
         figures.sweep_profile(records, columns[0], out_dir / "profile.png", sw.name)
         return "profile.png"

@@ -37,7 +37,7 @@ def test_swing_shank_push_survived_at_every_onset_and_recovers(tmp_path):
         assert 0 < int(r["steps_to_recover"]) <= 6
     times = [float(r["recovery_time"]) for r in rows]
     assert times[:4] == pytest.approx(times[4:], abs=1e-3)
-    assert (tmp_path / "profile.png").exists()
+    assert (tmp_path / "recovery.png").exists() and all(len(r["steps_after"].split()) >= 8 for r in rows)
 
 
 def test_swing_leg_is_the_foot_off_the_floor():

@@ -3,7 +3,8 @@
 # (bifurcation_u0_low.yaml) the walk is period-1 to ~3.9 (a multiplier pair at |0.95| near -1),
 # period-2 at 3.85 (the 2-stride map's complex pair at |0.99|: about to cross the unit circle),
 # and from 3.82 to 3.7 quasi-periodic: the long/short alternation's amplitude is modulated
-# slowly and never repeats over 400 strides (stride 1.154-1.205 m), exponent +0.011/s (~0).
+# slowly and never repeats over 400 strides (stride 1.154-1.205 m), exponent +0.0005/s over
+# 1000 strides (~0).
 # A Neimark-Sacker bifurcation of the period-2 cycle. Sustained for the 100 s here.
 name: chaos_low_u0
 duration: 100.0
