@@ -18,6 +18,9 @@ from .sweep import GAIT_KEYS, SYNC_KEYS, RowsFile
 from walkers.trajectory import Trajectory
 
 
+MAX_FALLS = 3  # consecutive falls that end a pass; after fewer, go on from a standing state
+
+
 def _grid(sw):
     v = sw.vary[0]
     up = v.grid()
@@ -100,10 +103,17 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
             if limit is not None and new_runs >= limit:
                 break
             first_down = direction == "down" and (idx == 0 or points[idx - 1][1] == "up")
-            if first_down and not all(w.running for w in system.walkers):
-                _restore(system, state["good"])  # come back down from the last state that stood
+            if first_down:
+                state["falls"] = 0
+            standing = all(w.running for w in system.walkers)
+            if not standing and (first_down or state.get("falls", 0) < MAX_FALLS):
+                # go on from a state that stood: the last one, or after k falls in a row the one
+                # k values back (a gait can survive a hold and still be on its way down)
+                goods = state.get("goods") or [state["good"]]
+                _restore(system, goods[-min(max(state.get("falls", 0), 1), len(goods))])
+                standing = True
             top_reached = _value_in(state["good"], wi, pname)
-            if not all(w.running for w in system.walkers) or (direction == "down" and value >= top_reached):
+            if not standing or (direction == "down" and value >= top_reached):
                 rows.add(idx, {pname: value, "direction": direction, "status": "not_reached"})
             else:
                 _set_value(system, wi, pname, value)
@@ -125,6 +135,10 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
                 state["last"] = _snapshot(system)
                 if all(w.running for w in system.walkers):
                     state["good"] = state["last"]
+                    state["goods"] = (state.get("goods") or [])[-(MAX_FALLS - 1):] + [state["last"]]
+                    state["falls"] = 0
+                else:
+                    state["falls"] = state.get("falls", 0) + 1
                 atomic_write_bytes(snap_path, pickle.dumps(state))
                 new_runs += 1
             if progress:
