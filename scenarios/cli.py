@@ -104,7 +104,8 @@ def _run(args) -> int:
         summary = run_sweep(scn, out, workers=args.workers, dask=args.dask, address=args.address,
                             progress=Progress(scn.name, unit=unit, min_total=0))
         if (out / "rows.csv").exists():
-            print(rows_table(out / "rows.csv", [v.column for v in scn.vary]))
+            axes = [v.column for v in scn.vary] + [v.paths[0].split(".")[-1] for v in scn.vary]  # continuation rows name the parameter
+            print(rows_table(out / "rows.csv", axes))
         print(f"{scn.name}: {summary['n_rows']}/{summary['n_grid']} rows in {out}/rows.csv"
               + ("" if summary["complete"] else " (incomplete: run again to resume)"))
         for k, v in summary.items():

@@ -114,3 +114,16 @@ def test_bad_sweeps_rejected(vary, words, tmp_path):
 def test_continuation_needs_a_walker_parameter():
     with pytest.raises(ScenarioError, match="continuation varies a walker parameter"):
         parse_scenario(yaml.safe_dump(_sweep(mode="continuation", vary=[{"path": "terrain.type", "values": [1.0]}])))
+
+
+def test_rows_table_shows_axes_and_results(tmp_path):
+    from scenarios.sweep import rows_table
+
+    path = tmp_path / "rows.csv"
+    lines = ["index,terrain.grade,status,fall_time,speed,extra"]
+    lines += [f"{i},{0.01 * i:.2f},{'ok' if i < 70 else 'fell'},{'' if i < 70 else 12.5},1.3,x" for i in range(80)]
+    path.write_text("\n".join(lines) + "\n")
+    table = rows_table(path, ["terrain.grade"]).splitlines()
+    assert table[0].split() == ["terrain.grade", "status", "fall_time", "speed"]  # extra is left to the CSV
+    assert table[1].split() == ["0", "ok", "-", "1.3"] and table[-2].split() == ["0.79", "fell", "12.5", "1.3"]
+    assert "80 rows" in table[-1] and "..." in "".join(table)
