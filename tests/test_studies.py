@@ -91,3 +91,16 @@ def test_slope_sweep_short(tmp_path):
     # walking downhill is faster with longer strides, uphill slower and shorter
     assert float(rows["-0.05"]["stride_length"]) > float(rows["0.0"]["stride_length"]) > float(rows["0.05"]["stride_length"])
     assert s["status_counts"] == {"ok": 3, "fell (walker)": 1}
+
+
+def test_sinusoid_continued_to_a_new_wavelength_keeps_the_floor_under_the_walker():
+    from walkers import Sinusoid
+
+    floor = Sinusoid(0.01, 4.0, start=3.0)
+    x = 57.3
+    new = floor.continued("wavelength", 4.4, x)
+    assert new.wavelength == 4.4 and new.height(x) == pytest.approx(floor.height(x), abs=1e-12)
+    assert new.slope(x) * 4.4 == pytest.approx(floor.slope(x) * 4.0, rel=1e-6)  # same phase
+    assert floor.continued("amplitude", 0.02, x).amplitude == 0.02
+    with pytest.raises(ValueError, match="no parameter 'colour'"):
+        floor.continued("colour", 1.0, x)

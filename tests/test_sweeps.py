@@ -127,3 +127,14 @@ def test_rows_table_shows_axes_and_results(tmp_path):
     assert table[0].split() == ["terrain.grade", "status", "fall_time", "speed"]  # extra is left to the CSV
     assert table[1].split() == ["0", "ok", "-", "1.3"] and table[-2].split() == ["0.79", "fell", "12.5", "1.3"]
     assert "80 rows" in table[-1] and "..." in "".join(table)
+
+
+def test_continuation_goes_on_after_a_fall_from_a_state_that_stood(tmp_path):
+    """A value at which the walker falls is reported as a fall; the next value starts again from
+    the last state that stood, so one fall does not end the diagram."""
+    sw = parse_scenario(yaml.safe_dump(_sweep(mode="continuation", vary=[{"path": "walkers.0.u0", "values": [5.5, 1.0, 5.6]}],
+                                              continuation={"hold": 6.0, "settle": 4.0})))
+    run_sweep(sw, tmp_path)
+    rows = _rows(tmp_path / "rows.csv")
+    assert [r["status"] for r in rows] == ["ok", "fell", "ok"] and rows[1]["fall_time"]
+    assert rows[2]["gait"] == "walk" and float(rows[2]["speed"]) > 1.0
