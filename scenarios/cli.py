@@ -9,14 +9,15 @@ import sys
 EXIT_BAD_INPUT = 2
 
 
-def _note_first_compile():
-    """Say so when the compiled kernel is not cached yet (the first run on a machine)."""
+def _note_first_compile(module: str = "walkers", function: str = "kernel.simulate"):
+    """Say so when the compiled code a command uses is not cached yet (the first run on a
+    machine, or after the kernel changed): `walk` runs kernel.simulate, `run` the coupled
+    system's simulate_coupled."""
+    import importlib.util
     from pathlib import Path
 
-    import walkers
-
-    cache = Path(walkers.__file__).parent / "__pycache__"
-    if not list(cache.glob("kernel.simulate-*.nbi")):
+    cache = Path(importlib.util.find_spec(module).origin).parent / "__pycache__"
+    if not list(cache.glob(f"{function}-*.nbi")):
         print("entrain: compiling the simulation kernel — the first run on this machine takes "
               "10-20 s; later runs load it in under a second", file=sys.stderr, flush=True)
 
@@ -96,7 +97,7 @@ def _run(args) -> int:
     if err:
         return err
     out = Path(args.out) if args.out else Path("runs") / scn.name
-    _note_first_compile()
+    _note_first_compile("coupling", "system.simulate_coupled")
     if scn.kind == "sweep":
         from .sweep import rows_table, run_sweep
 

@@ -13,19 +13,22 @@ class Progress:
     def __init__(self, label: str, unit: str = "s", min_total: float = 2.0, stream=None):
         self.label, self.unit, self.min_total = label, unit, min_total
         self.stream = stream or sys.stderr
-        self.t0 = time.perf_counter()
+        self.first = None  # (time, done) at the first report: rates are measured from there
         self.last_decile = -1
         self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
 
     def __call__(self, done: float, total: float):
         if total < self.min_total:
             return
-        elapsed = time.perf_counter() - self.t0
-        rate = done / elapsed if elapsed > 0 else 0.0
-        eta = (total - done) / rate if rate > 0 else float("nan")
+        now = time.perf_counter()
+        if self.first is None:  # the first report includes one-off costs (compiling, setup)
+            self.first = (now, done)
+        t_ref, done_ref = self.first
         unit = f"sim-{self.unit}" if self.unit == "s" else self.unit
-        msg = (f"{self.label}: {done:.6g}/{total:.6g} {self.unit}  {rate:.1f} {unit}/s  "
-               f"ETA {eta:.0f} s")
+        msg = f"{self.label}: {done:.6g}/{total:.6g} {self.unit}"
+        if now > t_ref and done > done_ref:
+            rate = (done - done_ref) / (now - t_ref)
+            msg += f"  {rate:.1f} {unit}/s  ETA {(total - done) / rate:.0f} s"
         if self.tty:
             self.stream.write("\r" + msg + ("\n" if done >= total else ""))
             self.stream.flush()

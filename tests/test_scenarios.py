@@ -241,3 +241,20 @@ def test_coupled_scenario_writes_sync_block_and_coupling_signals(tmp_path):
         assert rows[f"/signals/coupling/{w}/pulse"] - 1 == 200
         assert rows[f"/signals/coupling/{w}/u0_adjustment"] - 1 == 200
     assert (tmp_path / "sync.png").exists()
+
+
+def test_progress_rate_leaves_out_the_first_report():
+    """The first report includes one-off costs (compiling the kernel), so it shows no rate or
+    ETA; later ones measure from it; a non-terminal stream gets a line per tenth."""
+    import io
+    import time
+
+    from scenarios.progress import Progress
+
+    out = io.StringIO()
+    p = Progress("run", stream=out)
+    for done in (1.0, 5.0, 10.0):
+        p(done, 10.0)
+        time.sleep(0.01)
+    lines = out.getvalue().splitlines()
+    assert lines[0] == "run: 1/10 s" and all("sim-s/s  ETA" in l for l in lines[1:]) and len(lines) == 3
