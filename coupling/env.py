@@ -53,8 +53,9 @@ OBS_LOW = np.array([-math.pi] * 4 + [-30.0] * 4 + [0.0] * 2 + [0.0] * 12 + [-2.0
                    + [-50.0] * 2 + [-10.0] * 2 + [0.0] * 2 + [0.0] * 2, dtype=np.float32)
 OBS_HIGH = np.array([math.pi] * 4 + [30.0] * 4 + [1.0] * 2 + [20.0] * 12 + [3.0] + [10.0] * 2
                     + [50.0] * 2 + [10.0] * 2 + [1.0] * 2 + [5.0] * 2, dtype=np.float32)
-ACT_LOW = np.full(4, -2.0, dtype=np.float32)
-ACT_HIGH = np.full(4, 2.0, dtype=np.float32)
+ACT_BOUND = (-2.0, 2.0)
+ACT_LOW = np.full(4, ACT_BOUND[0], dtype=np.float32)
+ACT_HIGH = np.full(4, ACT_BOUND[1], dtype=np.float32)
 
 DEFAULT_REWARDS = {"progress": 1.0, "abreast": 1.0, "phase": 0.5, "alive": 0.1, "effort": 0.01, "fall": 10.0}
 DEFAULT_RANDOMIZE = {"spread": (0.25, 0.3), "x_offset": (-0.5, 0.0), "leg_scale": (1.0, 1.04), "u0": (5.4, 5.6)}
@@ -148,15 +149,21 @@ class EntrainEnv(ParallelEnv):
             w.supraspinal[:] = 0.0
             if a is None or not w.running:
                 continue
-            a = np.clip(np.asarray(a, dtype=float), ACT_LOW, ACT_HIGH)
-            w.supraspinal[0:4] += a[0]
-            w.supraspinal[4:8] += a[1]
-            w.supraspinal[8:12] += a[2]
-            if a[3] >= 0:
-                w.supraspinal[[1, 2]] += a[3]
+            if np.size(a) != 4:
+                raise ValueError(f"action of {self.possible_agents[i]} must be 4 numbers (hip, knee, ankle, "
+                                 f"turn), got {np.size(a)}")
+            hip, knee, ankle, turn = (min(max(float(v), ACT_BOUND[0]), ACT_BOUND[1]) for v in np.ravel(a))
+            s = w.supraspinal
+            s[0:4] = hip
+            s[4:8] = knee
+            s[8:12] = ankle
+            if turn >= 0:  # extensor of the right hip, flexor of the left
+                s[1] += turn
+                s[2] += turn
             else:
-                w.supraspinal[[3, 0]] -= a[3]
-            effort[i] = float(a @ a)
+                s[3] -= turn
+                s[0] -= turn
+            effort[i] = hip * hip + knee * knee + ankle * ankle + turn * turn
         was_running = [w.running for w in walkers]
         self.system.run(self.control_period)
         self.cycles += 1

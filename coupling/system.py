@@ -184,7 +184,17 @@ class CoupledSystem:
         self._targets = pulse.targets
         self._last_td = np.full((len(names), 2), -1e9)
         self._vs = np.array([w.state.y[6] for w in self.walkers])
-        self.signals = {n: np.zeros((0, 1 + NCSIG)) for n in names}
+        self._signal_chunks = {n: [] for n in names}
+
+    @property
+    def signals(self) -> dict:
+        """Coupling signals per walker (chunks joined on first use: appending is O(1))."""
+        out = {}
+        for n, chunks in self._signal_chunks.items():
+            if len(chunks) != 1:
+                chunks[:] = [np.concatenate(chunks) if chunks else np.zeros((0, 1 + NCSIG))]
+            out[n] = chunks[0]
+        return out
 
     @property
     def names(self):
@@ -200,7 +210,8 @@ class CoupledSystem:
                                 self._tonic_gain, self._offset, self._targets, self._cp,
                                 self._last_td, self._vs, CREC, n_crec)
         for i, n in enumerate(self.names):
-            self.signals[n] = np.concatenate([self.signals[n], CREC[i, :n_crec[i]]])
+            if n_crec[i]:
+                self._signal_chunks[n].append(CREC[i, :n_crec[i]])
         return done
 
     def run(self, duration: float, progress: Callable | None = None) -> None:

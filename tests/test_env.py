@@ -129,3 +129,10 @@ def test_training_example_improves_synchronization():
     _, env = mod.episode_return(best, 20.0)
     ws = env.system.walkers
     assert sync.pair_sync(ws[0].trajectory, ws[1].trajectory, t_from=14.0)["plv"] > 0.95
+
+
+def test_bad_action_named():
+    env = entrain_env.parallel_env()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="action of walker_0 must be 4 numbers"):
+        env.step({"walker_0": np.zeros(3), "walker_1": np.zeros(4)})

@@ -61,10 +61,19 @@ class Walker:
         self._swing_sides: dict[int, str] = {}
         self.status = kernel.RUNNING
         self.trajectory = Trajectory(self.params, self.dt)
+        self._packed = (None, None)  # (params, packed vector) last used
 
     # inputs in force at time t ---------------------------------------------------------------
     def params_at(self, t: float) -> WalkerParams:
         return params_at(self.params, self.schedule, t)
+
+    def packed_params_at(self, t: float) -> np.ndarray:
+        """The kernel's parameter vector at time t (kept while the parameters are the same
+        object: hashing them for the packing cache at every chunk costs more than the chunk)."""
+        p = self.params_at(t)
+        if p is not self._packed[0]:
+            self._packed = (p, kernel.pack_params(p))
+        return self._packed[1]
 
     def drive_at(self, t: float) -> np.ndarray:
         """Tonic input of each of the 12 neurons: u0 plus the supraspinal input."""
@@ -112,10 +121,11 @@ class Walker:
 
 
 def _same(walkers, attr):
-    values = {getattr(w, attr) for w in walkers}
-    if len(values) > 1:
-        raise ValueError(f"walkers advanced together must share {attr}, got {sorted(values)}")
-    return values.pop()
+    value = getattr(walkers[0], attr)
+    if any(getattr(w, attr) != value for w in walkers[1:]):
+        raise ValueError(f"walkers advanced together must share {attr}, "
+                         f"got {sorted({getattr(w, attr) for w in walkers})}")
+    return value
 
 
 def run_lockstep(walkers: Sequence[Walker], duration: float, progress: Callable | None = None,
@@ -156,14 +166,15 @@ def run_lockstep(walkers: Sequence[Walker], duration: float, progress: Callable 
         # inputs are read at the middle of the chunk's first step: an input that starts or ends
         # between grid points then acts on exactly the steps its rounded times (the cuts) bound
         t_in = (step_now + 0.5) * dt
-        Y = np.stack([w.state.y for w in walkers])
-        ANC = np.stack([w.state.anchors for w in walkers])
-        ACT = np.stack([w.state.active for w in walkers])
-        P = np.stack([kernel.pack_params(w.params_at(t_in)) for w in walkers])
-        DRIVE = np.stack([w.drive_at(t_in) for w in walkers])
-        EXT = np.stack([w.ext_at(t_in) for w in walkers])
-        status = np.array([w.status for w in walkers], dtype=np.int64)
-        T = np.array([w.state.t for w in walkers])
+        Y, ANC = np.empty((nw, kernel.NSTATE)), np.empty((nw, 4))
+        ACT = np.empty((nw, 2), dtype=np.int64)
+        P, DRIVE, EXT = np.empty((nw, kernel.NPARAM)), np.empty((nw, 12)), np.empty((nw, 10))
+        status, T = np.empty(nw, dtype=np.int64), np.empty(nw)
+        for i, w in enumerate(walkers):
+            Y[i], ANC[i], ACT[i], T[i], status[i] = w.state.y, w.state.anchors, w.state.active, w.state.t, w.status
+            P[i] = w.packed_params_at(t_in)
+            DRIVE[i] = w.drive_at(t_in)
+            EXT[i] = w.ext_at(t_in)
         n_steps = cut - step_now
         while n_steps > 0:
             REC = np.empty((nw, n_steps // record_every + 2, kernel.NRECCOL))
