@@ -33,15 +33,40 @@ def stride_observables(tr):
     return np.column_stack([t[:-1], np.diff(ax), np.diff(t), st[:-1, 1], st[:-1, 2], st[:-1, 8], ax[:-1]])
 
 
+def _repeats(s, k, rtol):
+    """Whether s repeats with period k over the whole window: for each residue j the values
+    s[j], s[j+k], s[j+2k], ... lie within rtol·mean|s| of each other."""
+    return len(s) > 2 * k and max(np.ptp(s[j::k]) for j in range(k)) <= rtol * np.abs(s).mean()
+
+
 def recurrence_period(series, rtol=2e-3, max_period=16):
-    """Smallest k with |s[n+k] − s[n]| ≤ rtol·mean|s| for every n, or None (no period up to
-    max_period)."""
+    """Smallest k with which the series repeats over the whole window (``_repeats``), or None
+    up to max_period. (Comparing only neighbours, |s[n+k] − s[n]|, let a slow drift pass as
+    periodic: a gait slipping 1 mm per k strides along a torus near a k:1 resonance.)"""
     s = np.asarray(series, dtype=float)
-    scale = rtol * np.abs(s).mean()
-    for k in range(1, max_period + 1):
-        if len(s) > 2 * k and np.abs(s[k:] - s[:-k]).max() <= scale:
-            return k
-    return None
+    return next((k for k in range(1, max_period + 1) if _repeats(s, k, rtol)), None)
+
+
+def gait_period(obs, terrain, rtol=2e-3, max_period=16):
+    """The gait's period in strides from its stride observables (``stride_observables`` rows):
+    the smallest k with which the stride length, stride period and thigh rate at touchdown all
+    repeat, and on a sinusoidal floor the floor phase at touchdown too (within rtol of a
+    wavelength) — a gait sliding slowly along the floor is not periodic even where its stride
+    lengths barely change. None if no k up to max_period does."""
+    from walkers.terrain import Sinusoid
+
+    series = [np.asarray(obs[:, c], dtype=float) for c in (1, 2, 5)]
+    phase = None
+    if isinstance(terrain, Sinusoid):
+        phase = ((obs[:, 6] - (terrain.start or 0.0)) / terrain.wavelength) % 1.0
+
+    def phase_repeats(k):
+        if phase is None:
+            return True
+        return all(np.ptp((phase[j::k] - phase[j] + 0.5) % 1.0 - 0.5) <= rtol for j in range(k))
+
+    return next((k for k in range(1, max_period + 1)
+                 if all(_repeats(x, k, rtol) for x in series) and phase_repeats(k)), None)
 
 
 # --- section states ----------------------------------------------------------------------------
@@ -230,7 +255,7 @@ def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAP
     if not w.running:
         return {"status": tr.status, "gait_class": None, "reason": tr.reason}
     obs = stride_observables(tr)[-n_strides:]
-    period = recurrence_period(obs[:, 1])
+    period = gait_period(obs, w.terrain)
     z0 = section_at_last_touchdown(tr)
     mu = floquet_multipliers(w, z0, k=period or 1)
     lam, _ = walker_lyapunov(w, z0, d0, lyapunov_strides)
@@ -249,18 +274,18 @@ UNIT_CIRCLE_TOL = 1e-3  # finite-difference multipliers this close to 1 count as
 
 
 def classify(period, multipliers, lyapunov_per_s, lyap_tol=LYAP_ZERO):
-    """Gait class from the three signals: period-k (recurrence finds k; every multiplier but
-    the flow's inside the unit circle, up to the differences' accuracy; exponent not
-    positive), quasi-periodic (no period, exponent ≈ 0), chaotic (no period, exponent > 0, a
-    multiplier outside the circle). A weakly attracting cycle (a multiplier near 1, as for a
-    gait locked to a floor) has an exponent ≈ 0 that the estimate cannot sign; it counts as
-    agreeing. For an aperiodic orbit the multipliers at one touchdown are not invariants, so a
-    quasi-periodic class rests on the other two. Returns (class, whether the signals agree)."""
+    """Gait class from the signals. Periodic: recurrence finds k, and the signals agree when
+    every multiplier of the k-stride map but the flow's is inside the unit circle (up to the
+    differences' accuracy) and the exponent is not positive (a weakly attracting cycle has an
+    exponent ≈ 0 that the estimate cannot sign; it counts as agreeing). Aperiodic (no k):
+    quasi-periodic when the exponent is within ±lyap_tol of 0, chaotic above. The multipliers
+    at one touchdown of an aperiodic orbit are not invariants (along a chaotic orbit the
+    one-stride map contracts at some touchdowns and stretches ~30-fold at others), so an
+    aperiodic class rests on recurrence and the exponent, and agreement is None (not
+    applicable). Returns (class, agreement)."""
     mods = np.sort(np.abs(multipliers))[::-1]
     lead = mods[0] if len(mods) else math.nan  # the caller leaves out the flow's ~0
     if period is not None:
         agree = lead < 1.0 + UNIT_CIRCLE_TOL and lyapunov_per_s < lyap_tol
         return f"period-{period}", bool(agree)
-    if lyapunov_per_s > lyap_tol:
-        return "chaotic", bool(lead > 1.0)
-    return "quasi-periodic", bool(abs(lyapunov_per_s) <= lyap_tol)
+    return ("chaotic" if lyapunov_per_s > lyap_tol else "quasi-periodic"), None

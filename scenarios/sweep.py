@@ -30,6 +30,7 @@ from .schema import Scenario, Strict
 GAIT_KEYS = ("status", "fall_time", "speed", "stride_length", "stride_period", "duty_factor",
              "double_support", "flight", "n_strides", "gait")
 RECOVERY_KEYS = ("recovered", "steps_to_recover", "recovery_time", "max_step_deviation", "steps_after")
+DYNAMICS_KEYS = ("gait_class", "period", "lyapunov_per_s", "leading_multiplier")  # with analysis.dynamics
 STEPS_KEPT = 15  # relative step lengths after a push kept per row (for the recovery plot)
 SYNC_KEYS = ("locked", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
 
@@ -194,12 +195,19 @@ def sweep_problems(sw: Sweep) -> list[tuple[tuple, str]]:
 # --- rows -------------------------------------------------------------------------------------
 def _keys(scn: Scenario, name: str) -> list[str]:
     pushed = any(p.walker == name for p in scn.perturbations)
-    return list(GAIT_KEYS) + (list(RECOVERY_KEYS) if pushed else [])
+    return (list(GAIT_KEYS) + (list(RECOVERY_KEYS) if pushed else [])
+            + (list(DYNAMICS_KEYS) if scn.analysis.dynamics else []))
 
 
 def _walker_values(scn, summary, name):
     s = summary["walkers"][name]
-    out = {k: (s["recovery"][k] if k in RECOVERY_KEYS else s[k]) for k in _keys(scn, name)}
+    dyn = s.get("dynamics") or {}
+    mu = dyn.get("floquet_multipliers") or []
+    dyn = {"gait_class": dyn.get("gait_class"), "period": dyn.get("period"),
+           "lyapunov_per_s": dyn.get("lyapunov_per_s"),
+           "leading_multiplier": float(np.hypot(*mu[0])) if mu else None}
+    out = {k: (s["recovery"][k] if k in RECOVERY_KEYS else dyn[k] if k in DYNAMICS_KEYS else s[k])
+           for k in _keys(scn, name)}
     if "steps_after" in out:
         out["steps_after"] = " ".join(f"{v:.5f}" for v in out["steps_after"][:STEPS_KEPT])
     return out
@@ -296,7 +304,8 @@ class RowsFile:
         return [dict(zip(self.header, self.rows[i])) for i in sorted(self.rows)]
 
 
-TABLE_COLUMNS = ("direction", "status", "fall_time", "gait", "period", "speed", "stride_length", "stride_period",
+TABLE_COLUMNS = ("direction", "status", "fall_time", "gait", "period", "gait_class", "lyapunov_per_s",
+                 "leading_multiplier", "speed", "stride_length", "stride_period",
                  "steps_to_recover", "recovery_time", "sync.locked", "sync.plv")
 
 

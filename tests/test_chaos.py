@@ -44,6 +44,10 @@ def test_recurrence_period():
     assert chaos.recurrence_period(1.0 + 0.01 * np.sin(2 * np.pi * n / 3)) == 3
     assert chaos.recurrence_period(np.full(200, 1.48)) == 1
     assert chaos.recurrence_period(1.0 + 0.01 * np.sin(2 * np.pi * n * (np.sqrt(5) - 1) / 2)) is None
+    # near a 3:1 resonance: three values that slide 0.1 mm per cycle are not a period-3 gait
+    drifting = 1.0 + 0.05 * np.sin(2 * np.pi * (n / 3 + 1e-4 * n))
+    assert chaos.recurrence_period(drifting) is None
+    assert chaos.recurrence_period(1.0 + 0.05 * np.sin(2 * np.pi * n / 3)) == 3
 
 
 def test_default_walk_is_period_1_by_all_three_signals():
@@ -149,3 +153,29 @@ def test_quasi_periodic_gait_on_a_sinusoidal_floor():
     L = obs[order, 1]
     # a smooth function of the floor phase: neighbours in phase have neighbouring lengths
     assert np.abs(np.diff(L)).max() < 0.25 * np.ptp(L) and np.ptp(L) > 0.1
+
+
+def test_classification_rules():
+    assert chaos.classify(3, np.array([0.5, 0.1]), -0.06) == ("period-3", True)
+    assert chaos.classify(2, np.array([1.2, 0.1]), -0.1) == ("period-2", False)  # a multiplier outside
+    assert chaos.classify(1, np.array([0.9]), 0.3) == ("period-1", False)  # a clearly positive exponent
+    assert chaos.classify(None, np.array([31.0]), 0.1) == ("chaotic", None)
+    assert chaos.classify(None, np.array([0.9]), 0.01) == ("quasi-periodic", None)
+
+
+def test_period_3_locked_to_a_sinusoidal_floor():
+    """sinusoid_period3.yaml (4 cm, wavelength 4.3 m = three strides): period 3 by all three
+    signals, the floor phase at touchdown repeating with the strides."""
+    d = _shipped_gait("sinusoid_period3")
+    assert d["gait_class"] == "period-3" and d["signals_agree"]
+    assert d["lyapunov_per_s"] < 0
+    assert np.mean(d["observables"][:, 1]) == pytest.approx(4.3 / 3, abs=2e-3)  # locked: 3 strides a wave
+
+
+def test_chaotic_gait_inside_the_floor_resonance():
+    """sinusoid_chaotic.yaml (4 cm, 4.25 m): locked on average, never repeating, and a positive
+    exponent well above the quasi-periodic band."""
+    d = _shipped_gait("sinusoid_chaotic", lyapunov_strides=300)
+    assert d["period"] is None and d["gait_class"] == "chaotic"
+    assert d["lyapunov_per_s"] > 1.5 * chaos.LYAP_ZERO
+    assert np.mean(d["observables"][:, 1]) == pytest.approx(4.25 / 3, abs=5e-3)

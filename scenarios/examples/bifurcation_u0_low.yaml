@@ -1,8 +1,9 @@
 # Fig. 12 on flat ground: stride length against u0, continued down from the walk at 5.5 to
 # 3.5 (40 s holds, dt = 1e-4, located events; every stride of each hold's second half in
 # bifurcation_diagram.png, the recurrence period in rows.csv). The route at low drive:
-# period-1, a period-doubling (flip) near 3.87, then a torus (Neimark-Sacker of the
-# period-2 cycle) below ~3.83 — see chaos_low_u0.yaml for the three-signal classification.
+# period-1, then a torus below ~3.85 (a Neimark-Sacker bifurcation; the stride map's complex
+# pair near -1 crosses the unit circle): see chaos_low_u0.yaml. Near it the 40 s holds still
+# show the slowly decaying long/short alternation as two clusters.
 name: bifurcation_u0_low
 kind: sweep
 mode: continuation
