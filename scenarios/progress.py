@@ -28,7 +28,7 @@ class Progress:
         msg = f"{self.label}: {done:.6g}/{total:.6g} {self.unit}"
         if now > t_ref and done > done_ref:
             rate = (done - done_ref) / (now - t_ref)
-            msg += f"  {rate:.1f} {unit}/s  ETA {(total - done) / rate:.0f} s"
+            msg += f"  {rate:.3g} {unit}/s  ETA {(total - done) / rate:.0f} s"
         if self.tty:
             self.stream.write("\r" + msg + ("\n" if done >= total else ""))
             self.stream.flush()
