@@ -49,13 +49,14 @@ def recurrence_period(series, rtol=2e-3, max_period=16):
 
 def gait_period(obs, terrain, rtol=2e-3, max_period=16):
     """The gait's period in strides from its stride observables (``stride_observables`` rows):
-    the smallest k with which the stride length, stride period and thigh rate at touchdown all
-    repeat, and on a sinusoidal floor the floor phase at touchdown too (within rtol of a
-    wavelength) — a gait sliding slowly along the floor is not periodic even where its stride
-    lengths barely change. None if no k up to max_period does."""
+    the smallest k with which the stride length and the stride period both repeat, and on a
+    sinusoidal floor the floor phase at touchdown too (within rtol of a wavelength) — a gait
+    sliding slowly along the floor is not periodic even where its stride lengths barely change.
+    (The thigh rate at touchdown is left out: it changes fast at impact, so a converged
+    period-2 gait still scatters it by 0.25%.) None if no k up to max_period does."""
     from walkers.terrain import Sinusoid
 
-    series = [np.asarray(obs[:, c], dtype=float) for c in (1, 2, 5)]
+    series = [np.asarray(obs[:, c], dtype=float) for c in (1, 2)]
     phase = None
     if isinstance(terrain, Sinusoid):
         phase = ((obs[:, 6] - (terrain.start or 0.0)) / terrain.wavelength) % 1.0
