@@ -198,6 +198,39 @@ def sweep_profile(records, xkey, path, title=""):
     return _save(fig, path)
 
 
+def dynamics_profile(records, xkey, path, title="", zero_band=0.05):
+    """A one-parameter sweep classified by the three signals: the Lyapunov exponent against the
+    parameter, each point marked by its class (the period written above periodic ones), with
+    the band counted as zero; below, the mean stride length."""
+    colors = {"periodic": "#285ad2", "quasi-periodic": "#2a9d3a", "chaotic": "#d23c28"}
+    rows = [r for r in records if r.get("status") == "ok" and r.get("lyapunov_per_s") not in ("", None)]
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    ax.axhspan(-zero_band, zero_band, color="0.9", zorder=0)
+    ax.axhline(0.0, color="0.5", lw=0.6)
+    seen = set()
+    for r in rows:
+        x, lam, cls = float(r[xkey]), float(r["lyapunov_per_s"]), r["gait_class"]
+        kind = "periodic" if cls.startswith("period-") else cls
+        ax.plot(x, lam, "o", color=colors.get(kind, "k"), label=None if kind in seen else kind)
+        seen.add(kind)
+        if kind == "periodic":
+            ax.annotate(cls.removeprefix("period-"), (x, lam), textcoords="offset points", xytext=(0, 6),
+                        ha="center", fontsize=8)
+        if r.get("stride_length") not in ("", None):
+            ax2.plot(x, float(r["stride_length"]), "o", color=colors.get(kind, "k"), ms=4)
+    for r in records:
+        if r.get("status") in ("fell", "diverged"):
+            for a in (ax, ax2):
+                a.axvline(float(r[xkey]), color="k", lw=0.6, ls=":")
+    ax.set_ylabel("Lyapunov exponent (1/s)")
+    ax2.set_ylabel("stride length (m)")
+    ax2.set_xlabel(xkey)
+    if seen:
+        ax.legend(fontsize=8)
+    ax.set_title(title + f"  (grey: |exponent| < {zero_band}/s; numbers: period in strides)")
+    return _save(fig, path)
+
+
 def recovery_plot(records, xkey, path, title="", tol=0.05):
     """Step length after the push (relative to the steady step) against step number, one line
     per run coloured by the swept value; a run that fell ends in a cross. The ±tol band is the

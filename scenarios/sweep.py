@@ -434,6 +434,9 @@ def _sweep_figure(sw, columns, header, records, out_dir):
     if len(columns) == 3:
         figures.survival_map(records, columns[0], columns[1], columns[2], out_dir / "map.png", sw.name)
         return "map.png"
+    if len(columns) == 1 and "lyapunov_per_s" in header:
+        figures.dynamics_profile(records, columns[0], out_dir / "dynamics.png", sw.name)
+        return "dynamics.png"
     if len(columns) == 1 and "steps_after" in header:
         figures.recovery_plot(records, columns[0], out_dir / "recovery.png", sw.name)
         return "recovery.png"

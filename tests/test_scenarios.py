@@ -46,6 +46,7 @@ def _short_sweep(sw):
         grid = sw.vary[0].grid() if v is data["vary"][0] else [v["values"] or [v["from"]]][0]
         v.update({"values": list(grid[:2]), "from": None, "to": None, "step": None})
     data["base"]["duration"] = 2.0
+    data["base"].setdefault("analysis", {})["dynamics"] = False  # a minute per run; see test_sweeps
     data["continuation"] = {"hold": 2.0, "settle": 2.0, "down_to": None}
     return type(sw).model_validate(data)
 

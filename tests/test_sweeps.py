@@ -138,3 +138,25 @@ def test_continuation_goes_on_after_a_fall_from_a_state_that_stood(tmp_path):
     rows = _rows(tmp_path / "rows.csv")
     assert [r["status"] for r in rows] == ["ok", "fell", "ok"] and rows[1]["fall_time"]
     assert rows[2]["gait"] == "walk" and float(rows[2]["speed"]) > 1.0
+
+
+def test_sweep_rows_carry_the_gait_class_and_draw_it(tmp_path):
+    """With analysis.dynamics, each row has gait_class, period, lyapunov_per_s and the leading
+    multiplier's modulus; a one-axis sweep draws dynamics.png."""
+    from scenarios.schema import Scenario
+    from scenarios.sweep import result_columns, result_row
+    from analysis.figures import dynamics_profile
+
+    scn = Scenario.model_validate({**BASE, "analysis": {"dynamics": True}})
+    assert result_columns(scn)[-4:] == ["gait_class", "period", "lyapunov_per_s", "leading_multiplier"]
+    walker = {"status": "ok", "fall_time": None, "speed": 1.3, "stride_length": 1.4, "stride_period": 1.1,
+              "duty_factor": 0.56, "double_support": 0.12, "flight": 0.0, "n_strides": 9, "gait": "walk",
+              "dynamics": {"gait_class": "period-3", "period": 3, "lyapunov_per_s": -0.06,
+                           "floquet_multipliers": [[0.6, 0.8], [0.1, 0.0]]}}
+    row = result_row(scn, {"walkers": {"a": walker}})
+    assert row["gait_class"] == "period-3" and row["period"] == 3 and row["leading_multiplier"] == pytest.approx(1.0)
+    records = [{"x": "4.3", "status": "ok", "gait_class": "period-3", "lyapunov_per_s": "-0.06", "stride_length": "1.44"},
+               {"x": "4.25", "status": "ok", "gait_class": "chaotic", "lyapunov_per_s": "0.1", "stride_length": ""},
+               {"x": "4.2", "status": "fell", "gait_class": "", "lyapunov_per_s": "", "stride_length": ""}]
+    dynamics_profile(records, "x", tmp_path / "dynamics.png", "t")
+    assert (tmp_path / "dynamics.png").stat().st_size > 1000
