@@ -256,10 +256,17 @@ def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAP
     if not w.running:
         return {"status": tr.status, "gait_class": None, "reason": tr.reason}
     obs = stride_observables(tr)[-n_strides:]
+    if len(obs) < 10:
+        return {"status": "too_few_strides", "gait_class": None,
+                "reason": f"{len(obs)} strides in {n_strides * 1.25:g} s: not walking"}
     period = gait_period(obs, w.terrain)
     z0 = section_at_last_touchdown(tr)
-    mu = floquet_multipliers(w, z0, k=period or 1)
-    lam, _ = walker_lyapunov(w, z0, d0, lyapunov_strides)
+    try:
+        mu = floquet_multipliers(w, z0, k=period or 1)
+        lam, _ = walker_lyapunov(w, z0, d0, lyapunov_strides)
+    except RuntimeError as e:  # a perturbed copy fell: the gait is at the edge of its basin
+        return {"status": "incomplete", "gait_class": None, "period": period, "reason": str(e),
+                "n_strides": int(len(obs)), "observables": obs}
     mu = mu[np.abs(mu) > 1e-3]
     cls, agree = classify(period, mu, lam)
     return {"status": "ok", "gait_class": cls, "period": period,

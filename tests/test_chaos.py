@@ -179,3 +179,15 @@ def test_chaotic_gait_inside_the_floor_resonance():
     assert d["period"] is None and d["gait_class"] == "chaotic"
     assert d["lyapunov_per_s"] > 1.5 * chaos.LYAP_ZERO
     assert np.mean(d["observables"][:, 1]) == pytest.approx(4.25 / 3, abs=5e-3)
+
+
+def test_a_perturbed_copy_that_falls_is_reported_not_raised(monkeypatch):
+    def falls(*a, **k):
+        raise RuntimeError("a perturbed stride fell: the gait is not on a stable cycle here")
+
+    monkeypatch.setattr(chaos, "floquet_multipliers", falls)
+    w = Walker()
+    w.run(10.0)
+    d = chaos.gait_dynamics(w, transient=2.0, n_strides=12, dt=2.5e-4)
+    assert d["status"] == "incomplete" and d["gait_class"] is None and "fell" in d["reason"]
+    assert d["period"] == 1 and len(d["observables"]) == 12
