@@ -132,7 +132,8 @@ class Analysis(Strict):
     start: float | None = Field(None, ge=0, description="gait figures from this time (default: half the run)")
     end: float | None = Field(None, gt=0, description="gait figures up to this time (default: the end)")
     dynamics: bool = Field(False, description="classify each walker's final gait: period-k, quasi-periodic or "
-                                              "chaotic, with Floquet multipliers and Lyapunov exponent (slow)")
+                                              "chaotic, with Floquet multipliers and Lyapunov exponent (one to two "
+                                              "minutes a walker; each continued alone, without coupling)")
 
 
 class PulseSpec(Strict):
