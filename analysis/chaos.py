@@ -182,13 +182,14 @@ def floquet_multipliers(walker, z0, k=1, eps=FD_EPS):
 
 # --- Lyapunov exponents -------------------------------------------------------------------------
 def largest_lyapunov(advance, perturb, separation, state, dim, d0=1e-6, n_iter=200, transient=0, seed=0,
-                     align=0):
+                     align=0, report=None):
     """Benettin's method: follow a companion d0 away and renormalize after every iteration.
     advance(state) -> (state, elapsed time); perturb(state, d) -> a state at separation d;
     separation(a, b) -> vector of length dim (with neutral directions projected out).
     ``transient`` iterations move the state alone first; the first ``align`` renormalized
     iterations are not counted (the separation turns toward the leading direction then; a
-    random start can grow or shrink many-fold in one iteration, non-normally).
+    random start can grow or shrink many-fold in one iteration, non-normally). ``report(i, n,
+    estimate)`` is called every 100 counted iterations (for progress lines).
     Returns (exponent per unit time, running estimates over the counted iterations)."""
     for _ in range(transient):
         state, _ = advance(state)
@@ -205,6 +206,8 @@ def largest_lyapunov(advance, perturb, separation, state, dim, d0=1e-6, n_iter=2
             total += math.log(dist / start)
             elapsed += dt
             estimates.append(total / elapsed)
+            if report is not None and len(estimates) % 100 == 0:
+                report(len(estimates), n_iter, estimates[-1])
         companion = perturb(state, d0 * d / dist)
     return estimates[-1], np.array(estimates)
 
@@ -212,7 +215,7 @@ def largest_lyapunov(advance, perturb, separation, state, dim, d0=1e-6, n_iter=2
 LYAPUNOV_ALIGN = 10  # strides before the walker's exponent is accumulated
 
 
-def walker_lyapunov(walker, z0, d0=LYAPUNOV_D0, n_strides=100, align=LYAPUNOV_ALIGN, seed=0):
+def walker_lyapunov(walker, z0, d0=LYAPUNOV_D0, n_strides=100, align=LYAPUNOV_ALIGN, seed=0, report=None):
     """Largest non-trivial Lyapunov exponent (1/s) of a walker's gait, from section state z0
     (a right touchdown). Both trajectories run in the full hybrid state (body, neurons,
     contact anchors); they are compared, and the companion renormalized, at each one's own
@@ -235,18 +238,19 @@ def walker_lyapunov(walker, z0, d0=LYAPUNOV_D0, n_strides=100, align=LYAPUNOV_AL
         return section_state(st.y, st.anchors, st.active)
 
     return largest_lyapunov(advance, perturb, lambda a, b: (b - a)[idx], z0, len(idx), d0, n_strides,
-                            seed=seed, align=align)
+                            seed=seed, align=align, report=report)
 
 
 # --- one gait, three signals ----------------------------------------------------------------------
 def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAPUNOV_D0,
-                  lyapunov_strides=1000):
+                  lyapunov_strides=1000, log=None):
     """Classify the gait a walker is on (from its current state; a copy runs at ``dt`` with
     located events): recurrence over ``n_strides`` after ``transient`` s, Floquet multipliers
     of the k-stride map (k = the period found, else 1) and the largest Lyapunov exponent.
     Returns the summary.json keys gait_class, period, floquet_multipliers ([re, im], largest
     modulus first, the flow's ~0 left out), lyapunov_per_s, with signals_agree, the stride
-    observables (for return maps) and the status."""
+    observables (for return maps) and the status. ``log(message)`` receives progress lines."""
+    say = log or (lambda m: None)
     w = walker.clone(dt=dt, locate_events=True)
     w.run(transient)
     if w.running:
@@ -261,9 +265,11 @@ def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAP
                 "reason": f"{len(obs)} strides in {n_strides * 1.25:g} s: not walking"}
     period = gait_period(obs, w.terrain)
     z0 = section_at_last_touchdown(tr)
+    say(f"{walker.name}: recurrence period {period}; Floquet multipliers of the {period or 1}-stride map")
     try:
         mu = floquet_multipliers(w, z0, k=period or 1)
-        lam, _ = walker_lyapunov(w, z0, d0, lyapunov_strides)
+        lam, _ = walker_lyapunov(w, z0, d0, lyapunov_strides, report=lambda i, n, est: say(
+            f"{walker.name}: Lyapunov exponent {i}/{n} strides, {est:+.4f}/s so far"))
     except RuntimeError as e:  # a perturbed copy fell: the gait is at the edge of its basin
         return {"status": "incomplete", "gait_class": None, "period": period, "reason": str(e),
                 "n_strides": int(len(obs)), "observables": obs}
