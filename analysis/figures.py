@@ -198,6 +198,27 @@ def sweep_profile(records, xkey, path, title=""):
     return _save(fig, path)
 
 
+def sync_profile(records, xkey, path, title=""):
+    """A one-parameter sweep of a pair: the locked relative phase (b's touchdowns within a's
+    strides, 0° = in step) and the largest late |Δx| against the parameter; filled = locked."""
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    for r in records:
+        if r.get("sync.relative_phase_deg") in ("", None):
+            continue
+        x, locked = float(r[xkey]), r.get("sync.locked") == "True"
+        style = dict(color="#285ad2", mfc="#285ad2" if locked else "white")
+        ax.plot(x, float(r["sync.relative_phase_deg"]), "o", **style)
+        ax2.plot(x, float(r["sync.dx_max_late"]), "o", ms=4, **style)
+    ax.axhline(0.0, color="0.5", lw=0.6)
+    ax.set_ylim(-180, 180)
+    ax.set_yticks(range(-180, 181, 60))
+    ax.set_ylabel("relative phase (deg)")
+    ax2.set_ylabel("late |Δx| max (m)")
+    ax2.set_xlabel(xkey)
+    ax.set_title(title + "  (filled: locked)")
+    return _save(fig, path)
+
+
 def dynamics_profile(records, xkey, path, title="", zero_band=0.05):
     """A one-parameter sweep classified by the three signals: the Lyapunov exponent against the
     parameter, each point marked by its class (the period written above periodic ones), with

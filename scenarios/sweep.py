@@ -306,7 +306,8 @@ class RowsFile:
 
 TABLE_COLUMNS = ("direction", "status", "fall_time", "gait", "period", "gait_class", "lyapunov_per_s",
                  "leading_multiplier", "speed", "stride_length", "stride_period",
-                 "steps_to_recover", "recovery_time", "sync.locked", "sync.plv")
+                 "steps_to_recover", "recovery_time", "sync.locked", "sync.plv", "sync.relative_phase_deg",
+                 "sync.dx_max_late")
 
 
 def rows_table(path: Path, axes: list[str], max_rows: int = 60) -> str:
@@ -434,6 +435,9 @@ def _sweep_figure(sw, columns, header, records, out_dir):
     if len(columns) == 3:
         figures.survival_map(records, columns[0], columns[1], columns[2], out_dir / "map.png", sw.name)
         return "map.png"
+    if len(columns) == 1 and "sync.relative_phase_deg" in header:
+        figures.sync_profile(records, columns[0], out_dir / "sync_profile.png", sw.name)
+        return "sync_profile.png"
     if len(columns) == 1 and "lyapunov_per_s" in header:
         figures.dynamics_profile(records, columns[0], out_dir / "dynamics.png", sw.name)
         return "dynamics.png"

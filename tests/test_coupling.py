@@ -158,3 +158,18 @@ def test_entrainment_map_short(tmp_path):
     rows = {r["coupling_strength"]: r for r in csv.DictReader(open(tmp_path / "rows.csv"))}
     assert rows["1.0"]["sync.locked"] == "True" and rows["0.0"]["sync.locked"] == "False"
     assert summary["complete"] and summary["locked_fraction"] == 0.5
+
+
+def test_one_way_pulse_latency_sets_the_followers_phase():
+    """b follows a (one-way), legs 4% longer: the default 0.2 s latency locks it in step, no
+    latency locks it clearly behind (one_way_latency_map.yaml)."""
+    phases = {}
+    for lat in (0.0, 0.2):
+        a = Walker(name="a")
+        b = Walker(WalkerParams().with_overrides({"l1": 0.52, "l2": 0.624}), start=Start(x=-0.4), name="b")
+        c = Coupling(pulse=PulseRule(latency=lat), tonic=TonicRule(), edges=tuple(leader_follower(["a", "b"], "a")))
+        CoupledSystem([a, b], c).run(30.0)
+        p = sync.pair_sync(a.trajectory, b.trajectory, 20.0, 30.0)
+        assert p["locked"] and p["dx_max_late"] < 0.15
+        phases[lat] = p["relative_phase_deg"]
+    assert abs(phases[0.2]) < 20 and phases[0.0] < -35
