@@ -99,13 +99,15 @@ def _run(args) -> int:
     out = Path(args.out) if args.out else Path("runs") / scn.name
     _note_first_compile("coupling", "system.simulate_coupled")
     if scn.kind == "sweep":
-        from .sweep import rows_table, run_sweep
+        from .sweep import continued_parameter, rows_table, run_sweep
 
         unit = "values" if scn.mode == "continuation" else "runs"
         summary = run_sweep(scn, out, workers=args.workers, dask=args.dask, address=args.address,
                             progress=Progress(scn.name, unit=unit, min_total=0))
         if (out / "rows.csv").exists():
-            axes = [v.column for v in scn.vary] + [v.paths[0].split(".")[-1] for v in scn.vary]  # continuation rows name the parameter
+            axes = [v.column for v in scn.vary]
+            if scn.mode == "continuation":  # its rows name the parameter itself
+                axes.append(continued_parameter(scn.vary[0].paths[0])[1])
             print(rows_table(out / "rows.csv", axes))
         print(f"{scn.name}: {summary['n_rows']}/{summary['n_grid']} rows in {out}/rows.csv"
               + ("" if summary["complete"] else " (incomplete: run again to resume)"))

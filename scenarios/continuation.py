@@ -14,7 +14,7 @@ from coupling import CoupledSystem
 
 from .outputs import atomic_write_bytes, atomic_write_json
 from .schema import Scenario
-from .sweep import GAIT_KEYS, SYNC_KEYS, RowsFile
+from .sweep import GAIT_KEYS, SYNC_KEYS, RowsFile, continued_parameter
 from walkers.trajectory import Trajectory
 
 
@@ -30,14 +30,6 @@ def _grid(sw):
         n = int(math.floor((up[-1] - sw.continuation.down_to) / step + 1e-9))
         down = [round(up[-1] - k * step, 12) for k in range(1, n + 1)]
     return [(x, "up") for x in up] + [(x, "down") for x in down]
-
-
-def _target(sw):
-    """(walker index, parameter name) for a walker parameter; (None, field) for the terrain's."""
-    parts = sw.vary[0].paths[0].split(".")
-    if parts[0] == "terrain":
-        return None, parts[1]
-    return int(parts[1]), ("u0" if parts[2] == "u0" else parts[3])
 
 
 def _set_value(system, wi, pname, value):
@@ -76,7 +68,7 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
     from .runner import build_coupling, build_walkers
 
     base = Scenario.model_validate(sw.base)
-    wi, pname = _target(sw)
+    wi, pname = continued_parameter(sw.vary[0].paths[0])
     points = _grid(sw)
     names = [w.name for w in base.walkers]
     header = ["index", pname, "direction"] + list(GAIT_KEYS) + ["period", "stride_lengths"]
@@ -87,14 +79,18 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
     system = CoupledSystem(build_walkers(base), build_coupling(base))
     walker = system.walkers[wi or 0]  # the one analysed
     hold = sw.continuation.hold
-    state = {"good": None, "last": None}
+    # last: the state after the latest hold; goods: the latest states that stood (newest last);
+    # falls: holds that fell in a row
     if rows.rows and snap_path.exists():
         state = pickle.loads(snap_path.read_bytes())
+        if "goods" not in state:  # a snapshot written before goods were kept
+            state = {"last": state["last"], "goods": [state["good"]], "falls": 0}
         _restore(system, state["last"])
     else:
         rows.rows.clear()
         system.run(sw.continuation.settle)
-        state["good"] = state["last"] = _snapshot(system)
+        state = {"last": _snapshot(system), "falls": 0}
+        state["goods"] = [state["last"]]
     new_runs = 0
     try:
         for idx, (value, direction) in enumerate(points):
@@ -106,13 +102,13 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
             if first_down:
                 state["falls"] = 0
             standing = all(w.running for w in system.walkers)
-            if not standing and (first_down or state.get("falls", 0) < MAX_FALLS):
+            goods = state["goods"]
+            if not standing and (first_down or state["falls"] < MAX_FALLS):
                 # go on from a state that stood: the last one, or after k falls in a row the one
                 # k values back (a gait can survive a hold and still be on its way down)
-                goods = state.get("goods") or [state["good"]]
-                _restore(system, goods[-min(max(state.get("falls", 0), 1), len(goods))])
+                _restore(system, goods[-min(max(state["falls"], 1), len(goods))])
                 standing = True
-            top_reached = _value_in(state["good"], wi, pname)
+            top_reached = _value_in(goods[-1], wi, pname)
             if not standing or (direction == "down" and value >= top_reached):
                 rows.add(idx, {pname: value, "direction": direction, "status": "not_reached"})
             else:
@@ -134,11 +130,10 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
                 rows.add(idx, row)
                 state["last"] = _snapshot(system)
                 if all(w.running for w in system.walkers):
-                    state["good"] = state["last"]
-                    state["goods"] = (state.get("goods") or [])[-(MAX_FALLS - 1):] + [state["last"]]
+                    state["goods"] = state["goods"][-(MAX_FALLS - 1):] + [state["last"]]
                     state["falls"] = 0
                 else:
-                    state["falls"] = state.get("falls", 0) + 1
+                    state["falls"] += 1
                 atomic_write_bytes(snap_path, pickle.dumps(state))
                 new_runs += 1
             if progress:

@@ -179,17 +179,27 @@ def sweep_problems(sw: Sweep) -> list[tuple[tuple, str]]:
             if bad:
                 break
         if sw.mode == "continuation":
-            parts = v.paths[0].split(".")
-            walker_param = parts[0] == "walkers" and len(parts) >= 3 and (
-                (len(parts) == 3 and parts[2] == "u0") or (len(parts) == 4 and parts[2] == "params"))
-            terrain_param = len(parts) == 2 and parts[0] == "terrain" and parts[1] not in ("type", "start", "seed")
-            if not (walker_param or terrain_param):
+            if continued_parameter(v.paths[0]) is None:
                 problems.append((("vary", i, "path"), "continuation varies a walker parameter "
                                  "(walkers.N.u0 or walkers.N.params.NAME) or a terrain parameter "
                                  f"(terrain.NAME, e.g. terrain.amplitude), not {v.path!r}"))
             elif len(v.paths) > 1:
                 problems.append((("vary", i, "path"), "continuation varies one path"))
     return problems
+
+
+def continued_parameter(path: str):
+    """What a continuation along ``path`` changes: (walker index, parameter name) for
+    walkers.N.u0 and walkers.N.params.NAME, (None, field) for terrain.FIELD; None for any
+    other path (a continuation cannot vary it)."""
+    parts = path.split(".")
+    if parts[0] == "walkers" and len(parts) == 3 and parts[2] == "u0" and parts[1].isdigit():
+        return int(parts[1]), "u0"
+    if parts[0] == "walkers" and len(parts) == 4 and parts[2] == "params" and parts[1].isdigit():
+        return int(parts[1]), parts[3]
+    if parts[0] == "terrain" and len(parts) == 2 and parts[1] not in ("type", "start", "seed"):
+        return None, parts[1]
+    return None
 
 
 # --- rows -------------------------------------------------------------------------------------
