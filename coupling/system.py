@@ -16,6 +16,7 @@ from numba import njit
 
 from walkers import kernel, terrain
 from walkers.jitcache import drop_stale
+from walkers.trajectory import joined
 from walkers.walker import Walker, run_lockstep
 
 from . import rules
@@ -189,12 +190,7 @@ class CoupledSystem:
     @property
     def signals(self) -> dict:
         """Coupling signals per walker (chunks joined on first use: appending is O(1))."""
-        out = {}
-        for n, chunks in self._signal_chunks.items():
-            if len(chunks) != 1:
-                chunks[:] = [np.concatenate(chunks) if chunks else np.zeros((0, 1 + NCSIG))]
-            out[n] = chunks[0]
-        return out
+        return {n: joined(chunks, 1 + NCSIG) for n, chunks in self._signal_chunks.items()}
 
     @property
     def names(self):

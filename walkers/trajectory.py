@@ -14,6 +14,14 @@ _S, _A = 1, 1 + kernel.NSTATE  # column offsets of state and aux in a record row
 _D = _A + kernel.NAUX
 
 
+def joined(chunks: list, ncol: int) -> np.ndarray:
+    """The rows of a list of (n_i, ncol) arrays as one array, joined once and kept in the list
+    (recording appends chunks in O(1); the first read after new chunks joins them)."""
+    if len(chunks) != 1:
+        chunks[:] = [np.concatenate(chunks) if chunks else np.zeros((0, ncol))]
+    return chunks[0]
+
+
 @dataclass
 class Trajectory:
     """Arrays are sampled every ``record_interval`` seconds; events are exact (or rounded to
@@ -38,11 +46,7 @@ class Trajectory:
         return self._joined("_event_chunks", kernel.NEVCOL)
 
     def _joined(self, name, ncol):
-        chunks = getattr(self, name)
-        if len(chunks) != 1:
-            joined = np.concatenate(chunks) if chunks else np.zeros((0, ncol))
-            chunks[:] = [joined]
-        return chunks[0]
+        return joined(getattr(self, name), ncol)
 
     # --- sampled signals -----------------------------------------------------------------
     @property
