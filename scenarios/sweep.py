@@ -211,13 +211,12 @@ def _keys(scn: Scenario, name: str) -> list[str]:
 
 def _walker_values(scn, summary, name):
     s = summary["walkers"][name]
-    dyn = s.get("dynamics") or {}
-    mu = dyn.get("floquet_multipliers") or []
-    dyn = {"gait_class": dyn.get("gait_class"), "period": dyn.get("period"),
-           "lyapunov_per_s": dyn.get("lyapunov_per_s"),
-           "leading_multiplier": float(np.hypot(*mu[0])) if mu else None}
-    out = {k: (s["recovery"][k] if k in RECOVERY_KEYS else dyn[k] if k in DYNAMICS_KEYS else s[k])
-           for k in _keys(scn, name)}
+    if scn.analysis.dynamics:
+        dyn = s.get("dynamics") or {}
+        mu = dyn.get("floquet_multipliers") or []
+        s = {**s, **{k: dyn.get(k) for k in ("gait_class", "period", "lyapunov_per_s")},
+             "leading_multiplier": float(np.hypot(*mu[0])) if mu else None}
+    out = {k: (s["recovery"][k] if k in RECOVERY_KEYS else s[k]) for k in _keys(scn, name)}
     if "steps_after" in out:
         out["steps_after"] = " ".join(f"{v:.5f}" for v in out["steps_after"][:STEPS_KEPT])
     return out
@@ -445,18 +444,14 @@ def _sweep_figure(sw, columns, header, records, out_dir):
     if len(columns) == 3:
         figures.survival_map(records, columns[0], columns[1], columns[2], out_dir / "map.png", sw.name)
         return "map.png"
-    if len(columns) == 1 and "sync.relative_phase_deg" in header:
-        figures.sync_profile(records, columns[0], out_dir / "sync_profile.png", sw.name)
-        return "sync_profile.png"
-    if len(columns) == 1 and "lyapunov_per_s" in header:
-        figures.dynamics_profile(records, columns[0], out_dir / "dynamics.png", sw.name)
-        return "dynamics.png"
-    if len(columns) == 1 and "steps_after" in header:
-        figures.recovery_plot(records, columns[0], out_dir / "recovery.png", sw.name)
-        return "recovery.png"
-    if len(columns) == 1 and "speed" in header:
-        figures.sweep_profile(records, columns[0], out_dir / "profile.png", sw.name)
-        return "profile.png"
+    if len(columns) == 1:  # the first figure whose column the rows have
+        for column, draw, name in (("sync.relative_phase_deg", figures.sync_profile, "sync_profile.png"),
+                                   ("lyapunov_per_s", figures.dynamics_profile, "dynamics.png"),
+                                   ("steps_after", figures.recovery_plot, "recovery.png"),
+                                   ("speed", figures.sweep_profile, "profile.png")):
+            if column in header:
+                draw(records, columns[0], out_dir / name, sw.name)
+                return name
     return None
 
 
