@@ -251,6 +251,8 @@ def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAP
     modulus first, the flow's ~0 left out), lyapunov_per_s, with signals_agree, the stride
     observables (for return maps) and the status. ``log(message)`` receives progress lines."""
     say = log or (lambda m: None)
+    say(f"{walker.name}: classifying the gait (recurrence over {n_strides} strides, Floquet multipliers, "
+        f"Lyapunov exponent over {lyapunov_strides} strides; one to two minutes at the defaults)")
     w = walker.clone(dt=dt, locate_events=True)
     w.run(transient)
     if w.running:

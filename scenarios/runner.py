@@ -94,9 +94,6 @@ def simulate_scenario(scn: Scenario, progress=None, log=None):
 
         for w in walkers:
             if w.running:
-                if log:
-                    log(f"{w.name}: classifying the gait (recurrence over 100 strides, Floquet multipliers, "
-                        "Lyapunov exponent over 1000 strides; one to two minutes)")
                 dyn = chaos.gait_dynamics(w, log=log)
                 if "observables" in dyn:  # time, stride length, period, hip height, thigh angle, rate
                     dyn["stride_observables"] = dyn.pop("observables").tolist()
