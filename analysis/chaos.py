@@ -13,8 +13,8 @@ import math
 
 import numpy as np
 
-from walkers import kernel
-from walkers.start import WalkerState
+from entrain.walkers import kernel
+from entrain.walkers.start import WalkerState
 
 
 # --- observables -----------------------------------------------------------------------------
@@ -54,7 +54,7 @@ def gait_period(obs, terrain, rtol=2e-3, max_period=16):
     sliding slowly along the floor is not periodic even where its stride lengths barely change.
     (The thigh rate at touchdown is left out: it changes fast at impact, so a converged
     period-2 gait still scatters it by 0.25%.) None if no k up to max_period does."""
-    from walkers.terrain import Sinusoid
+    from entrain.walkers.terrain import Sinusoid
 
     series = [np.asarray(obs[:, c], dtype=float) for c in (1, 2)]
     phase = None
@@ -88,7 +88,7 @@ def section_state(y, anchors, active):
 def continuous_coordinates(walker):
     """Indices of the section coordinates that are compared and perturbed: all but the
     contact flag, and on flat ground not hip x either (the floor is translation invariant)."""
-    from walkers.terrain import Flat
+    from entrain.walkers.terrain import Flat
 
     first = 1 if isinstance(walker.terrain, Flat) else 0
     return np.arange(first, NSEC)
@@ -100,12 +100,12 @@ SECTION_DEPTH = 1e-10  # m below the floor: in contact for the first step withou
 def _walker_state(z, walker):
     """Back from a section vector to a WalkerState, the right foot just down (on flat ground
     at hip x = 0)."""
-    from walkers.terrain import Flat
+    from entrain.walkers.terrain import Flat
 
     y = np.array(z[:kernel.NSTATE], dtype=float)
     if isinstance(walker.terrain, Flat):
         y[0] = 0.0
-    from walkers.kinematics import ankles
+    from entrain.walkers.kinematics import ankles
 
     feet = ankles(y[:6], walker.params.body)
     xr = feet[0, 0]

@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from walkers.kinematics import coordinates, joints  # noqa: E402
+from entrain.walkers.kinematics import coordinates, joints  # noqa: E402
 
 RIGHT, LEFT = "#d23c28", "#285ad2"
 

@@ -13,10 +13,10 @@ import time
 from pathlib import Path
 
 from common import median_seconds, print_table
-from coupling import CoupledSystem, Coupling, chain
-from scenarios.runner import run_scenario
-from scenarios.schema import load_scenario
-from walkers import Start, Walker, run_lockstep
+from entrain.coupling import CoupledSystem, Coupling, chain
+from entrain.scenarios.runner import run_scenario
+from entrain.scenarios.schema import load_scenario
+from entrain.walkers import Start, Walker, run_lockstep
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -38,7 +38,7 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=3000)
     ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args(argv)
-    from coupling.env import parallel_env
+    from entrain.coupling.env import parallel_env
 
     _rate(lambda: parallel_env(), 20, 1)
     rows = [("entrain two_walkers-v0, coupling on (10 ms control period)", _rate(parallel_env, args.steps, args.repeats)),

@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from scenarios.schema import parse_scenario
-from scenarios.sweep import run_sweep
+from entrain.scenarios.schema import parse_scenario
+from entrain.scenarios.sweep import run_sweep
 
 
 def _sweep(n):

@@ -36,7 +36,7 @@ def main(argv=None):
         cold = _child_seconds(cache)
         warm = statistics.median(_child_seconds(cache) for _ in range(3))
 
-    from walkers import Flat, Start, Walker, WalkerParams, reference
+    from entrain.walkers import Flat, Start, Walker, WalkerParams, reference
 
     Walker().run(2.0)  # warm up (caches, clock) before timing
     Walker(locate_events=True).run(2.0)

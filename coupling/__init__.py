@@ -10,7 +10,7 @@ __all__ = ["CoupledSystem", "Coupling", "Edge", "PulseRule", "TonicRule", "chain
 try:  # make pettingzoo.make("parallel", "entrain/two_walkers-v0") work once coupling is imported
     import pettingzoo as _pz
 
-    _pz.register("parallel", "entrain/two_walkers-v0", entry_point="coupling.env:parallel_env")
-    _pz.register("aec", "entrain/two_walkers-v0", entry_point="coupling.env:env")
+    _pz.register("parallel", "entrain/two_walkers-v0", entry_point="entrain.coupling.env:parallel_env")
+    _pz.register("aec", "entrain/two_walkers-v0", entry_point="entrain.coupling.env:env")
 except (ImportError, AttributeError):  # an older PettingZoo without a registry
     pass

@@ -1,6 +1,6 @@
 """A PettingZoo Parallel environment: walkers as agents for multi-agent research.
 
-    from coupling.env import parallel_env
+    from entrain.coupling.env import parallel_env
     env = parallel_env(coupling="on")          # or pettingzoo.make("parallel", "entrain/two_walkers-v0")
     obs, infos = env.reset(seed=0)
     obs, rewards, terminations, truncations, infos = env.step({a: env.action_space(a).sample() for a in env.agents})
@@ -44,7 +44,7 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils import wrappers
 from pettingzoo.utils.conversions import parallel_to_aec
 
-from walkers import Start, Walker, WalkerParams
+from entrain.walkers import Start, Walker, WalkerParams
 
 from .system import CoupledSystem, Coupling
 
@@ -261,7 +261,7 @@ class EntrainEnv(ParallelEnv):
 
     def _write_recording(self):
         if self.rerun_path and self.system is not None and self.cycles:
-            from scenarios.rerun_log import coupling_series, write_recording
+            from entrain.recording.rerun import coupling_series, write_recording
 
             runs = [(w.name, w.trajectory) for w in self.system.walkers]
             write_recording(self.rerun_path, "episode", runs, self.system.walkers[0].terrain,
@@ -274,7 +274,7 @@ class EntrainEnv(ParallelEnv):
 
 def render_rgb(walkers, width=640, height=240) -> np.ndarray:
     """Stick figures of the walkers (one row each), as an (H, W, 3) uint8 image."""
-    from walkers.kinematics import joints
+    from entrain.walkers.kinematics import joints
 
     img = np.full((height, width, 3), 255, dtype=np.uint8)
     n = len(walkers)

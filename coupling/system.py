@@ -14,10 +14,10 @@ from typing import Callable, Sequence
 import numpy as np
 from numba import njit
 
-from walkers import kernel, terrain
-from walkers.jitcache import drop_stale
-from walkers.trajectory import joined
-from walkers.walker import Walker, run_lockstep
+from entrain.walkers import kernel, terrain
+from entrain.walkers.jitcache import drop_stale
+from entrain.walkers.trajectory import joined
+from entrain.walkers.walker import Walker, run_lockstep
 
 from . import rules
 from .graph import Edge, mutual

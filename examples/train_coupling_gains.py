@@ -11,9 +11,9 @@ import argparse
 
 import numpy as np
 
-from coupling import Coupling, PulseRule, TonicRule
-from coupling.env import parallel_env
-from walkers import Start, WalkerParams
+from entrain.coupling import Coupling, PulseRule, TonicRule
+from entrain.coupling.env import parallel_env
+from entrain.walkers import Start, WalkerParams
 
 SYNC_ONLY = {"progress": 0.0, "alive": 0.0, "effort": 0.0, "fall": 10.0, "abreast": 1.0, "phase": 1.0}
 

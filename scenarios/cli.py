@@ -9,7 +9,7 @@ import sys
 EXIT_BAD_INPUT = 2
 
 
-def _note_first_compile(module: str = "walkers", function: str = "kernel.simulate"):
+def _note_first_compile(module: str = "entrain.walkers", function: str = "kernel.simulate"):
     """Say so when the compiled code a command uses is not cached yet (the first run on a
     machine, or after the kernel changed): `walk` runs kernel.simulate, `run` the coupled
     system's simulate_coupled."""
@@ -23,8 +23,8 @@ def _note_first_compile(module: str = "walkers", function: str = "kernel.simulat
 
 
 def _walk(args) -> int:
-    from analysis import gait
-    from walkers import ParameterError, Start, Walker, WalkerParams
+    from entrain.analysis import gait
+    from entrain.walkers import ParameterError, Start, Walker, WalkerParams
 
     from .progress import Progress
 
@@ -58,11 +58,90 @@ def _walk(args) -> int:
     return 0
 
 
+def _examples_dir():
+    from pathlib import Path
+
+    return Path(__file__).resolve().parent / "examples"
+
+
+def _resolve(path: str):
+    """A scenario file, or the name of a shipped example (``side_by_side``) when no such file exists."""
+    from pathlib import Path
+
+    p = Path(path)
+    if not p.exists() and p.suffix == "" and p.name == path:
+        shipped = _examples_dir() / f"{path}.yaml"
+        if shipped.is_file():
+            return shipped
+    return p
+
+
+def _first_comment(path) -> str:
+    """The first sentence of a shipped example's opening comment (what it shows)."""
+    import re
+
+    text = []
+    for line in path.read_text().splitlines():
+        if not line.startswith("#"):
+            break
+        text.append(line.lstrip("# ").strip())
+    first = " ".join(text)
+    end = re.search(r"(?<!Fig)(?<!Figs)(?<!e\.g)(?<!i\.e)(?<!vs)\.\s", first)  # not "Fig. 11"
+    return first[: end.start() + 1] if end else first
+
+
+# Throughput behind the run-time estimates of `entrain examples`: simulated walker-seconds per
+# wall second on one core at dt = 2.5e-4 (benchmarks/bench_walker.py: ~180 for one walker,
+# ~60 per pair for coupled walkers, so ~30 per coupled walker). Sweeps of independent runs use
+# every core; a continuation is one walker run value after value.
+_WALKER_S_PER_S = 180.0
+_COUPLED_WALKER_S_PER_S = 30.0
+
+
+def _estimated_seconds(scn) -> float:
+    import os
+
+    def cost(n_walkers, duration, dt, coupled):
+        rate = _COUPLED_WALKER_S_PER_S if coupled else _WALKER_S_PER_S
+        return n_walkers * duration * (2.5e-4 / dt) / rate
+
+    if scn.kind != "sweep":
+        return cost(len(scn.walkers), scn.duration, scn.dt, scn.coupling is not None)
+    base = scn.base
+    n_walkers, dt, coupled = len(base["walkers"]), float(base.get("dt", 2.5e-4)), bool(base.get("coupling"))
+    grid = [v.grid() for v in scn.vary]
+    if scn.mode == "continuation":
+        c = scn.continuation
+        values = len(grid[0])
+        if c.down_to is not None:
+            values += sum(1 for g in grid[0] if g >= c.down_to) + 1
+        return cost(n_walkers, c.settle + values * c.hold, dt, coupled)
+    n = 1
+    for g in grid:
+        n *= len(g)
+    return n * cost(n_walkers, float(base["duration"]), dt, coupled) / max(1, os.cpu_count() or 1)
+
+
+def _examples(args) -> int:
+    from .schema import ScenarioError, load_scenario
+
+    for path in sorted(_examples_dir().glob("*.yaml")):
+        try:
+            scn = load_scenario(path)
+            est = _estimated_seconds(scn)
+            when = f"~{est:.0f} s" if est < 120 else f"~{est / 60:.0f} min"
+        except (ScenarioError, KeyError, TypeError, ValueError):
+            when = "?"
+        print(f"{path.stem:34s} {when:>8s}  {_first_comment(path)}")
+    print(f"\nrun one with: entrain run NAME   (files in {_examples_dir()})")
+    return 0
+
+
 def _load(path):
     from .schema import ScenarioError, load_scenario
 
     try:
-        return load_scenario(path), None
+        return load_scenario(_resolve(path)), None
     except ScenarioError as e:
         for p in e.problems:
             print(p, file=sys.stderr)
@@ -97,7 +176,7 @@ def _run(args) -> int:
     if err:
         return err
     out = Path(args.out) if args.out else Path("runs") / scn.name
-    _note_first_compile("coupling", "system.simulate_coupled")
+    _note_first_compile("entrain.coupling", "system.simulate_coupled")
     if scn.kind == "sweep":
         from .sweep import continued_parameter, rows_table, run_sweep
 
@@ -133,7 +212,10 @@ def _schema(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    import entrain
+
     ap = argparse.ArgumentParser(prog="entrain", description="Neuro-musculo-skeletal walkers (Taga 1991).")
+    ap.add_argument("--version", action="version", version=f"entrain {entrain.__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
     w = sub.add_parser("walk", help="walk one walker from the standard start and print its gait")
     w.add_argument("--u0", type=float, default=5.5, help="tonic input (5.5 walks)")
@@ -143,8 +225,8 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--locate-events", action="store_true", help="exact contact-event times")
     w.add_argument("--json", action="store_true", help="print one JSON object per walker")
     w.set_defaults(func=_walk)
-    r = sub.add_parser("run", help="run a scenario file and write its outputs")
-    r.add_argument("file")
+    r = sub.add_parser("run", help="run a scenario file (or a shipped example by name) and write its outputs")
+    r.add_argument("file", help="a scenario file, or the name of a shipped example (see `entrain examples`)")
     r.add_argument("--out", help="output folder (default runs/<name>/)")
     r.add_argument("--workers", type=int, help="sweeps: local worker processes (default: all cores)")
     r.add_argument("--dask", action="store_true", help="sweeps: run on a local Dask cluster")
@@ -153,6 +235,8 @@ def build_parser() -> argparse.ArgumentParser:
     v = sub.add_parser("validate", help="check scenario files without running them")
     v.add_argument("files", nargs="+")
     v.set_defaults(func=_validate)
+    e = sub.add_parser("examples", help="list the shipped scenarios: name, estimated run time, what each shows")
+    e.set_defaults(func=_examples)
     s = sub.add_parser("schema", help="print the JSON schema of scenario files")
     s.set_defaults(func=_schema)
     return ap
@@ -160,7 +244,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
-    return args.func(args)
+    try:
+        return args.func(args)
+    except BrokenPipeError:  # `entrain examples | head`: the reader left; not an error of ours
+        sys.stderr.close()
+        return 0
 
 
 if __name__ == "__main__":

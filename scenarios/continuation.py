@@ -7,15 +7,15 @@ import math
 import pickle
 from pathlib import Path
 
-from analysis import gait, sync
-from analysis.chaos import recurrence_period
-from analysis.bifurcation import bifurcation_diagram, headline, hysteresis_plot
-from coupling import CoupledSystem
+from entrain.analysis import gait, sync
+from entrain.analysis.chaos import recurrence_period
+from entrain.analysis.bifurcation import bifurcation_diagram, headline, hysteresis_plot
+from entrain.coupling import CoupledSystem
 
-from .outputs import atomic_write_bytes, atomic_write_json
+from entrain.recording.files import atomic_write_bytes, atomic_write_json
 from .schema import Scenario
 from .sweep import GAIT_KEYS, SYNC_KEYS, RowsFile, continued_parameter
-from walkers.trajectory import Trajectory
+from entrain.walkers.trajectory import Trajectory
 
 
 MAX_FALLS = 3  # consecutive falls that end a pass; after fewer, go on from a standing state

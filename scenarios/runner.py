@@ -8,11 +8,11 @@ from pathlib import Path
 
 import numpy as np
 
-from analysis import figures, gait, perturbation, sync
-from coupling import CoupledSystem, Coupling, Edge, PulseRule, TonicRule, chain, leader_follower, mutual
-from walkers import Bumps, Flat, ParamChange, Profile, Push, Sinusoid, Slope, Start, Walker
+from entrain.analysis import figures, gait, perturbation, sync
+from entrain.coupling import CoupledSystem, Coupling, Edge, PulseRule, TonicRule, chain, leader_follower, mutual
+from entrain.walkers import Bumps, Flat, ParamChange, Profile, Push, Sinusoid, Slope, Start, Walker
 
-from .outputs import atomic_write_csv, atomic_write_json
+from entrain.recording.files import atomic_write_csv, atomic_write_json
 from .schema import Scenario
 
 
@@ -90,7 +90,7 @@ def simulate_scenario(scn: Scenario, progress=None, log=None):
             s["recovery"] = perturbation.recovery(tr, min(p.start for p in pushes))
         summary["walkers"][name] = s
     if scn.analysis.dynamics:
-        from analysis import chaos
+        from entrain.analysis import chaos
 
         for w in walkers:
             if w.running:
@@ -123,7 +123,7 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
                      ["walker", "foot", "start_time", "period", "length", "stance_time", "speed"], stride_rows)
     summary["files"]["strides"] = "strides.csv"
     if scn.output.rerun:
-        from .rerun_log import coupling_series, write_recording
+        from entrain.recording.rerun import coupling_series, write_recording
 
         series = coupling_series(system.signals) if scn.coupling is not None else None
         write_recording(out_dir / f"{scn.name}.rrd", scn.name, runs, terrain, series)

@@ -13,9 +13,9 @@ from typing import Annotated, Literal, Union
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from walkers import ParameterError, WalkerParams
-from walkers.inputs import PUSH_TARGETS
-from walkers.walker import MAX_STABLE_DT
+from entrain.walkers import ParameterError, WalkerParams
+from entrain.walkers.inputs import PUSH_TARGETS
+from entrain.walkers.walker import MAX_STABLE_DT
 
 
 class Strict(BaseModel):

@@ -24,7 +24,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from .outputs import atomic_write_csv, atomic_write_json
+from entrain.recording.files import atomic_write_csv, atomic_write_json
 from .schema import Scenario, Strict
 
 GAIT_KEYS = ("status", "fall_time", "speed", "stride_length", "stride_period", "duty_factor",
@@ -244,7 +244,7 @@ def result_row(scn: Scenario, summary: dict) -> dict:
 def reference_stride(scn: Scenario, phase: StridePhase) -> tuple[float, float]:
     """(start, period) of the stride of walker ``phase.walker`` that begins with its first right
     touchdown after ``phase.after``, in the base scenario without its perturbations."""
-    from analysis import gait
+    from entrain.analysis import gait
 
     from .runner import simulate_scenario
 
@@ -430,7 +430,7 @@ def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: boo
 
 def _sweep_figure(sw, columns, header, records, out_dir):
     """The study's figure: a map for two axes, a profile for one."""
-    from analysis import figures
+    from entrain.analysis import figures
 
     if len(columns) == 2:
         if "sync.plv" in header:

@@ -1,6 +1,6 @@
 import pytest
 
-from walkers import Walker
+from entrain.walkers import Walker
 
 
 @pytest.fixture(scope="session")

@@ -6,10 +6,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis import chaos
-from scenarios.runner import build_walkers
-from scenarios.schema import load_scenario
-from walkers import Walker
+from entrain.analysis import chaos
+from entrain.scenarios.runner import build_walkers
+from entrain.scenarios.schema import load_scenario
+from entrain.walkers import Walker
 
 
 def _rk4(f, y, T, dt):

@@ -6,11 +6,11 @@ import pettingzoo
 import pytest
 from pettingzoo.test import api_test, max_cycles_test, parallel_api_test, parallel_seed_test, render_test, state_test
 
-import coupling
-from analysis import sync
-from coupling import CoupledSystem, Coupling
-from coupling import env as entrain_env
-from walkers import Start, Walker, WalkerParams
+import entrain.coupling
+from entrain.analysis import sync
+from entrain.coupling import CoupledSystem, Coupling
+from entrain.coupling import env as entrain_env
+from entrain.walkers import Start, Walker, WalkerParams
 
 LONG_LEGS = WalkerParams().with_overrides(l1=0.52, l2=0.624)
 
@@ -34,7 +34,7 @@ def test_registered_with_pettingzoo():
     env = pettingzoo.make("parallel", "entrain/two_walkers-v0", max_cycles=5)
     env.reset(seed=0)
     assert env.possible_agents == ["walker_0", "walker_1"] and env.max_cycles == 5
-    assert coupling is not None
+    assert entrain.coupling is not None
 
 
 def test_same_seed_same_500_steps():

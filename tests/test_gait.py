@@ -7,8 +7,8 @@ import sys
 import numpy as np
 import pytest
 
-from analysis import gait
-from walkers import Start, Walker, WalkerParams
+from entrain.analysis import gait
+from entrain.walkers import Start, Walker, WalkerParams
 
 
 def test_standard_walk_figures(standard_walk):
@@ -90,7 +90,7 @@ def test_divergence_is_reported():
 
 
 def test_cli_walk_json():
-    out = subprocess.run([sys.executable, "-m", "scenarios.cli", "walk", "--duration", "12", "--json"],
+    out = subprocess.run([sys.executable, "-m", "entrain", "walk", "--duration", "12", "--json"],
                          capture_output=True, text=True, check=True).stdout
     rec = json.loads(out.strip().splitlines()[-1])
     assert set(gait.SUMMARY_KEYS) <= set(rec)
@@ -110,7 +110,7 @@ def test_running_gait_is_classified_as_run():
 def test_running_at_8_is_held_and_8_3_from_rest_falls():
     """Ramped to u0 = 8.0 the walker runs steadily (flight phases, faster, longer, quicker
     strides); started from rest at the paper's 8.3 it falls within two seconds."""
-    from walkers import ParamChange
+    from entrain.walkers import ParamChange
 
     tr = Walker(schedule=[ParamChange(2.0, {"u0": 8.0}, 8.0)]).run(30.0)
     s = gait.summary(tr, 18.0, 30.0)

@@ -1,7 +1,7 @@
 """Cached compiled code is dropped when a file it calls into changes (numba alone would keep
 running the old machine code)."""
 
-from walkers.jitcache import drop_stale
+from entrain.walkers.jitcache import drop_stale
 
 
 def test_cache_dropped_when_a_dependency_changes(tmp_path):

@@ -2,7 +2,7 @@
 
 import pytest
 
-from walkers import ParameterError, Walker, WalkerParams, validate
+from entrain.walkers import ParameterError, Walker, WalkerParams, validate
 
 
 @pytest.mark.parametrize("name,value", [("M", -1.0), ("m1", 0.0), ("l1", -0.5), ("l2", 0.0),

@@ -4,7 +4,7 @@ conservation, constraint residuals, mirror symmetry."""
 import numpy as np
 import pytest
 
-from walkers import Flat, Start, Walker, WalkerParams, kinematics, kernel, reference
+from entrain.walkers import Flat, Start, Walker, WalkerParams, kinematics, kernel, reference
 
 
 def _random_params(rng):
@@ -128,7 +128,7 @@ def test_kernel_synapses_match_the_weight_matrix():
 
 
 def test_terrain_shapes():
-    from walkers import Bumps, Profile, Sinusoid, Slope
+    from entrain.walkers import Bumps, Profile, Sinusoid, Slope
 
     assert Slope(0.05).height(2.0) == pytest.approx(0.1) and Slope(0.05).height(-2.0) == pytest.approx(-0.1)
     assert Slope(0.05, start=3.0).height(2.0) == 0.0 and Slope(0.05, start=3.0).height(5.0) == pytest.approx(0.1)

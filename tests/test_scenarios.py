@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from scenarios.runner import run_scenario
-from scenarios.schema import ScenarioError, load_scenario, parse_scenario
+from entrain.scenarios.runner import run_scenario
+from entrain.scenarios.schema import ScenarioError, load_scenario, parse_scenario
 
 EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "scenarios" / "examples").glob("*.yaml"))
 
@@ -34,7 +34,7 @@ def test_examples_exist():
 
 
 def test_cli_validates_every_example():
-    proc = subprocess.run([sys.executable, "-m", "scenarios.cli", "validate", *map(str, EXAMPLES)],
+    proc = subprocess.run([sys.executable, "-m", "entrain", "validate", *map(str, EXAMPLES)],
                           capture_output=True, text=True)
     assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
     assert sum(": ok (" in line for line in proc.stdout.splitlines()) == len(EXAMPLES)
@@ -53,7 +53,7 @@ def _short_sweep(sw):
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
 def test_example_validates_and_short_version_runs(path, tmp_path):
-    from scenarios.sweep import run_sweep
+    from entrain.scenarios.sweep import run_sweep
 
     scn = load_scenario(path)
     if scn.kind == "sweep":
@@ -157,7 +157,7 @@ def test_bad_scenarios_exit_2_naming_file_key_and_line(change, key, words, tmp_p
     path = tmp_path / "bad.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     for cmd in ("validate", "run"):
-        proc = subprocess.run([sys.executable, "-m", "scenarios.cli", cmd, str(path)],
+        proc = subprocess.run([sys.executable, "-m", "entrain", cmd, str(path)],
                               capture_output=True, text=True, cwd=tmp_path)
         assert proc.returncode == 2, proc.stderr
         assert "Traceback" not in proc.stderr
@@ -177,7 +177,7 @@ def test_bad_scenarios_exit_2_naming_file_key_and_line(change, key, words, tmp_p
 def test_malformed_yaml_gives_line(tmp_path):
     path = tmp_path / "broken.yaml"
     path.write_text("name: t\nduration: 5\nwalkers:\n  - {name: a\n")
-    proc = subprocess.run([sys.executable, "-m", "scenarios.cli", "validate", str(path)], capture_output=True, text=True)
+    proc = subprocess.run([sys.executable, "-m", "entrain", "validate", str(path)], capture_output=True, text=True)
     assert proc.returncode == 2 and "malformed YAML" in proc.stderr and "Traceback" not in proc.stderr
     assert proc.stderr.startswith(f"{path}:5:") or proc.stderr.startswith(f"{path}:4:")
 
@@ -203,7 +203,7 @@ walkers:
 
 
 def test_schema_file_is_current():
-    from scenarios.schema import Scenario
+    from entrain.scenarios.schema import Scenario
 
     shipped = json.loads((EXAMPLES[0].parents[1] / "scenario.schema.json").read_text())
     assert shipped == json.loads(json.dumps(Scenario.model_json_schema()))
@@ -250,7 +250,7 @@ def test_progress_rate_leaves_out_the_first_report():
     import io
     import time
 
-    from scenarios.progress import Progress
+    from entrain.scenarios.progress import Progress
 
     out = io.StringIO()
     p = Progress("run", stream=out)

@@ -6,10 +6,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis import perturbation
-from scenarios.schema import load_scenario
-from scenarios.sweep import run_sweep
-from walkers import Push, Slope, Walker
+from entrain.analysis import perturbation
+from entrain.scenarios.schema import load_scenario
+from entrain.scenarios.sweep import run_sweep
+from entrain.walkers import Push, Slope, Walker
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "scenarios" / "examples"
 
@@ -94,7 +94,7 @@ def test_slope_sweep_short(tmp_path):
 
 
 def test_sinusoid_continued_to_a_new_wavelength_keeps_the_floor_under_the_walker():
-    from walkers import Sinusoid
+    from entrain.walkers import Sinusoid
 
     floor = Sinusoid(0.01, 4.0, start=3.0)
     x = 57.3

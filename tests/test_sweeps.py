@@ -7,8 +7,8 @@ import sys
 import pytest
 import yaml
 
-from scenarios.schema import ScenarioError, parse_scenario
-from scenarios.sweep import run_sweep
+from entrain.scenarios.schema import ScenarioError, parse_scenario
+from entrain.scenarios.sweep import run_sweep
 
 BASE = {"name": "b", "duration": 6.0, "walkers": [{"name": "a"}]}
 
@@ -68,7 +68,7 @@ def test_interrupted_sweep_resumes_without_redoing_rows(tmp_path):
         f.write("4,5.7,ok,")  # a torn line, as a crash mid-write leaves it
     done_before = {r["index"]: r for r in _rows(tmp_path / "part" / "rows.csv") if r["index"] != "4"}
     calls = []
-    import scenarios.sweep as sweep_mod
+    import entrain.scenarios.sweep as sweep_mod
     real = sweep_mod._local_map
 
     def spy(tasks, workers):
@@ -106,7 +106,7 @@ def test_dask_local_cluster_gives_the_same_rows(tmp_path):
 def test_bad_sweeps_rejected(vary, words, tmp_path):
     path = tmp_path / "bad.yaml"
     path.write_text(yaml.safe_dump(_sweep(vary=vary)))
-    proc = subprocess.run([sys.executable, "-m", "scenarios.cli", "validate", str(path)], capture_output=True, text=True)
+    proc = subprocess.run([sys.executable, "-m", "entrain", "validate", str(path)], capture_output=True, text=True)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert any(l.startswith(f"{path}:") and "vary" in l and words in l for l in proc.stderr.splitlines()), proc.stderr
 
@@ -117,7 +117,7 @@ def test_continuation_needs_a_walker_parameter():
 
 
 def test_rows_table_shows_axes_and_results(tmp_path):
-    from scenarios.sweep import rows_table
+    from entrain.scenarios.sweep import rows_table
 
     path = tmp_path / "rows.csv"
     lines = ["index,terrain.grade,status,fall_time,speed,extra"]
@@ -143,9 +143,9 @@ def test_continuation_goes_on_after_a_fall_from_a_state_that_stood(tmp_path):
 def test_sweep_rows_carry_the_gait_class_and_draw_it(tmp_path):
     """With analysis.dynamics, each row has gait_class, period, lyapunov_per_s and the leading
     multiplier's modulus; a one-axis sweep draws dynamics.png."""
-    from scenarios.schema import Scenario
-    from scenarios.sweep import result_columns, result_row
-    from analysis.figures import dynamics_profile
+    from entrain.scenarios.schema import Scenario
+    from entrain.scenarios.sweep import result_columns, result_row
+    from entrain.analysis.figures import dynamics_profile
 
     scn = Scenario.model_validate({**BASE, "analysis": {"dynamics": True}})
     assert result_columns(scn)[-4:] == ["gait_class", "period", "lyapunov_per_s", "leading_multiplier"]

@@ -22,7 +22,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from walkers.kinematics import coordinates, joints
+from entrain.walkers.kinematics import coordinates, joints
 
 RIGHT, LEFT = (220, 60, 40), (40, 90, 220)
 

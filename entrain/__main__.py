@@ -1,0 +1,7 @@
+"""``python -m entrain`` is the ``entrain`` command."""
+
+import sys
+
+from entrain.scenarios.cli import main
+
+sys.exit(main())
