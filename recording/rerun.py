@@ -1,21 +1,44 @@
-"""Rerun recordings of a run: every walker on one ``sim_time`` timeline, logged in bulk with
-``send_columns``, with a default blueprint stored in the file.
+"""Rerun recordings of a run: every walker on one ``sim_time`` timeline (seconds), logged in
+bulk with ``send_columns``, with a default blueprint stored in the recording.
 
-Entity layout (y is negated in the 2-D world view, whose y axis points down):
-  world/terrain                       static floor line
-  world/<walker>/trunk, right_leg, left_leg, contacts
-  signals/<walker>/joint_angles       x5, x8, x11, x14, right knee, left knee (rad)
-  signals/<walker>/neural_output      y1..y12
-  signals/<walker>/torques            Tr1..Tr6 (N·m)
-  signals/<walker>/ground_forces      Fg1..Fg4 (N)
-  signals/<walker>/u0                 tonic input applied to hip and knee/ankle neurons
-  signals/coupling/<signal>           coupling signals, when present
-  events/<walker>                     touchdowns and lift-offs (text log)
+Every recording has the application id ``entrain`` and a fresh recording id (a UUID), so two
+runs of the same scenario opened together stay two recordings (the viewer lists both under
+"entrain", with the same layout). docs/rerun.md describes the views.
+
+Entity layout (metres, seconds, radians unless named otherwise; heights are up-positive):
+  world/<walker>                  the walker's lane: a display offset (Transform3D, 0 for the
+                                  first walker, -LANE m for the next, ...) so lanes never overlap;
+                                  the positions logged below it are the physical ones
+  world/<walker>/floor            the terrain's height profile (static)
+  world/<walker>/trunk            hip (the trunk is a point mass there), labelled with the name
+  world/<walker>/right_leg, left_leg   hip -> knee -> ankle line strips
+  world/<walker>/contacts         both ankles; a foot on the ground is a large dot
+  cameras/follow                  the co-moving frame: x follows the running walkers' mean hip x
+  cameras/course                  the fixed frame of the whole-course overview
+  signals/<walker>/joint_angles   R/L thigh x5, x8 and shank x11, x14 (from the horizontal,
+                                  forward), R/L knee x5 - x11, x8 - x14 (rad)
+  signals/<walker>/neural_output  y1..y12, named by role ("R hip flexor y1", ...)
+  signals/<walker>/torques        Tr1..Tr6 (N·m), named by joint
+  signals/<walker>/ground_forces  Fg1..Fg4 (N): R/L horizontal and vertical
+  signals/<walker>/u0             tonic input applied to the hip and the knee/ankle neurons
+  signals/<walker>/stride_period  right-foot stride period (s) at each stride's start
+  signals/coupling/<walker>/pulse, u0_adjustment   coupling inputs, when coupled
+  pairs/<a>/<b>/dx                hip x of b minus hip x of a (m), every sample; pairs are
+                                  each walker with the next one in the scenario's list
+  pairs/<a>/<b>/relative_phase    b's right touchdowns within a's strides (deg; 0 in phase)
+  markers/coupling_on/<plot>      a vertical line at the coupling's switch-on in each plot
+  events/<walker>                 touchdowns and lift-offs (text log naming the walker)
+  events/run                      coupling switched on, falls, the end of the run
+  docs/scenario, docs/summary     the resolved scenario (YAML) and summary.json (Markdown)
 """
 
 from __future__ import annotations
 
+import datetime
+import json
+import math
 import os
+import uuid
 from pathlib import Path
 
 import numpy as np
@@ -24,42 +47,138 @@ import rerun.blueprint as rrb
 
 from entrain.walkers.kinematics import coordinates, joints
 
-RIGHT, LEFT = (220, 60, 40), (40, 90, 220)
+from .files import temporary_path
+
+APPLICATION_ID = "entrain"
+TIMELINE = "sim_time"
+LANE = 1.4  # m between the walkers' lanes: legs are 0.5 + 0.6 m, so figures never touch
+VIEW_HALF_WIDTH = 1.8  # m shown either side of the group's centre in the co-moving view
+FLOOR_AHEAD = 1.6  # m/s: floor drawn ahead of a live run (faster than any walk here)
+
+# one colour per walker (cycled): mid-luminance hues, readable on the light and the dark theme
+PALETTE = [(230, 120, 20), (40, 120, 220), (30, 160, 80), (200, 60, 170),
+           (160, 120, 40), (0, 160, 170), (215, 50, 50), (120, 100, 220)]
+GREY = (128, 128, 128)
+
+JOINT_ANGLES = ("R thigh x5 (rad)", "L thigh x8 (rad)", "R shank x11 (rad)", "L shank x14 (rad)",
+                "R knee x5-x11 (rad)", "L knee x8-x14 (rad)")
+# odd neurons flexors, even extensors: 1-2 right hip, 3-4 left hip, 5-8 knees, 9-12 ankles
+NEURONS = tuple(f"{side} {joint} {role} y{2 * k + r + 1}"
+                for k, (side, joint) in enumerate([("R", "hip"), ("L", "hip"), ("R", "knee"), ("L", "knee"),
+                                                   ("R", "ankle"), ("L", "ankle")])
+                for r, role in enumerate(("flexor", "extensor")))
+TORQUES = ("R hip Tr1 (N·m)", "L hip Tr2 (N·m)", "R knee Tr3 (N·m)", "L knee Tr4 (N·m)",
+           "R ankle Tr5 (N·m)", "L ankle Tr6 (N·m)")
+GROUND_FORCES = ("R horizontal Fg1 (N)", "R vertical Fg2 (N)", "L horizontal Fg3 (N)", "L vertical Fg4 (N)")
 
 
-def _flip(xy):
-    out = np.array(xy, dtype=np.float64, copy=True)
-    out[..., 1] *= -1.0
-    return out
+def walker_color(index: int) -> tuple[int, int, int]:
+    return PALETTE[index % len(PALETTE)]
 
 
-def _time(t):
-    return [rr.TimeColumn("sim_time", duration=np.asarray(t, dtype=np.float64))]
+def _tint(color, amount=0.45):
+    """The colour moved towards mid grey (the left leg: same hue, told apart from the right)."""
+    return tuple(int(round(c + amount * (g - c))) for c, g in zip(color, GREY))
 
 
-def _series(rec, path, t, values, names):
-    rec.log(path, rr.SeriesLines(names=names), static=True)
-    rec.send_columns(path, indexes=_time(t), columns=rr.Scalars.columns(scalars=np.asarray(values, dtype=np.float64)))
+def new_recording_id() -> str:
+    return str(uuid.uuid4())
 
 
-def blueprint(walker_names, coupling: bool) -> rrb.Blueprint:
-    first = walker_names[0]
-    plots = [rrb.TimeSeriesView(origin=f"/signals/{first}/joint_angles", name=f"{first}: joint angles"),
-             rrb.TimeSeriesView(origin=f"/signals/{first}/neural_output", name=f"{first}: neural output")]
-    if coupling:
-        plots.append(rrb.TimeSeriesView(origin="/signals/coupling", name="coupling"))
-    else:
-        plots.append(rrb.TimeSeriesView(origin=f"/signals/{first}/u0", name=f"{first}: u0"))
+def neighbour_pairs(names) -> list[tuple[str, str]]:
+    """The pairs the synchrony plots show: each walker with the next one in the list."""
+    return list(zip(names[:-1], names[1:]))
+
+
+def pair_path(a: str, b: str) -> str:
+    """The entity folder of a pair's series: pairs/<a>/<b> (b measured against a)."""
+    return f"pairs/{a}/{b}"
+
+
+# --- blueprint ---------------------------------------------------------------------------------
+def _plot(duration=None, **kw) -> rrb.TimeSeriesView:
+    """A time-series view over the whole run whose time axis moves with every other one's
+    (zoom one, all follow)."""
+    span = None if not duration else rr.TimeRange(start=rr.TimeRangeBoundary.absolute(seconds=0.0),
+                                                   end=rr.TimeRangeBoundary.absolute(seconds=float(duration)))
+    return rrb.TimeSeriesView(axis_x=rrb.TimeAxis(link="LinkToGlobal", view_range=span), **kw)
+
+
+def blueprint(walker_names, coupled: bool = False, duration: float | None = None) -> rrb.Blueprint:
+    """The default layout: the walkers in a co-moving frame (one lane each) over a whole-course
+    strip, and below them tabs: synchrony (per pair: Δx, relative phase, stride periods, with
+    the coupling switch-on marked), one grid per walker (angles, neural outputs, torques,
+    ground forces, u0, stride period) and the run (events, summary, scenario)."""
+    names = list(walker_names)
+    n = len(names)
+    top, bottom = 1.25, -(n - 1) * LANE - 0.15  # heights of the highest and lowest lane's content
+    follow = rrb.Spatial2DView(
+        origin="/cameras/follow", contents="/world/**", name="walkers (following the group)",
+        visual_bounds=rrb.VisualBounds2D(x_range=[-VIEW_HALF_WIDTH, VIEW_HALF_WIDTH], y_range=[-top, -bottom]))
+    course = rrb.Spatial2DView(origin="/cameras/course", contents="/world/**", name="whole course")
+    tabs = []
+    pairs = neighbour_pairs(names)
+    if pairs:
+        marker = ["/markers/coupling_on/{}".format(k) for k in ("dx", "phase", "period")] if coupled else [None] * 3
+        tabs.append(rrb.Vertical(
+            _plot(duration, name="Δx: hip x of the later walker minus the earlier (m)",
+                               contents=[f"/{pair_path(a, b)}/dx" for a, b in pairs] + marker[:1] * coupled,
+                               plot_legend=rrb.PlotLegend(corner="LeftTop")),
+            _plot(duration, name="relative phase (deg; 0 = in step, ±180 = anti-phase)",
+                               contents=[f"/{pair_path(a, b)}/relative_phase" for a, b in pairs]
+                               + marker[1:2] * coupled,
+                               axis_y=rrb.ScalarAxis(range=(-180.0, 180.0)),
+                               plot_legend=rrb.PlotLegend(corner="RightBottom")),
+            _plot(duration, name="stride period (s)",
+                               contents=[f"/signals/{w}/stride_period" for w in names] + marker[2:] * coupled,
+                               plot_legend=rrb.PlotLegend(corner="RightTop")),
+            name="synchrony"))
+    for w in names:
+        tabs.append(rrb.Grid(
+            _plot(duration, origin=f"/signals/{w}/joint_angles", name=f"{w}: joint angles (rad)"),
+            _plot(duration, origin=f"/signals/{w}/neural_output", name=f"{w}: neural outputs y1..y12"),
+            _plot(duration, origin=f"/signals/{w}/torques", name=f"{w}: joint torques (N·m)"),
+            _plot(duration, origin=f"/signals/{w}/ground_forces", name=f"{w}: ground forces (N)"),
+            _plot(duration, name=f"{w}: tonic input u0" + (" and coupling inputs" if coupled else ""),
+                               contents=[f"/signals/{w}/u0"] + ([f"/signals/coupling/{w}/**"] if coupled else [])),
+            _plot(duration, origin=f"/signals/{w}/stride_period", name=f"{w}: stride period (s)"),
+            grid_columns=3, name=f"walker {w}"))
+    tabs.append(rrb.Horizontal(
+        rrb.TextLogView(origin="/events", name="events"),
+        rrb.TextDocumentView(origin="/docs/summary", name="summary"),
+        rrb.TextDocumentView(origin="/docs/scenario", name="scenario"),
+        column_shares=[2, 2, 1], name="run"))
     return rrb.Blueprint(
-        rrb.Vertical(
-            rrb.Spatial2DView(origin="/world", name="walkers"),
-            rrb.Horizontal(*plots),
-            rrb.Horizontal(rrb.TextLogView(origin="/events", name="gait events"),
-                           rrb.TimeSeriesView(origin="/signals", contents=["/signals/*/u0"], name="u0 of all walkers")),
-            row_shares=[3, 2, 1],
-        ),
+        rrb.Vertical(follow, course, rrb.Tabs(*tabs, active_tab=0), row_shares=[4, 1.6, 5]),
+        rrb.TimePanel(state="collapsed"),
         collapse_panels=True,
     )
+
+
+# --- logging helpers -------------------------------------------------------------------------------
+def _time(t):
+    return [rr.TimeColumn(TIMELINE, duration=np.asarray(t, dtype=np.float64))]
+
+
+def _style(rec, path, names, colors=None, points=False):
+    if points:
+        rec.log(path, rr.SeriesPoints(names=names, colors=colors, marker_sizes=[3.0] * len(names)), static=True)
+    else:
+        rec.log(path, rr.SeriesLines(names=names, colors=colors), static=True)
+
+
+def _scalars(rec, path, t, values):
+    if len(t):
+        rec.send_columns(path, indexes=_time(t),
+                         columns=rr.Scalars.columns(scalars=np.asarray(values, dtype=np.float64)))
+
+
+def _held(x, start, stop):
+    """x[start:stop], its last value held past its end (a walker that fell stays there)."""
+    part = x[start:stop]
+    if len(part) < stop - start:
+        part = np.r_[part, np.full(stop - start - len(part), x[-1] if len(x) else 0.0)]
+    return part
 
 
 def coupling_series(signals: dict) -> dict:
@@ -72,58 +191,233 @@ def coupling_series(signals: dict) -> dict:
     return out
 
 
-def write_recording(path: Path, name: str, runs, terrain, coupling_signals: dict | None = None) -> None:
-    """Write ``path`` (.rrd) atomically. runs: list of (walker name, Trajectory)."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.stem}.tmp-{os.getpid()}.rrd")
-    rec = rr.RecordingStream("entrain", recording_id=name)
-    rec.save(tmp, default_blueprint=blueprint([n for n, _ in runs], bool(coupling_signals)))
-    try:
-        xs = np.concatenate([tr.q[:, 0] for _, tr in runs if len(tr.t)] or [np.zeros(1)])
-        floor_x = np.arange(xs.min() - 2.0, xs.max() + 3.0, 0.05)
-        rec.log("world/terrain", rr.LineStrips2D([_flip(np.c_[floor_x, terrain.height(floor_x)])],
-                                                 colors=[(120, 120, 120)]), static=True)
-        for wname, tr in runs:
-            if not len(tr.t):
+# --- the recording ---------------------------------------------------------------------------------
+class RunRecording:
+    """One Rerun recording of one run, to ``path`` (.rrd, moved into place when finished) and
+    optionally to live sinks (a viewer) while it runs.
+
+        rec = RunRecording(path, "side_by_side", ["a", "b"], terrain, coupling_start=10.0)
+        rec.update(runs)                  # as often as wanted: logs the samples not yet logged
+        rec.finish(runs, coupling_signals, pairs=..., strides=..., summary=...)
+
+    ``runs`` is a list of (walker name, Trajectory). ``sinks`` are extra Rerun sinks
+    (``rr.GrpcSink(url)``, ``rr.GrpcServerSink()``); the file is always written.
+    """
+
+    def __init__(self, path, name: str, walker_names, terrain, *, coupling_start: float | None = None,
+                 duration: float | None = None, start_x=None, scenario_text: str | None = None,
+                 sinks=(), recording_id: str | None = None):
+        self.path = Path(path) if path is not None else None
+        self.name, self.names, self.terrain = name, list(walker_names), terrain
+        self.coupling_start = coupling_start
+        self.recording_id = recording_id or new_recording_id()
+        self.rec = rr.RecordingStream(APPLICATION_ID, recording_id=self.recording_id, send_properties=True)
+        self._tmp = temporary_path(self.path) if self.path is not None else None
+        self.live = bool(sinks)  # viewers watch: log samples as the run advances (update)
+        all_sinks = ([rr.FileSink(str(self._tmp))] if self._tmp is not None else []) + list(sinks)
+        self.rec.set_sinks(*all_sinks, default_blueprint=blueprint(self.names, coupling_start is not None, duration))
+        self._logged = {w: 0 for w in self.names}
+        self._events_logged = {w: 0 for w in self.names}
+        self._group_logged = 0
+        self._closed = False
+        when = datetime.datetime.now().strftime("%Y-%m-%d %H:%M:%S")
+        self.rec.send_recording_name(f"{name} · {when}")
+        xs = np.asarray(start_x if start_x is not None else [0.0], dtype=float)
+        ahead = FLOOR_AHEAD * (duration if duration is not None else 10.0)
+        self._log_static()
+        self._log_floor(float(xs.min()) - 2.0, float(xs.max()) + ahead + 2.0)
+        if scenario_text is not None:
+            self.rec.log("docs/scenario", rr.TextDocument(f"```yaml\n{scenario_text}\n```", media_type="text/markdown"),
+                         static=True)
+        if coupling_start is not None:
+            self.rec.set_time(TIMELINE, duration=coupling_start)
+            self.rec.log("events/run", rr.TextLog(f"coupling switched on at t = {coupling_start:g} s", level="INFO"))
+            self.rec.reset_time()
+
+    def _log_floor(self, x_from, x_to):
+        """The terrain under every lane, from x_from to x_to (m); logging it again replaces it."""
+        floor_x = np.arange(x_from, x_to, 0.05)
+        floor = np.c_[floor_x, self.terrain.height(floor_x)]
+        for w in self.names:
+            self.rec.log(f"world/{w}/floor", rr.LineStrips2D([floor], colors=[GREY], radii=[0.012]), static=True)
+
+    def _log_static(self):
+        rec = self.rec
+        rec.log("cameras/course", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)  # the view's y points down
+        for i, w in enumerate(self.names):
+            color = walker_color(i)
+            rec.log(f"world/{w}", rr.Transform3D(translation=[0.0, -LANE * i, 0.0]), static=True)
+            rec.log(f"world/{w}/right_leg", rr.LineStrips2D.from_fields(colors=[color], radii=[0.022]), static=True)
+            rec.log(f"world/{w}/left_leg", rr.LineStrips2D.from_fields(colors=[_tint(color)], radii=[0.022]),
+                    static=True)
+            rec.log(f"world/{w}/trunk", rr.Points2D.from_fields(radii=[0.065], colors=[color], labels=[w],
+                                                                show_labels=[True]), static=True)
+            _style(rec, f"signals/{w}/joint_angles", list(JOINT_ANGLES))
+            _style(rec, f"signals/{w}/neural_output", list(NEURONS))
+            _style(rec, f"signals/{w}/torques", list(TORQUES))
+            _style(rec, f"signals/{w}/ground_forces", list(GROUND_FORCES))
+            _style(rec, f"signals/{w}/u0", [f"{w} u0 hip", f"{w} u0 knee/ankle"], [color, _tint(color)])
+            _style(rec, f"signals/{w}/stride_period", [f"{w} stride period (s)"], [color], points=True)
+        for k, (a, b) in enumerate(neighbour_pairs(self.names)):
+            color = walker_color(k + 1)
+            p = pair_path(a, b)
+            _style(rec, f"{p}/dx", [f"Δx {b} − {a} (m)"], [color])
+            _style(rec, f"{p}/relative_phase", [f"phase of {b} in {a}'s stride (deg)"], [color], points=True)
+
+    # --- samples ----------------------------------------------------------------------------
+    def update(self, runs) -> None:
+        """Log every sample recorded since the last call (live viewing calls this as it runs)."""
+        for w, tr in runs:
+            start = self._logged[w]
+            rows = tr.rows[start:]
+            if not len(rows):
                 continue
-            _log_walker(rec, wname, tr)
+            self._logged[w] = start + len(rows)
+            self._log_walker(w, tr, start)
+        n = max(self._logged.values())  # a fallen walker stays where it fell
+        if n > self._group_logged:
+            self._log_group(runs, self._group_logged, n)
+            self._group_logged = n
+
+    def _log_walker(self, w, tr, start):
+        rec = self.rec
+        t = tr.t[start:]
+        q = tr.q[start:]
+        body = tr.params.body
+        x = coordinates(q, body)
+        jp = joints(q, body)
+        idx = _time(t)
+        rec.send_columns(f"world/{w}/right_leg", indexes=idx, columns=rr.LineStrips2D.columns(strips=jp[:, [0, 1, 2]]))
+        rec.send_columns(f"world/{w}/left_leg", indexes=idx, columns=rr.LineStrips2D.columns(strips=jp[:, [0, 3, 4]]))
+        rec.send_columns(f"world/{w}/trunk", indexes=idx, columns=rr.Points2D.columns(positions=jp[:, 0]))
+        ankles = jp[:, [2, 4]].reshape(-1, 2)
+        down = tr.contact[start:].reshape(-1)
+        color = np.array([*walker_color(self.names.index(w)), 255], dtype=np.uint8)
+        colors = np.where(down[:, None], color[None, :], np.array([[*GREY, 160]], dtype=np.uint8)).astype(np.uint8)
+        radii = np.where(down, 0.05, 0.02).astype(np.float32)
+        rec.send_columns(f"world/{w}/contacts", indexes=idx,
+                         columns=rr.Points2D.columns(positions=ankles, colors=colors, radii=radii).partition([2] * len(t)))
+        angles = np.c_[x[:, [4, 7, 10, 13]], x[:, 4] - x[:, 10], x[:, 7] - x[:, 13]]
+        _scalars(rec, f"signals/{w}/joint_angles", t, angles)
+        _scalars(rec, f"signals/{w}/neural_output", t, tr.neural_output[start:])
+        _scalars(rec, f"signals/{w}/torques", t, tr.torques[start:])
+        _scalars(rec, f"signals/{w}/ground_forces", t, tr.ground_forces[start:])
+        _scalars(rec, f"signals/{w}/u0", t, tr.drive[start:, [0, 4]])
+        ev = tr.event_rows
+        new = ev[self._events_logged[w]:]
+        self._events_logged[w] = len(ev)
+        if len(new):
+            text = [f"{w}: {'right' if f == 0 else 'left'} {'touchdown' if k == 1 else 'lift-off'} at x = {ax:.3f} m"
+                    for f, k, ax in zip(new[:, 1], new[:, 2], new[:, 3])]
+            rec.send_columns(f"events/{w}", indexes=_time(new[:, 0]), columns=rr.TextLog.columns(text=text))
+
+    def _log_group(self, runs, start, stop):
+        """The co-moving frame and each pair's Δx over samples [start, stop)."""
+        trs = dict(runs)
+        t = max((tr.t for _, tr in runs), key=len)[start:stop]
+        hip_x = {w: _held(trs[w].q[:, 0], start, stop) for w in self.names}
+        centre = np.mean([hip_x[w] for w in self.names], axis=0)
+        self.rec.send_columns("cameras/follow", indexes=_time(t), columns=rr.Transform3D.columns(
+            translation=np.c_[centre, np.zeros_like(centre), np.zeros_like(centre)],
+            scale=np.tile([1.0, -1.0, 1.0], (len(t), 1))))  # the view's y axis points down
+        for a, b in neighbour_pairs(self.names):
+            _scalars(self.rec, f"{pair_path(a, b)}/dx", t, hip_x[b] - hip_x[a])
+
+    # --- the end -------------------------------------------------------------------------------
+    def finish(self, runs, coupling_signals: dict | None = None, *, relative_phase: dict | None = None,
+               stride_periods: dict | None = None, summary: dict | None = None) -> None:
+        """Log what is left, the derived series and the summary; close the sinks and move the
+        file into place. relative_phase: {(a, b): (times, degrees)}; stride_periods:
+        {walker: (start times, periods)}; both from the analysis layer."""
+        rec = self.rec
+        self.update(runs)
+        ends = [float(tr.q[:, 0].max()) for _, tr in runs if len(tr.t)]
+        if ends:  # the floor the walkers covered (the one drawn ahead for live viewing is a guess)
+            self._log_floor(min(float(tr.q[0, 0]) for _, tr in runs if len(tr.t)) - 2.0, max(ends) + 3.0)
         for sig, (t, values, names) in (coupling_signals or {}).items():
-            _series(rec, f"signals/coupling/{sig}", t, values, names)
-        rec.flush()
+            w = sig.split("/")[0]
+            color = walker_color(self.names.index(w)) if w in self.names else None
+            _style(rec, f"signals/coupling/{sig}", names, [_tint(color, 0.25)] if color else None)
+            _scalars(rec, f"signals/coupling/{sig}", t, values)
+        for (a, b), (t, phase) in (relative_phase or {}).items():
+            _scalars(rec, f"{pair_path(a, b)}/relative_phase", t, phase)
+        periods = []
+        for w, (t, period) in (stride_periods or {}).items():
+            _scalars(rec, f"signals/{w}/stride_period", t, period)
+            periods.extend(np.asarray(period, dtype=float).tolist())
+        if self.coupling_start is not None:
+            trs, n = dict(runs), self._group_logged
+            dx = [_held(trs[b].q[:, 0], 0, n) - _held(trs[a].q[:, 0], 0, n) for a, b in neighbour_pairs(self.names)]
+            # each marker spans its plot's data (or a typical range when there is none yet)
+            lo_hi = {"phase": (-180.0, 180.0), "dx": (-1.0, 1.0), "period": (0.8, 1.4)}
+            if dx and n:
+                lo_hi["dx"] = (float(np.min(dx)), float(np.max(dx)))
+            if periods:
+                lo_hi["period"] = (float(np.nanmin(periods)), float(np.nanmax(periods)))
+            for plot, (lo, hi) in lo_hi.items():
+                path = f"markers/coupling_on/{plot}"
+                rec.log(path, rr.SeriesLines(names=[f"coupling on (t = {self.coupling_start:g} s)"], colors=[GREY],
+                                             widths=[2.0], aggregation_policy="Off"), static=True)
+                # a line 2 ms wide (a plot draws one value per time); not averaged into one pixel
+                _scalars(rec, path, [self.coupling_start, self.coupling_start + 0.002], [lo, hi])
+        for w, tr in runs:
+            if tr.status != "ok" and tr.fall_time is not None:
+                rec.set_time(TIMELINE, duration=float(tr.fall_time))
+                rec.log("events/run", rr.TextLog(f"{w} {tr.status} at t = {tr.fall_time:.3f} s: {tr.reason}",
+                                                 level="WARN"))
+                rec.reset_time()
+        if summary is not None:
+            rec.log("docs/summary", rr.TextDocument(summary_markdown(self.name, summary, self.recording_id),
+                                                    media_type="text/markdown"), static=True)
+        self.close()
+
+    def close(self) -> None:
+        """Flush and close the sinks; move the file into place (a recording cut short by an
+        error is still written: everything logged so far)."""
+        if self._closed:
+            return
+        self._closed = True
+        self.rec.flush()
+        self.rec.disconnect()
+        if self._tmp is not None and self._tmp.exists():
+            os.replace(self._tmp, self.path)
+
+
+def _fmt(v):
+    if isinstance(v, float):
+        return "–" if not math.isfinite(v) else f"{v:.4g}"
+    return "–" if v is None else str(v)
+
+
+def summary_markdown(name: str, summary: dict, recording_id: str = "") -> str:
+    """summary.json as a document: a table per walker and per pair, then the JSON itself."""
+    lines = [f"# {name}", "", f"recording id `{recording_id}`" if recording_id else "", ""]
+    walkers = summary.get("walkers", {})
+    keys = ("status", "speed", "stride_length", "stride_period", "duty_factor", "gait", "n_strides")
+    if walkers:
+        lines += ["| walker | " + " | ".join(keys) + " |", "|" + "---|" * (len(keys) + 1)]
+        lines += [f"| {w} | " + " | ".join(_fmt(s.get(k)) for k in keys) + " |" for w, s in walkers.items()]
+        lines += ["", "speed m/s, stride length m, stride period s (over the analysis window)", ""]
+    pairs = summary.get("sync", {})
+    pkeys = ("locked", "relative_phase_deg", "plv", "period_ratio", "dx_max_late", "dx_final")
+    if pairs:
+        lines += ["| pair | " + " | ".join(pkeys) + " |", "|" + "---|" * (len(pkeys) + 1)]
+        lines += [f"| {p} | " + " | ".join(_fmt(s.get(k)) for k in pkeys) + " |" for p, s in pairs.items()]
+        lines += ["", "relative phase in degrees, Δx in metres", ""]
+    lines += ["```json", json.dumps(summary, indent=2, default=str), "```"]
+    return "\n".join(lines)
+
+
+def write_recording(path: Path, name: str, runs, terrain, coupling_signals: dict | None = None, **derived) -> str:
+    """Write a finished run to ``path`` (.rrd) in one go; returns the recording id.
+    runs: list of (walker name, Trajectory); ``derived`` as for ``RunRecording.finish``."""
+    names = [n for n, _ in runs]
+    starts = [float(tr.q[0, 0]) for _, tr in runs if len(tr.t)]
+    ends = [float(tr.t[-1]) for _, tr in runs if len(tr.t)]
+    rec = RunRecording(path, name, names, terrain, coupling_start=derived.pop("coupling_start", None),
+                       start_x=starts or None, duration=max(ends, default=None), scenario_text=derived.pop("scenario_text", None))
+    try:
+        rec.finish(runs, coupling_signals, **derived)
     finally:
-        rec.disconnect()
-    os.replace(tmp, path)
-
-
-def _log_walker(rec, wname, tr):
-    t = tr.t
-    x = coordinates(tr.q, tr.params.body)
-    jp = joints(tr.q, tr.params.body)
-    hip = jp[:, 0]
-    legs = {"right": jp[:, [0, 1, 2]], "left": jp[:, [0, 3, 4]]}  # hip -> knee -> ankle
-    idx = _time(t)
-    for side, color in (("right", RIGHT), ("left", LEFT)):
-        rec.log(f"world/{wname}/{side}_leg", rr.LineStrips2D.from_fields(colors=[color], radii=[0.02]), static=True)
-        rec.send_columns(f"world/{wname}/{side}_leg", indexes=idx,
-                         columns=rr.LineStrips2D.columns(strips=_flip(legs[side])))
-    rec.log(f"world/{wname}/trunk", rr.Points2D.from_fields(radii=[0.06], colors=[(30, 30, 30)],
-                                                            labels=[wname], show_labels=[True]), static=True)
-    rec.send_columns(f"world/{wname}/trunk", indexes=idx, columns=rr.Points2D.columns(positions=_flip(hip)))
-    ankles = jp[:, [2, 4]].reshape(-1, 2)
-    down = tr.contact.reshape(-1)
-    colors = np.where(down[:, None], np.array([[30, 200, 60, 255]]), np.array([[160, 160, 160, 120]])).astype(np.uint8)
-    radii = np.where(down, 0.05, 0.025).astype(np.float32)
-    rec.send_columns(f"world/{wname}/contacts", indexes=idx,
-                     columns=rr.Points2D.columns(positions=_flip(ankles), colors=colors, radii=radii).partition([2] * len(t)))
-    angles = np.c_[x[:, [4, 7, 10, 13]], x[:, 4] - x[:, 10], x[:, 7] - x[:, 13]]
-    _series(rec, f"signals/{wname}/joint_angles", t, angles,
-            ["x5 right thigh", "x8 left thigh", "x11 right shank", "x14 left shank", "right knee", "left knee"])
-    _series(rec, f"signals/{wname}/neural_output", t, tr.neural_output, [f"y{i}" for i in range(1, 13)])
-    _series(rec, f"signals/{wname}/torques", t, tr.torques, [f"Tr{i}" for i in range(1, 7)])
-    _series(rec, f"signals/{wname}/ground_forces", t, tr.ground_forces, ["Fg1 right x", "Fg2 right y", "Fg3 left x", "Fg4 left y"])
-    _series(rec, f"signals/{wname}/u0", t, tr.drive[:, [0, 4]], [f"{wname} u0 hip", f"{wname} u0 knee/ankle"])
-    ev = tr.event_rows
-    if len(ev):
-        text = [f"{'right' if f == 0 else 'left'} {'touchdown' if k == 1 else 'lift-off'} at x = {ax:.3f} m"
-                for f, k, ax in zip(ev[:, 1], ev[:, 2], ev[:, 3])]
-        rec.send_columns(f"events/{wname}", indexes=_time(ev[:, 0]), columns=rr.TextLog.columns(text=text))
+        rec.close()
+    return rec.recording_id

@@ -72,11 +72,46 @@ def _clean(obj):
     return obj
 
 
-def simulate_scenario(scn: Scenario, progress=None, log=None):
+def open_recording(scn: Scenario, path: Path, sinks=()):
+    """A Rerun recording of this scenario to ``path`` (and ``sinks``: live viewers), for
+    ``simulate_scenario`` to feed as the run advances."""
+    import yaml
+
+    from entrain.recording.rerun import RunRecording
+
+    text = yaml.safe_dump(scn.model_dump(mode="json", by_alias=True, exclude_none=True), sort_keys=False)
+    return RunRecording(path, scn.name, [w.name for w in scn.walkers], build_terrain(scn),
+                        coupling_start=None if scn.coupling is None else scn.coupling.start,
+                        duration=scn.duration, start_x=[w.start.x for w in scn.walkers],
+                        scenario_text=text, sinks=sinks)
+
+
+def recording_series(runs, signals=None) -> dict:
+    """What a recording shows besides the samples (``RunRecording.finish``'s arguments): the
+    coupling signals, each neighbour pair's relative phase and each walker's stride periods."""
+    from entrain.recording.rerun import coupling_series, neighbour_pairs
+
+    trs = dict(runs)
+    out = {"relative_phase": {(a, b): sync.relative_phase(trs[a], trs[b]) for a, b in neighbour_pairs(list(trs))},
+           "stride_periods": {w: tuple(gait.strides(tr, 0)[:, :2].T) for w, tr in runs}}
+    if signals:
+        out["coupling_signals"] = coupling_series(signals)
+    return out
+
+
+def simulate_scenario(scn: Scenario, progress=None, log=None, recording=None):
     """Run a scenario without writing anything: (summary, runs, system), where runs is a list
-    of (walker name, Trajectory) and system the CoupledSystem (its coupling signals)."""
+    of (walker name, Trajectory) and system the CoupledSystem (its coupling signals).
+    ``recording`` (``open_recording``) receives the samples as the run advances."""
     walkers = build_walkers(scn)
     system = CoupledSystem(walkers, build_coupling(scn))
+    if recording is not None and recording.live:  # a file alone is written in one go at the end
+        shown = progress
+
+        def progress(t, t_end):
+            recording.update([(w.name, w.trajectory) for w in walkers])
+            if shown is not None:
+                shown(t, t_end)
     system.run(scn.duration, progress)
     runs = [(w.name, w.trajectory) for w in walkers]
     t_end = scn.analysis.end
@@ -106,11 +141,21 @@ def simulate_scenario(scn: Scenario, progress=None, log=None):
     return _clean(summary), runs, system
 
 
-def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict:
-    """Run and write every output; returns the summary written to summary.json."""
+def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print, sinks=()) -> dict:
+    """Run and write every output; returns the summary written to summary.json. ``sinks``:
+    Rerun sinks (live viewers) that receive the recording as it is made, besides the file."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    summary, runs, system = simulate_scenario(scn, progress, log)
+    recording = open_recording(scn, out_dir / f"{scn.name}.rrd", sinks) if scn.output.rerun or sinks else None
+    try:
+        return _run_and_write(scn, out_dir, progress, log, recording)
+    finally:
+        if recording is not None:
+            recording.close()
+
+
+def _run_and_write(scn, out_dir, progress, log, recording):
+    summary, runs, system = simulate_scenario(scn, progress, log, recording)
     terrain = system.walkers[0].terrain
     stride_rows = []
     for name, tr in runs:
@@ -122,11 +167,7 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
     atomic_write_csv(out_dir / "strides.csv",
                      ["walker", "foot", "start_time", "period", "length", "stance_time", "speed"], stride_rows)
     summary["files"]["strides"] = "strides.csv"
-    if scn.output.rerun:
-        from entrain.recording.rerun import coupling_series, write_recording
-
-        series = coupling_series(system.signals) if scn.coupling is not None else None
-        write_recording(out_dir / f"{scn.name}.rrd", scn.name, runs, terrain, series)
+    if recording is not None:
         summary["files"]["rerun"] = f"{scn.name}.rrd"
     if scn.output.figures:
         t_last = max(tr.t[-1] for _, tr in runs)
@@ -156,5 +197,8 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
                 f = figures.return_map(name, np.array(obs), out_dir / f"return_map_{name}.png",
                                        wavelength=wave, start=getattr(scn.terrain, "start", None) or 0.0)
                 summary["files"][f"return_map_{name}"] = f.name
+    if recording is not None:
+        recording.finish(runs, **recording_series(runs, system.signals if scn.coupling is not None else None),
+                         summary=summary)
     atomic_write_json(out_dir / "summary.json", summary)
     return summary

@@ -112,7 +112,7 @@ def test_rrd_holds_entities_with_one_row_per_logged_state(two_walker_run):
         for sig in ("joint_angles", "neural_output", "torques", "ground_forces", "u0"):
             assert rows[f"/signals/{w}/{sig}"] - 1 == expected  # + the static series names
         assert rows[f"/events/{w}"] >= 4
-    assert "/world/terrain" in rows
+    assert "/world/a/floor" in rows and "/world/b/floor" in rows  # the terrain under each lane
 
 
 def test_same_scenario_twice_gives_identical_numbers(tmp_path):
