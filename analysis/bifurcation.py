@@ -1,5 +1,8 @@
 """Bifurcation and hysteresis from continuation rows: transition values, coexistence range,
-and the figure of stride length, period and speed against the parameter (paper Fig. 11)."""
+and the figure of stride length, period and speed against the parameter (paper Fig. 11).
+
+Rows arrive typed (``scenarios.results``): numbers as floats or None, ``stride_lengths`` a
+list of floats, ``gait`` a string or None."""
 
 from __future__ import annotations
 
@@ -11,11 +14,8 @@ from .figures import _save, plt
 
 
 def _f(x):
-    try:
-        v = float(x)
-        return v if math.isfinite(v) else None
-    except (TypeError, ValueError):
-        return None
+    """A finite number, or None."""
+    return float(x) if isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) else None
 
 
 def _going(records, pname, direction) -> str:
@@ -76,10 +76,10 @@ def hysteresis_plot(records, pname, path, title=""):
         sel = [r for r in records if r["direction"] == key[0] and r["gait"] == key[1] and r["status"] == "ok"]
         if not sel:
             continue
-        x = np.array([float(r[pname]) for r in sel])
+        x = np.array([r[pname] for r in sel], dtype=float)
         for ax, col in zip(axes, ("stride_length", "stride_period", "speed")):
-            ax.plot(x, [float(r[col]) for r in sel], ls="none", **st)
-    fell = [float(r[pname]) for r in records if r["status"] in ("fell", "diverged")]
+            ax.plot(x, np.array([r[col] for r in sel], dtype=float), ls="none", **st)
+    fell = [r[pname] for r in records if r["status"] in ("fell", "diverged")]
     for ax, label in zip(axes, ("stride length (m)", "stride period (s)", "speed (m/s)")):
         ax.set_ylabel(label)
         for x in fell:
@@ -101,8 +101,8 @@ def bifurcation_diagram(records, pname, path, title=""):
         for r in records:
             if r["direction"] != direction or r["status"] != "ok" or not r.get("stride_lengths"):
                 continue
-            vals = [float(v) for v in r["stride_lengths"].split()]
-            xs += [float(r[pname])] * len(vals)
+            vals = list(r["stride_lengths"])
+            xs += [r[pname]] * len(vals)
             ys += vals
         if xs:
             ax.plot(xs, ys, "o", ms=3, ls="none", **style)

@@ -158,7 +158,7 @@ def outcome_map(records, xkey, ykey, value_key, path, title="", label=None, vmin
         x, y = float(r[xkey]), float(r[ykey])
         if any(r[k] != "ok" for k in r if k.endswith("status")):
             ax.plot(x, y, "x", color="red", ms=8)
-        elif mark_key and r[mark_key] == "True":
+        elif mark_key and r[mark_key] is True:
             ax.plot(x, y, "o", color="white", ms=5, mec="k")
     for vals, setter in ((xs, ax.set_xscale), (ys, ax.set_yscale)):
         if len(vals) > 1 and vals[0] > 0 and vals[-1] / vals[0] >= 8:  # wide positive range: log
@@ -205,7 +205,7 @@ def sync_profile(records, xkey, path, title=""):
     for r in records:
         if r.get("sync.relative_phase_deg") in ("", None):
             continue
-        x, locked = float(r[xkey]), r.get("sync.locked") == "True"
+        x, locked = float(r[xkey]), r.get("sync.locked") is True
         style = dict(color="#285ad2", mfc="#285ad2" if locked else "white")
         ax.plot(x, float(r["sync.relative_phase_deg"]), "o", **style)
         ax2.plot(x, float(r["sync.dx_max_late"]), "o", ms=4, **style)
@@ -262,7 +262,7 @@ def recovery_plot(records, xkey, path, title="", tol=0.05):
     cmap = plt.get_cmap("viridis")
     lo, hi = (min(values), max(values)) if values else (0.0, 1.0)
     for r, v in zip(runs, values):
-        rel = [float(x) for x in r["steps_after"].split()]
+        rel = list(r["steps_after"])
         n = np.arange(1, len(rel) + 1)
         color = cmap((v - lo) / (hi - lo) if hi > lo else 0.5)
         fell = r.get("status") != "ok"

@@ -14,8 +14,8 @@ from pathlib import Path
 
 from common import median_seconds, print_table
 from entrain.coupling import CoupledSystem, Coupling, chain
-from entrain.scenarios.runner import run_scenario
-from entrain.scenarios.schema import load_scenario
+from entrain.scenarios.run import run_scenario
+from entrain.scenarios.load import load_scenario
 from entrain.walkers import Start, Walker, run_lockstep
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from entrain.scenarios.schema import parse_scenario
+from entrain.scenarios.load import parse_scenario
 from entrain.scenarios.sweep import run_sweep
 
 

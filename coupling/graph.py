@@ -6,21 +6,24 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from entrain.walkers.fields import ParameterError, check, param
+
 
 @dataclass(frozen=True)
 class Edge:
     """``listener`` receives pulses and tonic adjustment from ``source``: pulse_gain and
     tonic_gain scale the rules' amplitudes; offset is the desired lead of the source (m)."""
 
-    listener: str
-    source: str
-    pulse_gain: float = 1.0
-    tonic_gain: float = 1.0
-    offset: float = 0.0
+    listener: str = param(doc="the walker that receives")
+    source: str = param(doc="the walker it listens to")
+    pulse_gain: float = param(1.0, doc="scales the pulse amplitude")
+    tonic_gain: float = param(1.0, doc="scales the tonic adjustment")
+    offset: float = param(0.0, doc="desired lead of the source (m)")
 
     def __post_init__(self):
+        check(self, "edge")
         if self.listener == self.source:
-            raise ValueError(f"coupling edge from {self.source!r} to itself")
+            raise ParameterError(f"coupling edge from {self.source!r} to itself")
 
 
 def mutual(names) -> list[Edge]:

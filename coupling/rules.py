@@ -21,6 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from entrain.walkers.fields import ParameterError, check, param
+
 RECT, HANN = 0, 1
 SHAPES = ("rect", "hann")
 LOCKING = ("in_phase", "anti_phase")
@@ -37,19 +39,14 @@ class PulseRule:
     touchdown (s); duration (s); shape: "rect" or "hann" (raised cosine, same peak);
     locking: "in_phase" (same leg) or "anti_phase" (opposite leg)."""
 
-    amplitude: float = 1.5
-    latency: float = 0.2
-    duration: float = 0.05
-    shape: str = "rect"
-    locking: str = "in_phase"
+    amplitude: float = param(1.5, doc="peak input added to the target hip neurons (units of u)")
+    latency: float = param(0.2, ge=0, doc="s after the partner's touchdown")
+    duration: float = param(0.05, gt=0, doc="s")
+    shape: str = param("rect", choices=SHAPES, doc="rect, or hann: a raised cosine of the same peak")
+    locking: str = param("in_phase", choices=LOCKING, doc="in_phase (same leg) or anti_phase (opposite leg)")
 
     def __post_init__(self):
-        if self.shape not in SHAPES:
-            raise ValueError(f"pulse shape must be one of {SHAPES}, got {self.shape!r}")
-        if self.locking not in LOCKING:
-            raise ValueError(f"pulse locking must be one of {LOCKING}, got {self.locking!r}")
-        if self.latency < 0 or not self.duration > 0:
-            raise ValueError("pulse latency must be >= 0 and duration > 0")
+        check(self, "pulse")
 
     @property
     def targets(self) -> np.ndarray:
@@ -63,21 +60,18 @@ class TonicRule:
     switch-on (s); u0_min, u0_max: clamp of the adjusted u0; target: neurons adjusted, "hip"
     (1–4) or "all"; offset: desired lead of the partner (m; 0 = abreast)."""
 
-    kx: float = 6.0
-    kv: float = 0.0
-    speed_tau: float = 1.0
-    ramp: float = 5.0
-    u0_min: float = 4.5
-    u0_max: float = 7.5
-    target: str = "hip"
+    kx: float = param(6.0, doc="u0 change per metre the partner is ahead (1/m)")
+    kv: float = param(0.0, doc="u0 change per m/s the partner is faster (s/m)")
+    speed_tau: float = param(1.0, gt=0, doc="low-pass time constant of the speed estimate (s)")
+    ramp: float = param(5.0, ge=0, doc="gain ramp-in after switch-on (s)")
+    u0_min: float = param(4.5, doc="lower clamp of the adjusted u0")
+    u0_max: float = param(7.5, doc="upper clamp of the adjusted u0")
+    target: str = param("hip", choices=TARGETS, doc="neurons adjusted: hip (1-4) or all")
 
     def __post_init__(self):
-        if self.target not in TARGETS:
-            raise ValueError(f"tonic target must be one of {TARGETS}, got {self.target!r}")
+        check(self, "tonic")
         if not self.u0_min <= self.u0_max:
-            raise ValueError("tonic u0_min must be <= u0_max")
-        if not self.speed_tau > 0 or self.ramp < 0:
-            raise ValueError("tonic speed_tau must be > 0 and ramp >= 0")
+            raise ParameterError(f"tonic u0_min must be <= u0_max, got {self.u0_min} > {self.u0_max}")
 
 
 @njit(cache=True, error_model="numpy")

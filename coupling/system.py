@@ -8,6 +8,7 @@ and reads their touchdown events after it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
@@ -15,6 +16,7 @@ import numpy as np
 from numba import njit
 
 from entrain.walkers import kernel, terrain
+from entrain.walkers.fields import ParameterError, param
 from entrain.walkers.jitcache import drop_stale
 from entrain.walkers.trajectory import joined
 from entrain.walkers.walker import Walker, run_lockstep
@@ -45,7 +47,12 @@ class Coupling:
     pulse: PulseRule | None = field(default_factory=PulseRule)
     tonic: TonicRule | None = field(default_factory=TonicRule)
     edges: tuple[Edge, ...] | None = None
-    start: float = 3.0
+    start: float = param(3.0, ge=0, doc="s at which the coupling is switched on (after the start transient)")
+
+    def __post_init__(self):
+        if not isinstance(self.start, (int, float)) or isinstance(self.start, bool) or not math.isfinite(self.start) \
+                or self.start < 0:
+            raise ParameterError(f"coupling start must be a finite number >= 0, got {self.start!r}")
 
     def packed(self) -> np.ndarray:
         c = np.zeros(NCPARAM)

@@ -1,12 +1,19 @@
-"""The ``entrain`` command line."""
+"""The ``entrain`` command line: one function per command, ``build_parser`` wires them.
+
+Exit codes: 0 done (a fall or a divergence is a result), 2 bad input (``FILE:LINE: key.path:
+message``) or an output folder that holds something else, 130 interrupted (Ctrl-C, or
+SIGTERM: the partial results are kept and marked).
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 
 EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
 
 
 def _note_first_compile(module: str = "entrain.walkers", function: str = "kernel.simulate"):
@@ -25,19 +32,21 @@ def _note_first_compile(module: str = "entrain.walkers", function: str = "kernel
 def _walk(args) -> int:
     from entrain.analysis import gait
     from entrain.walkers import ParameterError, Start, Walker, WalkerParams
+    from entrain.walkers.params import check_run_size
 
     from .progress import Progress
 
-    _note_first_compile()
     try:
         params = WalkerParams(u0=args.u0)
         walker = Walker(params, start=Start(lead=args.lead), dt=args.dt,
                         locate_events=args.locate_events)
         if not args.duration > 0:
             raise ParameterError(f"parameter duration must be > 0, got {args.duration}")
+        check_run_size(args.duration, walker.dt, walker.record_every * walker.dt)
     except (ParameterError, ValueError) as e:
         print(f"entrain walk: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    _note_first_compile()
     tr = walker.run(args.duration, progress=None if args.json else Progress("walk", min_total=20))
     s = gait.summary(tr)
     if args.json:
@@ -96,6 +105,7 @@ def _first_comment(path) -> str:
 # every core; a continuation is one walker run value after value.
 _WALKER_S_PER_S = 180.0
 _COUPLED_WALKER_S_PER_S = 30.0
+_RATE_DT = 2.5e-4  # the step at which those rates were measured
 
 
 def _estimated_seconds(scn) -> float:
@@ -103,12 +113,14 @@ def _estimated_seconds(scn) -> float:
 
     def cost(n_walkers, duration, dt, coupled):
         rate = _COUPLED_WALKER_S_PER_S if coupled else _WALKER_S_PER_S
-        return n_walkers * duration * (2.5e-4 / dt) / rate
+        return n_walkers * duration * (_RATE_DT / dt) / rate
 
     if scn.kind != "sweep":
         return cost(len(scn.walkers), scn.duration, scn.dt, scn.coupling is not None)
-    base = scn.base
-    n_walkers, dt, coupled = len(base["walkers"]), float(base.get("dt", 2.5e-4)), bool(base.get("coupling"))
+    from .spec import Scenario
+
+    base = Scenario.model_validate(scn.base)
+    n_walkers, dt, coupled = len(base.walkers), base.dt, base.coupling is not None
     grid = [v.grid() for v in scn.vary]
     if scn.mode == "continuation":
         c = scn.continuation
@@ -116,14 +128,11 @@ def _estimated_seconds(scn) -> float:
         if c.down_to is not None:
             values += sum(1 for g in grid[0] if g >= c.down_to) + 1
         return cost(n_walkers, c.settle + values * c.hold, dt, coupled)
-    n = 1
-    for g in grid:
-        n *= len(g)
-    return n * cost(n_walkers, float(base["duration"]), dt, coupled) / max(1, os.cpu_count() or 1)
+    return scn.n_points() * cost(n_walkers, base.duration, dt, coupled) / max(1, os.cpu_count() or 1)
 
 
 def _examples(args) -> int:
-    from .schema import ScenarioError, load_scenario
+    from .load import ScenarioError, load_scenario
 
     for path in sorted(_examples_dir().glob("*.yaml")):
         try:
@@ -138,7 +147,7 @@ def _examples(args) -> int:
 
 
 def _load(path):
-    from .schema import ScenarioError, load_scenario
+    from .load import ScenarioError, load_scenario
 
     try:
         return load_scenario(_resolve(path)), None
@@ -150,8 +159,8 @@ def _load(path):
 
 def _describe(scn) -> str:
     if scn.kind == "sweep":
-        axes = ", ".join(f"{v.column} ({len(v.grid())} values)" for v in scn.vary)
-        return f"{scn.mode} sweep '{scn.name}' over {axes}"
+        axes = ", ".join(f"{v.column} ({v.size()} values)" for v in scn.vary)
+        return f"{scn.mode} sweep '{scn.name}' over {axes}: {scn.n_points()} grid points, each validated"
     return f"{scn.kind} '{scn.name}', {len(scn.walkers)} walker(s), {scn.duration} s"
 
 
@@ -169,33 +178,26 @@ def _validate(args) -> int:
 def _run(args) -> int:
     from pathlib import Path
 
+    from .folders import FolderInUse
     from .progress import Progress
-    from .runner import run_scenario
+    from .run import run_scenario
 
     scn, err = _load(args.file)
     if err:
         return err
     out = Path(args.out) if args.out else Path("runs") / scn.name
     _note_first_compile("entrain.coupling", "system.simulate_coupled")
-    if scn.kind == "sweep":
-        from .sweep import continued_parameter, rows_table, run_sweep
-
-        unit = "values" if scn.mode == "continuation" else "runs"
-        summary = run_sweep(scn, out, workers=args.workers, dask=args.dask, address=args.address,
-                            progress=Progress(scn.name, unit=unit, min_total=0))
-        if (out / "rows.csv").exists():
-            axes = [v.column for v in scn.vary]
-            if scn.mode == "continuation":  # its rows name the parameter itself
-                axes.append(continued_parameter(scn.vary[0].paths[0])[1])
-            print(rows_table(out / "rows.csv", axes))
-        print(f"{scn.name}: {summary['n_rows']}/{summary['n_grid']} rows in {out}/rows.csv"
-              + ("" if summary["complete"] else " (incomplete: run again to resume)"))
-        for k, v in summary.items():
-            if k not in ("per_value", "sweep", "rows", "n_rows", "n_grid", "vary", "mode"):
-                print(f"  {k}: {v}")
-        return 0
-    summary = run_scenario(scn, out, progress=Progress(scn.name, min_total=2.0),
-                           log=lambda m: print(m, file=sys.stderr))
+    try:
+        if scn.kind == "sweep":
+            return _run_sweep(scn, out, args)
+        summary = run_scenario(scn, out, progress=Progress(scn.name, min_total=2.0),
+                               log=lambda m: print(m, file=sys.stderr), fresh=args.fresh)
+    except FolderInUse as e:
+        print(f"entrain run: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        raise _Interrupted(f"{scn.name}: interrupted; the partial run is kept beside {out} (marked interrupted "
+                           "in its run.json)") from None
     for name, s in summary["walkers"].items():
         figs = (f"speed {s['speed']:.3f} m/s, stride {s['stride_length']:.3f} m / {s['stride_period']:.3f} s, "
                 f"{s['gait']}" if s["n_strides"] else "no complete stride")
@@ -204,8 +206,42 @@ def _run(args) -> int:
     return 0
 
 
+def _run_sweep(scn, out, args) -> int:
+    from .grid import continued_parameter
+    from .progress import Progress
+    from .results import read_rows, rows_table
+    from .spec import Scenario
+    from .sweep import run_sweep
+
+    unit = "values" if scn.mode == "continuation" else "runs"
+    try:
+        summary = run_sweep(scn, out, workers=args.workers, dask=args.dask, address=args.address,
+                            progress=Progress(scn.name, unit=unit, min_total=0), fresh=args.fresh)
+    except KeyboardInterrupt:
+        raise _Interrupted(f"{scn.name}: interrupted; the finished rows are kept in {out}/rows.csv "
+                           "(run the same command again to resume)") from None
+    if (out / "rows.csv").exists():
+        axes = [v.column for v in scn.vary]
+        if scn.mode == "continuation":  # its rows name the parameter itself
+            axes.append(continued_parameter(scn.vary[0].paths[0], Scenario.model_validate(scn.base))[1])
+        print(rows_table(read_rows(out / "rows.csv"), axes, where=f"{out}/rows.csv"))
+    print(f"{scn.name}: {summary['n_rows']}/{summary['n_grid']} rows in {out}/rows.csv"
+          + ("" if summary["complete"] else " (incomplete: run again to resume)"))
+    if summary.get("n_failed"):
+        print(f"{scn.name}: {summary['n_failed']} of {summary['n_rows']} points could not run "
+              "(status error; the message is in the row's error column)", file=sys.stderr)
+    for k, v in summary.items():
+        if k not in ("per_value", "sweep", "rows", "n_rows", "n_grid", "vary", "mode"):
+            print(f"  {k}: {v}")
+    return 0
+
+
+class _Interrupted(Exception):
+    """Ctrl-C during a run: the one line to print."""
+
+
 def _schema(args) -> int:
-    from .schema import Scenario
+    from .spec import Scenario
 
     print(json.dumps(Scenario.model_json_schema(), indent=2))
     return 0
@@ -213,6 +249,7 @@ def _schema(args) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     import entrain
+    from entrain.walkers.params import Integration
 
     ap = argparse.ArgumentParser(prog="entrain", description="Neuro-musculo-skeletal walkers (Taga 1991).")
     ap.add_argument("--version", action="version", version=f"entrain {entrain.__version__}")
@@ -220,7 +257,7 @@ def build_parser() -> argparse.ArgumentParser:
     w = sub.add_parser("walk", help="walk one walker from the standard start and print its gait")
     w.add_argument("--u0", type=float, default=5.5, help="tonic input (5.5 walks)")
     w.add_argument("--duration", type=float, default=10.0, help="simulated seconds")
-    w.add_argument("--dt", type=float, default=2.5e-4, help="RK4 step (s)")
+    w.add_argument("--dt", type=float, default=Integration.dt, help="RK4 step (s)")
     w.add_argument("--lead", choices=("right", "left"), default="right", help="leg in front at the start")
     w.add_argument("--locate-events", action="store_true", help="exact contact-event times")
     w.add_argument("--json", action="store_true", help="print one JSON object per walker")
@@ -231,6 +268,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--workers", type=int, help="sweeps: local worker processes (default: all cores)")
     r.add_argument("--dask", action="store_true", help="sweeps: run on a local Dask cluster")
     r.add_argument("--address", help="sweeps: run on the Dask scheduler at this address (tcp://host:8786)")
+    r.add_argument("--fresh", action="store_true",
+                   help="the output folder holds other results: move them aside (to NAME.old-N) and start anew")
     r.set_defaults(func=_run)
     v = sub.add_parser("validate", help="check scenario files without running them")
     v.add_argument("files", nargs="+")
@@ -242,13 +281,29 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
+def _terminate(signum, frame):
+    raise KeyboardInterrupt  # SIGTERM ends a run as Ctrl-C does: partial results kept and marked
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
+    import matplotlib
+
+    matplotlib.use("Agg")  # figures are files; the command line never opens a window
+    previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         return args.func(args)
     except BrokenPipeError:  # `entrain examples | head`: the reader left; not an error of ours
         sys.stderr.close()
         return 0
+    except _Interrupted as e:
+        print(f"entrain: {e}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except KeyboardInterrupt:
+        print("entrain: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

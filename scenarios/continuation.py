@@ -1,35 +1,46 @@
 """Continuation sweeps: hold each value, start the next from the state reached; up the grid,
-then back down. Resumable from a snapshot written after every value."""
+then back down (for hysteresis). Figures are taken over the second half of each hold.
+
+Resumable: before each row is appended, the state after it and the row itself are written
+to ``snapshot.npz`` (plain arrays and JSON text, read with ``allow_pickle=False``: a planted
+file cannot execute code). A resumed run restores that state and adds the row if the crash
+came between the two writes, so the rows equal those of an uninterrupted run.
+"""
 
 from __future__ import annotations
 
+import dataclasses
+import io
+import json
 import math
-import pickle
 from pathlib import Path
 
-from entrain.analysis import gait, sync
-from entrain.analysis.chaos import recurrence_period
-from entrain.analysis.bifurcation import bifurcation_diagram, headline, hysteresis_plot
-from entrain.coupling import CoupledSystem
+import numpy as np
 
+from entrain.analysis import gait, sync
+from entrain.analysis.bifurcation import bifurcation_diagram, headline, hysteresis_plot
+from entrain.analysis.chaos import recurrence_period
+from entrain.coupling import CoupledSystem
 from entrain.recording.files import atomic_write_bytes, atomic_write_json
-from .schema import Scenario
-from .sweep import GAIT_KEYS, SYNC_KEYS, RowsFile, continued_parameter
+from entrain.walkers import WalkerParams, WalkerState
+from entrain.walkers.terrain import TERRAINS
 from entrain.walkers.trajectory import Trajectory
 
+from .build import build_coupling, build_walkers
+from .grid import continuation_values, continued_parameter
+from .results import GAIT_KEYS, SYNC_KEYS, RowsFile, encode
+from .spec import Scenario
 
 MAX_FALLS = 3  # consecutive falls that end a pass; after fewer, go on from a standing state
+SNAPSHOT = "snapshot.npz"
 
 
-def _grid(sw):
-    v = sw.vary[0]
-    up = v.grid()
-    step = abs(up[1] - up[0]) if len(up) > 1 else abs(v.step or 0.1)
-    down = []
-    if sw.continuation.down_to is not None and step > 0:
-        n = int(math.floor((up[-1] - sw.continuation.down_to) / step + 1e-9))
-        down = [round(up[-1] - k * step, 12) for k in range(1, n + 1)]
-    return [(x, "up") for x in up] + [(x, "down") for x in down]
+def continuation_header(sw, base: Scenario) -> list[str]:
+    _, pname = continued_parameter(sw.vary[0].paths[0], base)
+    header = ["index", pname, "direction"] + list(GAIT_KEYS) + ["period", "stride_lengths"]
+    if len(base.walkers) > 1:
+        header += [f"sync.{k}" for k in SYNC_KEYS]
+    return header
 
 
 def _set_value(system, wi, pname, value):
@@ -44,52 +55,103 @@ def _set_value(system, wi, pname, value):
         system.walkers[wi].params = system.walkers[wi].params.with_overrides({pname: value})
 
 
-def _value_in(snap, wi, pname):
-    return float(getattr(snap["terrain"], pname) if wi is None else snap["walkers"][wi][2].get(pname))
-
-
-def _snapshot(system) -> dict:
-    return {"walkers": [(w.state.copy(), w.status, w.params, w.trajectory.status, w.trajectory.fall_time,
-                         w.trajectory.reason) for w in system.walkers],
-            "last_td": system._last_td.copy(), "vs": system._vs.copy(), "terrain": system.walkers[0].terrain}
+# --- the system's state, as arrays and JSON ------------------------------------------------------
+def _capture(system) -> dict:
+    """The state a continuation goes on from (copies)."""
+    terrain = system.walkers[0].terrain
+    tag = next(t for t, cls in TERRAINS.items() if type(terrain) is cls)
+    return {"arrays": {"last_td": system._last_td.copy(), "vs": system._vs.copy(),
+                       **{f"w{i}_{k}": v for i, w in enumerate(system.walkers)
+                          for k, v in (("y", w.state.y.copy()), ("anchors", w.state.anchors.copy()),
+                                       ("active", w.state.active.copy()))}},
+            "walkers": [{"t": w.state.t, "status": int(w.status), "params": w.params.overrides(),
+                         "trajectory": [w.trajectory.status, w.trajectory.fall_time, w.trajectory.reason]}
+                        for w in system.walkers],
+            "terrain": [tag, dataclasses.asdict(terrain)]}
 
 
 def _restore(system, snap):
-    for w, (state, status, params, tstatus, ftime, reason) in zip(system.walkers, snap["walkers"]):
-        w.state, w.status, w.params = state.copy(), status, params
-        w.trajectory = Trajectory(w.params, w.dt, status=tstatus, fall_time=ftime, reason=reason)
+    a = snap["arrays"]
+    for i, (w, m) in enumerate(zip(system.walkers, snap["walkers"])):
+        w.state = WalkerState(a[f"w{i}_y"].copy(), a[f"w{i}_anchors"].copy(), a[f"w{i}_active"].copy(), m["t"])
+        w.status = m["status"]
+        w.params = WalkerParams().with_overrides(m["params"])
+        status, fall_time, reason = m["trajectory"]
+        w.trajectory = Trajectory(w.params, w.dt, status=status, fall_time=fall_time, reason=reason)
+    tag, kwargs = snap["terrain"]
+    if "points" in kwargs:
+        kwargs = {**kwargs, "points": tuple(map(tuple, kwargs["points"]))}
+    terrain = TERRAINS[tag](**kwargs)
     for w in system.walkers:
-        w.terrain = snap["terrain"]
-    system._last_td[:] = snap["last_td"]
-    system._vs[:] = snap["vs"]
+        w.terrain = terrain
+    system._last_td[:] = a["last_td"]
+    system._vs[:] = a["vs"]
 
 
-def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
-    from .runner import build_coupling, build_walkers
+def _value_in(snap, wi, pname):
+    return float(snap["terrain"][1][pname] if wi is None else snap["walkers"][wi]["params"][pname])
 
+
+def _save(path: Path, digest: str, state: dict, index: int, row: dict) -> None:
+    """The state after row ``index`` and the row, in one file (written atomically)."""
+    arrays, meta = {}, {"digest": digest, "index": index, "row": row, "falls": state["falls"], "snaps": []}
+    for j, snap in enumerate([state["last"], *state["goods"]]):
+        arrays.update({f"s{j}_{k}": v for k, v in snap["arrays"].items()})
+        meta["snaps"].append({"walkers": snap["walkers"], "terrain": snap["terrain"],
+                              "arrays": sorted(snap["arrays"])})
+    buf = io.BytesIO()
+    np.savez(buf, meta=np.array(json.dumps(meta, allow_nan=True)), **arrays)
+    atomic_write_bytes(path, buf.getvalue())
+
+
+def _load(path: Path, digest: str):
+    """(state, index, row) from a snapshot of this sweep, or None (absent, unreadable, of
+    another sweep). Never unpickles: object arrays are refused."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            meta = json.loads(str(z["meta"]))
+            if meta.get("digest") != digest:
+                return None
+            snaps = [{"walkers": s["walkers"], "terrain": s["terrain"],
+                      "arrays": {k: z[f"s{j}_{k}"] for k in s["arrays"]}} for j, s in enumerate(meta["snaps"])]
+    except (OSError, ValueError, KeyError, TypeError, json.JSONDecodeError):
+        return None
+    state = {"last": snaps[0], "goods": snaps[1:], "falls": meta["falls"]}
+    return state, int(meta["index"]), meta["row"]
+
+
+def run_continuation(sw, out_dir: Path, digest: str, progress=None, limit=None) -> dict:
     base = Scenario.model_validate(sw.base)
-    wi, pname = continued_parameter(sw.vary[0].paths[0])
-    points = _grid(sw)
+    wi, pname = continued_parameter(sw.vary[0].paths[0], base)
+    points = continuation_values(sw)
     names = [w.name for w in base.walkers]
-    header = ["index", pname, "direction"] + list(GAIT_KEYS) + ["period", "stride_lengths"]
-    if len(names) > 1:
-        header += [f"sync.{k}" for k in SYNC_KEYS]
-    rows = RowsFile(out_dir / "rows.csv", header)
-    snap_path = out_dir / "snapshot.pkl"
+    header = continuation_header(sw, base)
+
+    def axes(i):
+        return [encode(pname, points[i][0]), points[i][1]] if 0 <= i < len(points) else None
+
+    snap_path = out_dir / SNAPSHOT
+    loaded = _load(snap_path, digest) if snap_path.exists() else None
+    if loaded is None and (out_dir / "rows.csv").exists():  # rows without their state: set aside
+        (out_dir / "rows.csv").rename(out_dir / "rows.unresumable.csv")
+    rows = RowsFile(out_dir / "rows.csv", header, digest, axes)
     system = CoupledSystem(build_walkers(base), build_coupling(base))
     walker = system.walkers[wi or 0]  # the one analysed
     hold = sw.continuation.hold
     # last: the state after the latest hold; goods: the latest states that stood (newest last);
     # falls: holds that fell in a row
-    if rows.rows and snap_path.exists():
-        state = pickle.loads(snap_path.read_bytes())
-        if "goods" not in state:  # a snapshot written before goods were kept
-            state = {"last": state["last"], "goods": [state["good"]], "falls": 0}
+    if loaded is not None:
+        state, index, row = loaded
+        extra = [i for i in rows.rows if i > index]
+        for i in extra:  # cannot happen (the snapshot is written first); never trust them
+            del rows.rows[i]
+        if index not in rows.rows:  # the crash came between the snapshot and the row
+            rows.add(index, row)
         _restore(system, state["last"])
     else:
         rows.rows.clear()
         system.run(sw.continuation.settle)
-        state = {"last": _snapshot(system), "falls": 0}
+        state = {"last": _capture(system), "falls": 0}
         state["goods"] = [state["last"]]
     new_runs = 0
     try:
@@ -110,7 +172,7 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
                 standing = True
             top_reached = _value_in(goods[-1], wi, pname)
             if not standing or (direction == "down" and value >= top_reached):
-                rows.add(idx, {pname: value, "direction": direction, "status": "not_reached"})
+                row = {pname: value, "direction": direction, "status": "not_reached"}
             else:
                 _set_value(system, wi, pname, value)
                 for w in system.walkers:  # analyse this hold only
@@ -122,20 +184,21 @@ def run_continuation(sw, out_dir: Path, progress=None, limit=None) -> dict:
                 st = st[(st[:, 0] >= t0 + 0.5 * hold) & (st[:, 0] + st[:, 1] <= t0 + hold)]
                 row = {pname: value, "direction": direction, **{k: s[k] for k in GAIT_KEYS},
                        "period": recurrence_period(st[:, 2]) if len(st) >= 4 else None,
-                       "stride_lengths": " ".join(f"{v:.6f}" for v in st[:, 2])}
+                       "stride_lengths": [float(v) for v in st[:, 2]]}
                 if len(names) > 1:
                     pair = sync.pair_sync(system.walkers[0].trajectory, system.walkers[1].trajectory,
                                           t0 + 0.5 * hold, t0 + hold)
                     row.update({f"sync.{k}": pair[k] for k in SYNC_KEYS})
-                rows.add(idx, row)
-                state["last"] = _snapshot(system)
+                state["last"] = _capture(system)
                 if all(w.running for w in system.walkers):
                     state["goods"] = state["goods"][-(MAX_FALLS - 1):] + [state["last"]]
                     state["falls"] = 0
                 else:
                     state["falls"] += 1
-                atomic_write_bytes(snap_path, pickle.dumps(state))
                 new_runs += 1
+            row = {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in row.items()}
+            _save(snap_path, digest, state, idx, row)  # the state and the row, committed together
+            rows.add(idx, row)
             if progress:
                 progress(len(rows.rows), len(points))
     finally:

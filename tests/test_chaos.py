@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from entrain.analysis import chaos
-from entrain.scenarios.runner import build_walkers
-from entrain.scenarios.schema import load_scenario
+from entrain.scenarios.build import build_walkers
+from entrain.scenarios.load import load_scenario
 from entrain.walkers import Walker
 
 

@@ -128,8 +128,8 @@ def test_tonic_clamp_is_respected():
 def test_chain_of_four_locks_every_neighbour_pair():
     """A row of four walkers with legs 0, 3, 6, 9% longer, each coupled to its neighbours:
     the lock propagates along the row (all neighbour pairs locked within ±20° and 0.1 m)."""
-    from entrain.scenarios.runner import simulate_scenario
-    from entrain.scenarios.schema import load_scenario
+    from entrain.scenarios.run import simulate_scenario
+    from entrain.scenarios.load import load_scenario
     from pathlib import Path
 
     scn = load_scenario(Path(__file__).resolve().parents[1] / "scenarios" / "examples" / "chain_of_four.yaml")
@@ -143,7 +143,7 @@ def test_chain_of_four_locks_every_neighbour_pair():
 def test_entrainment_map_short(tmp_path):
     """The shipped Arnold-tongue sweep on a 2 x 2 corner: strong coupling locks a 4% leg
     mismatch, no coupling does not."""
-    from entrain.scenarios.schema import load_scenario
+    from entrain.scenarios.load import load_scenario
     from entrain.scenarios.sweep import run_sweep
     from pathlib import Path
 

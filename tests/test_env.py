@@ -31,6 +31,8 @@ def test_pettingzoo_seed_max_cycles_render_state():
 
 
 def test_registered_with_pettingzoo():
+    assert entrain.coupling.register_env() == "entrain/two_walkers-v0"
+    entrain.coupling.register_env()  # a second call is harmless
     env = pettingzoo.make("parallel", "entrain/two_walkers-v0", max_cycles=5)
     env.reset(seed=0)
     assert env.possible_agents == ["walker_0", "walker_1"] and env.max_cycles == 5

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from entrain.scenarios.runner import run_scenario
-from entrain.scenarios.schema import ScenarioError, load_scenario, parse_scenario
+from entrain.scenarios.run import run_scenario
+from entrain.scenarios.load import ScenarioError, load_scenario, parse_scenario
 
 EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "scenarios" / "examples").glob("*.yaml"))
 
@@ -88,12 +88,35 @@ output: {rerun: true, log_rate: 50}
 def test_outputs_written_and_no_temporary_files_left(two_walker_run):
     out, summary = two_walker_run
     names = {p.name for p in out.iterdir()}
-    assert {"summary.json", "strides.csv", "pair.rrd", "sticks.png", "traces_a.png", "traces_b.png",
+    assert {"summary.json", "run.json", "strides.csv", "phase.csv", "pair.rrd", "sticks.png", "traces_a.png", "traces_b.png",
             "limit_cycle_a.png", "steps_b.png", "sync.png"} <= names
     assert not [n for n in names if ".tmp" in n]
     for key in ("fell", "fall_time", "status", "speed", "stride_length", "stride_period", "duty_factor",
                 "double_support", "flight", "n_strides", "gait"):
         assert key in summary["walkers"]["a"] and key in summary["walkers"]["b"]
+
+
+def test_phase_csv_holds_the_pairs_relative_phase_per_stride(two_walker_run):
+    """phase.csv (one output class, scenarios/outputs.py): b's phase in a's stride at each of b's
+    right touchdowns; over the analysis window they are the phases behind the summary's sync block."""
+    import csv
+    import math
+
+    import numpy as np
+
+    out, summary = two_walker_run
+    assert summary["files"]["phase"] == "phase.csv"
+    rows = list(csv.DictReader(open(out / "phase.csv")))
+    assert rows and list(rows[0]) == ["walker", "partner", "stride", "time", "relative_phase_deg"]
+    assert {(r["walker"], r["partner"]) for r in rows} == {("a", "b")}
+    times = [float(r["time"]) for r in rows]
+    phases = np.array([float(r["relative_phase_deg"]) for r in rows])
+    assert times == sorted(times) and np.all((phases > -180) & (phases <= 180))
+    late = phases[np.array(times) >= 0.5 * 3.0]
+    block = summary["sync"]["a~b"]
+    assert len(late) == block["n_phases"] > 0
+    z = np.exp(1j * np.radians(late)).mean()
+    assert math.degrees(math.atan2(z.imag, z.real)) == pytest.approx(block["relative_phase_deg"], abs=1e-9)
 
 
 def test_rrd_holds_entities_with_one_row_per_logged_state(two_walker_run):
@@ -130,12 +153,17 @@ GOOD = {"name": "t", "duration": 5.0, "walkers": [{"name": "a"}]}
 BAD = [  # (change to the good scenario, expected key path in the message, words in the message)
     ({"colour": "red"}, "colour", "unknown key"),
     ({"duration": -1.0}, "duration", "greater than 0"),
+    ({"duration": True}, "duration", "valid number"),
+    ({"duration": float("inf")}, "duration", "finite number"),
+    ({"duration": 1e9}, "duration", "MAX_STEPS"),
     ({"duration": "long"}, "duration", "valid number"),
-    ({"dt": 0.0}, "dt", "greater than 0"),
-    ({"dt": 0.01}, "dt", "too coarse"),
+    ({"dt": 0.0}, "dt", "must be > 0"),
+    ({"dt": 0.01}, "dt", "not stable"),
     ({"walkers": []}, "walkers", "at least 1"),
-    ({"walkers": [{"name": "a", "params": {"l3": 1.0}}]}, "walkers[0]", "unknown parameter 'l3'"),
-    ({"walkers": [{"name": "a", "params": {"m1": -7.0}}]}, "walkers[0]", "m1 must be > 0"),
+    ({"walkers": [{"name": "a", "params": {"l3": 1.0}}]}, "walkers[0].params.l3", "unknown parameter 'l3'"),
+    ({"walkers": [{"name": "a", "params": {"m1": -7.0}}]}, "walkers[0].params.m1", "must be > 0"),
+    ({"walkers": [{"name": "a", "params": {"pfh": "strong"}}]}, "walkers[0].params.pfh", "valid number"),
+    ({"walkers": [{"name": "a", "start": {"spread": 1.6}}]}, "walkers[0].start.spread", "must be < 1.5708"),
     ({"walkers": [{"name": "a", "start": {"lead": "up"}}]}, "walkers[0].start.lead", "'right' or 'left'"),
     ({"walkers": [{"name": "a"}, {"name": "a"}]}, "(top level)", "unique"),
     ({"perturbations": [{"walker": "b", "body": "trunk", "force": [1, 0], "start": 1, "duration": 0.2}]},
@@ -145,7 +173,9 @@ BAD = [  # (change to the good scenario, expected key path in the message, words
     ({"schedule": [{"walker": "a", "time": 1.0, "set": {"u9": 1.0}}]}, "schedule[0].set", "unknown parameter 'u9'"),
     ({"terrain": {"type": "slope"}}, "terrain.grade", "required"),
     ({"terrain": {"type": "lava"}}, "terrain", "type"),
-    ({"terrain": {"type": "sinusoid", "amplitude": 0.1, "wavelength": -2}}, "terrain.wavelength", "greater than 0"),
+    ({"terrain": {"type": "sinusoid", "amplitude": 0.1, "wavelength": -2}}, "terrain.wavelength", "must be > 0"),
+    ({"terrain": {"type": "bumps", "height": 0.01, "width": 1e-6}}, "terrain", "MAX_TERRAIN_SAMPLES"),
+    ({"schedule": [{"walker": "a", "time": 1.0, "set": {"u0": 5.0}, "ramp": 1e9}]}, "schedule[0].ramp", "<= 10000"),
     ({"output": {"log_rate": 0}}, "output.log_rate", "greater than 0"),
     ({"name": "has space"}, "name", "pattern"),
 ]
@@ -203,10 +233,11 @@ walkers:
 
 
 def test_schema_file_is_current():
-    from entrain.scenarios.schema import Scenario
+    from entrain.scenarios.spec import Scenario
 
     shipped = json.loads((EXAMPLES[0].parents[1] / "scenario.schema.json").read_text())
-    assert shipped == json.loads(json.dumps(Scenario.model_json_schema()))
+    assert shipped == json.loads(json.dumps(Scenario.model_json_schema())), \
+        "regenerate it: entrain schema > scenarios/scenario.schema.json"
 
 
 COUPLED = {"name": "c", "duration": 5.0, "walkers": [{"name": "a"}, {"name": "b"}]}

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from entrain.analysis import perturbation
-from entrain.scenarios.schema import load_scenario
+from entrain.scenarios.load import load_scenario
 from entrain.scenarios.sweep import run_sweep
 from entrain.walkers import Push, Slope, Walker
 

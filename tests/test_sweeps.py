@@ -7,7 +7,7 @@ import sys
 import pytest
 import yaml
 
-from entrain.scenarios.schema import ScenarioError, parse_scenario
+from entrain.scenarios.load import ScenarioError, parse_scenario
 from entrain.scenarios.sweep import run_sweep
 
 BASE = {"name": "b", "duration": 6.0, "walkers": [{"name": "a"}]}
@@ -69,17 +69,18 @@ def test_interrupted_sweep_resumes_without_redoing_rows(tmp_path):
     done_before = {r["index"]: r for r in _rows(tmp_path / "part" / "rows.csv") if r["index"] != "4"}
     calls = []
     import entrain.scenarios.sweep as sweep_mod
-    real = sweep_mod._local_map
+    real = sweep_mod.run_points
 
-    def spy(tasks, workers):
-        calls.extend(i for i, _ in tasks)
-        yield from real(tasks, workers)
+    def spy(tasks, **kw):
+        tasks = list(tasks)
+        calls.extend(i for i, _, _ in tasks)
+        return real(tasks, **kw)
 
-    sweep_mod._local_map = spy
+    sweep_mod.run_points = spy
     try:
         resumed = run_sweep(parse_scenario(doc), tmp_path / "part", workers=2)
     finally:
-        sweep_mod._local_map = real
+        sweep_mod.run_points = real
     assert resumed["complete"]
     assert sorted(calls) == sorted(set(range(5)) - {int(i) for i in done_before})
     assert _rows(tmp_path / "part" / "rows.csv") == _rows(tmp_path / "full" / "rows.csv")
@@ -101,7 +102,8 @@ def test_dask_local_cluster_gives_the_same_rows(tmp_path):
     ([{"path": "walkers.0.u0", "values": []}], "the grid is empty"),
     ([{"path": "walkers.0.u0", "from": 5.0, "to": 6.0, "step": -0.1}], "wrong sign"),
     ([{"path": "walkers.0.u0", "from": 5.0, "to": 6.0}], "from, to and step"),
-    ([{"path": "walkers.0.params.l1", "values": [-0.5]}], "l1 must be > 0"),
+    ([{"path": "walkers.0.params.l1", "values": [-0.5]}], "walkers[0].params.l1: must be > 0"),
+    ([{"path": "walkers.0.params.l1", "values": [0.5, float("nan")]}], "finite number"),
 ])
 def test_bad_sweeps_rejected(vary, words, tmp_path):
     path = tmp_path / "bad.yaml"
@@ -117,13 +119,13 @@ def test_continuation_needs_a_walker_parameter():
 
 
 def test_rows_table_shows_axes_and_results(tmp_path):
-    from entrain.scenarios.sweep import rows_table
+    from entrain.scenarios.results import read_rows, rows_table
 
     path = tmp_path / "rows.csv"
     lines = ["index,terrain.grade,status,fall_time,speed,extra"]
     lines += [f"{i},{0.01 * i:.2f},{'ok' if i < 70 else 'fell'},{'' if i < 70 else 12.5},1.3,x" for i in range(80)]
     path.write_text("\n".join(lines) + "\n")
-    table = rows_table(path, ["terrain.grade"]).splitlines()
+    table = rows_table(read_rows(path), ["terrain.grade"]).splitlines()
     assert table[0].split() == ["terrain.grade", "status", "fall_time", "speed"]  # extra is left to the CSV
     assert table[1].split() == ["0", "ok", "-", "1.3"] and table[-2].split() == ["0.79", "fell", "12.5", "1.3"]
     assert "80 rows" in table[-1] and "..." in "".join(table)
@@ -143,20 +145,20 @@ def test_continuation_goes_on_after_a_fall_from_a_state_that_stood(tmp_path):
 def test_sweep_rows_carry_the_gait_class_and_draw_it(tmp_path):
     """With analysis.dynamics, each row has gait_class, period, lyapunov_per_s and the leading
     multiplier's modulus; a one-axis sweep draws dynamics.png."""
-    from entrain.scenarios.schema import Scenario
-    from entrain.scenarios.sweep import result_columns, result_row
+    from entrain.scenarios.spec import Scenario
+    from entrain.scenarios.results import result_columns, result_row
     from entrain.analysis.figures import dynamics_profile
 
     scn = Scenario.model_validate({**BASE, "analysis": {"dynamics": True}})
-    assert result_columns(scn)[-4:] == ["gait_class", "period", "lyapunov_per_s", "leading_multiplier"]
+    assert result_columns(scn)[-5:] == ["gait_class", "period", "lyapunov_per_s", "leading_multiplier", "error"]
     walker = {"status": "ok", "fall_time": None, "speed": 1.3, "stride_length": 1.4, "stride_period": 1.1,
               "duty_factor": 0.56, "double_support": 0.12, "flight": 0.0, "n_strides": 9, "gait": "walk",
               "dynamics": {"gait_class": "period-3", "period": 3, "lyapunov_per_s": -0.06,
                            "floquet_multipliers": [[0.6, 0.8], [0.1, 0.0]]}}
     row = result_row(scn, {"walkers": {"a": walker}})
     assert row["gait_class"] == "period-3" and row["period"] == 3 and row["leading_multiplier"] == pytest.approx(1.0)
-    records = [{"x": "4.3", "status": "ok", "gait_class": "period-3", "lyapunov_per_s": "-0.06", "stride_length": "1.44"},
-               {"x": "4.25", "status": "ok", "gait_class": "chaotic", "lyapunov_per_s": "0.1", "stride_length": ""},
-               {"x": "4.2", "status": "fell", "gait_class": "", "lyapunov_per_s": "", "stride_length": ""}]
+    records = [{"x": 4.3, "status": "ok", "gait_class": "period-3", "lyapunov_per_s": -0.06, "stride_length": 1.44},
+               {"x": 4.25, "status": "ok", "gait_class": "chaotic", "lyapunov_per_s": 0.1, "stride_length": None},
+               {"x": 4.2, "status": "fell", "gait_class": None, "lyapunov_per_s": None, "stride_length": None}]
     dynamics_profile(records, "x", tmp_path / "dynamics.png", "t")
     assert (tmp_path / "dynamics.png").stat().st_size > 1000

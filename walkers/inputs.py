@@ -6,11 +6,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .fields import ParameterError, check, param
 from .params import WalkerParams
 
 BODIES = ("trunk", "right_thigh", "left_thigh", "right_shank", "left_shank")
 # a push may also name the swing leg's segment, resolved when the push starts
 PUSH_TARGETS = BODIES + ("swing_thigh", "swing_shank")
+RAMP_UPDATE = 0.01  # s between parameter updates during a ramp
+MAX_RAMP = 1e4  # s: a ramp is a list of 1e6 update times at most
 
 
 @dataclass(frozen=True)
@@ -20,18 +23,13 @@ class Push:
     is in swing when the push starts (the foot off the floor; with both feet down or none,
     the leg whose ankle is further back)."""
 
-    body: str
-    force: tuple[float, float]
-    start: float
-    duration: float
+    body: str = param(choices=PUSH_TARGETS, doc="the body pushed")
+    force: tuple[float, float] = param(doc="[fx, fy] in N")
+    start: float = param(ge=0, doc="s")
+    duration: float = param(gt=0, doc="s")
 
     def __post_init__(self):
-        if self.body not in PUSH_TARGETS:
-            raise ValueError(f"push body must be one of {PUSH_TARGETS}, got {self.body!r}")
-        if not self.duration > 0:
-            raise ValueError(f"push duration must be > 0, got {self.duration}")
-        if len(self.force) != 2:
-            raise ValueError(f"push force must be [fx, fy], got {self.force!r}")
+        check(self, "push")
         object.__setattr__(self, "force", (float(self.force[0]), float(self.force[1])))
 
     @property
@@ -45,16 +43,16 @@ class ParamChange:
     {"u0": 6.0}); with ``ramp`` > 0 they move linearly from their previous values over
     ``ramp`` seconds instead of jumping."""
 
-    time: float
-    set: dict = field(default_factory=dict)
-    ramp: float = 0.0
+    time: float = param(ge=0, doc="s")
+    set: dict = field(default_factory=dict, metadata={"doc": "parameter name -> value"})
+    ramp: float = param(0.0, ge=0, le=MAX_RAMP, hint=f"a ramp is split into updates every {RAMP_UPDATE} s",
+                        doc="s over which the values move linearly")
 
     def __post_init__(self):
-        if self.ramp < 0:
-            raise ValueError(f"schedule ramp must be >= 0, got {self.ramp}")
-
-
-RAMP_UPDATE = 0.01  # s between parameter updates during a ramp
+        check(self, "schedule")
+        if not isinstance(self.set, dict):
+            raise ParameterError(f"schedule set must be a mapping of parameter names to values, got {self.set!r}")
+        WalkerParams().with_overrides(self.set)  # names and values checked now, not when they apply
 
 
 def params_at(base: WalkerParams, schedule, t: float) -> WalkerParams:

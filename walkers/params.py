@@ -10,12 +10,19 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field, fields
 
+from .fields import ParameterError, check, param
+
 KNEE_STOP_READINGS = ("b", "a", "printed")
 HIP_VISCOSITY_FORMS = ("angle", "linear", "off")
+MAX_STABLE_DT = 2e-3  # s; the gait is irregular from ~1e-3 and the contact stiffness limits
+# Resource bounds of one run, checked before it starts: 1e9 steps is ~25 min of one core per
+# walker (~180 sim-s/s at 2.5e-4 s, 720k steps/s); 1e7 recorded samples are 4.7 GB of records
+# (59 floats each, kernel.NRECCOL).
+MAX_STEPS = 1_000_000_000
+MAX_RECORDED_SAMPLES = 10_000_000
 
-
-class ParameterError(ValueError):
-    """A parameter value is invalid; the message names the parameter."""
+__all__ = ["Body", "Feedback", "Ground", "Integration", "Joints", "MAX_RECORDED_SAMPLES", "MAX_STABLE_DT",
+           "MAX_STEPS", "Neural", "ParameterError", "TorqueGains", "WalkerParams", "check_run_size", "validate"]
 
 
 @dataclass(frozen=True)
@@ -25,20 +32,22 @@ class Body:
     ``I1``/``I2`` default to the slender-rod value m·l²/12 of the paper.
     """
 
-    M: float = 48.0  # trunk, a point mass at the hip
-    m1: float = 7.0  # thigh
-    l1: float = 0.5
-    m2: float = 4.0  # shank
-    l2: float = 0.6
-    g: float = 9.8  # gravity, m/s²
-    I1: float | None = None
-    I2: float | None = None
+    M: float = param(48.0, gt=0, doc="trunk mass, a point mass at the hip (kg)")
+    m1: float = param(7.0, gt=0, doc="thigh mass (kg)")
+    l1: float = param(0.5, gt=0, doc="thigh length (m)")
+    m2: float = param(4.0, gt=0, doc="shank mass (kg)")
+    l2: float = param(0.6, gt=0, doc="shank length (m)")
+    g: float = param(9.8, ge=0, doc="gravity (m/s²)")
+    I1: float | None = param(None, gt=0, doc="thigh inertia (kg·m²); default m1·l1²/12")
+    I2: float | None = param(None, gt=0, doc="shank inertia (kg·m²); default m2·l2²/12")
 
     def __post_init__(self):
+        check(self)
         if self.I1 is None:
-            object.__setattr__(self, "I1", self.m1 * self.l1**2 / 12.0)
+            object.__setattr__(self, "I1", self.m1 * self.l1 * self.l1 / 12.0)
         if self.I2 is None:
-            object.__setattr__(self, "I2", self.m2 * self.l2**2 / 12.0)
+            object.__setattr__(self, "I2", self.m2 * self.l2 * self.l2 / 12.0)
+        check(self)  # a derived inertia can overflow (l1 = 1e308)
 
 
 @dataclass(frozen=True)
@@ -52,32 +61,41 @@ class Joints:
     ``hip_viscosity``: "angle" = b1 |x5 − π/2| x5' (default), "linear" = b1 x5', "off".
     """
 
-    b1: float = 10.0
-    b2: float = 10.0
-    bk: float = 1000.0
-    kk: float = 10000.0
-    knee_stop: str = "b"
-    hip_viscosity: str = "angle"
+    b1: float = param(10.0, ge=0, doc="hip viscosity (N·m·s/rad per rad of swing angle)")
+    b2: float = param(10.0, ge=0, doc="knee viscosity (N·m·s/rad)")
+    bk: float = param(1000.0, ge=0, doc="knee-stop viscosity (N·m·s/rad²)")
+    kk: float = param(10000.0, ge=0, doc="knee-stop stiffness (N·m/rad)")
+    knee_stop: str = param("b", choices=KNEE_STOP_READINGS, doc="reading of the knee stop (see docs/model.md)")
+    hip_viscosity: str = param("angle", choices=HIP_VISCOSITY_FORMS, doc="form of the hip viscosity")
+
+    def __post_init__(self):
+        check(self)
 
 
 @dataclass(frozen=True)
 class Ground:
     """Visco-elastic ground: kg stiffness (N/m), bg damping (N·s/m, acts while moving down)."""
 
-    kg: float = 10000.0
-    bg: float = 1000.0
+    kg: float = param(10000.0, ge=0, doc="ground stiffness (N/m)")
+    bg: float = param(1000.0, ge=0, doc="ground damping (N·s/m), while the foot moves down")
+
+    def __post_init__(self):
+        check(self)
 
 
 @dataclass(frozen=True)
 class TorqueGains:
     """Torque per unit neuron output (N·m): p{f,e}{h,k,a} = flexor/extensor of hip, knee, ankle."""
 
-    pfh: float = 15.0
-    peh: float = 85.0
-    pfk: float = 15.0
-    pek: float = 15.0
-    pfa: float = 100.0
-    pea: float = 75.0
+    pfh: float = param(15.0, doc="hip flexor torque per unit output (N·m)")
+    peh: float = param(85.0, doc="hip extensor torque per unit output (N·m)")
+    pfk: float = param(15.0, doc="knee flexor torque per unit output (N·m)")
+    pek: float = param(15.0, doc="knee extensor torque per unit output (N·m)")
+    pfa: float = param(100.0, doc="ankle flexor torque per unit output (N·m)")
+    pea: float = param(75.0, doc="ankle extensor torque per unit output (N·m)")
+
+    def __post_init__(self):
+        check(self)
 
 
 @dataclass(frozen=True)
@@ -89,28 +107,34 @@ class Neural:
     pair, ``w_rl`` left↔right hips, ``w_hka`` hip → knee and ankle extensors.
     """
 
-    tau_hip: float = 0.05
-    tau_prime_hip: float = 0.6
-    tau_knee_ankle: float = 0.025
-    tau_prime_knee_ankle: float = 0.3
-    beta: float = 2.5
-    w_fe: float = -2.0
-    w_rl: float = -1.0
-    w_hka: float = -1.0
+    tau_hip: float = param(0.05, gt=0, doc="hip neurons' time constant (s)")
+    tau_prime_hip: float = param(0.6, gt=0, doc="hip neurons' adaptation time constant (s)")
+    tau_knee_ankle: float = param(0.025, gt=0, doc="knee and ankle neurons' time constant (s)")
+    tau_prime_knee_ankle: float = param(0.3, gt=0, doc="knee and ankle neurons' adaptation time constant (s)")
+    beta: float = param(2.5, ge=0, doc="adaptation gain")
+    w_fe: float = param(-2.0, doc="flexor-extensor weight of each pair")
+    w_rl: float = param(-1.0, doc="left-right hip weight")
+    w_hka: float = param(-1.0, doc="hip to knee and ankle extensor weight")
+
+    def __post_init__(self):
+        check(self)
 
 
 @dataclass(frozen=True)
 class Feedback:
     """Sensory feedback gains a1..a8 (per rad, per rad/s for a8; MODEL.md §7)."""
 
-    a1: float = 1.5
-    a2: float = 1.0
-    a3: float = 1.5
-    a4: float = 1.5
-    a5: float = 3.0
-    a6: float = 1.5
-    a7: float = 3.0
-    a8: float = 1.5
+    a1: float = param(1.5, doc="feedback gain a1 (per rad)")
+    a2: float = param(1.0, doc="feedback gain a2 (per rad)")
+    a3: float = param(1.5, doc="feedback gain a3 (per rad)")
+    a4: float = param(1.5, doc="feedback gain a4 (per rad)")
+    a5: float = param(3.0, doc="feedback gain a5 (per rad)")
+    a6: float = param(1.5, doc="feedback gain a6 (per rad)")
+    a7: float = param(3.0, doc="feedback gain a7 (per rad)")
+    a8: float = param(1.5, doc="feedback gain a8 (per rad/s)")
+
+    def __post_init__(self):
+        check(self)
 
 
 _GROUPS = ("body", "joints", "ground", "torques", "neural", "feedback")
@@ -126,7 +150,7 @@ class WalkerParams:
     torques: TorqueGains = field(default_factory=TorqueGains)
     neural: Neural = field(default_factory=Neural)
     feedback: Feedback = field(default_factory=Feedback)
-    u0: float = 5.5
+    u0: float = param(5.5, doc="tonic input of every neuron")
 
     def __post_init__(self):
         validate(self)
@@ -134,10 +158,7 @@ class WalkerParams:
     @staticmethod
     def names() -> list[str]:
         """Every parameter name accepted by ``with_overrides``."""
-        out = ["u0"]
-        for g in _GROUPS:
-            out += [f.name for f in fields(WalkerParams.__dataclass_fields__[g].default_factory)]
-        return out
+        return list(parameter_fields())
 
     def get(self, name: str):
         if name == "u0":
@@ -147,6 +168,10 @@ class WalkerParams:
             if name in group.__dataclass_fields__:
                 return getattr(group, name)
         raise ParameterError(f"unknown parameter {name!r}; known: {', '.join(self.names())}")
+
+    def overrides(self) -> dict:
+        """Every parameter by name, with its value (for records that must not execute code)."""
+        return {name: self.get(name) for name in self.names()}
 
     def with_overrides(self, overrides: dict | None = None, **kw) -> "WalkerParams":
         """A copy with parameters replaced by their MODEL.md names, e.g. ``{"l1": 0.52}``."""
@@ -173,37 +198,58 @@ class WalkerParams:
         return dataclasses.replace(self, **top)
 
 
+def parameter_fields() -> dict:
+    """Every parameter name -> (its group's dataclass, its dataclass field), u0 first."""
+    out = {"u0": (WalkerParams, WalkerParams.__dataclass_fields__["u0"])}
+    for g in _GROUPS:
+        cls = WalkerParams.__dataclass_fields__[g].default_factory
+        out.update({f.name: (cls, f) for f in fields(cls)})
+    return out
+
+
+@dataclass(frozen=True)
+class Integration:
+    """How a walker is advanced: the RK step, the method, exact event times, the fall test."""
+
+    dt: float = param(2.5e-4, gt=0, le=MAX_STABLE_DT, hint="coarser steps are not stable; 2.5e-4 recommended",
+                      doc="RK step (s)")
+    method: str = param("rk4", choices=("rk4", "gill"), doc="Runge-Kutta method")
+    locate_events: bool = param(False, doc="split steps at contact changes (exact event times)")
+    fall_height: float = param(0.6, doc="hip height above the floor (m) below which a walker has fallen")
+
+    def __post_init__(self):
+        check(self)
+
+
+def check_run_size(duration: float, dt: float, record_interval: float, n_walkers: int = 1) -> None:
+    """Refuse a run whose steps or recorded samples exceed MAX_STEPS / MAX_RECORDED_SAMPLES
+    before it allocates anything (``--duration 1e9`` would otherwise fill the memory)."""
+    if not (isinstance(duration, (int, float)) and not isinstance(duration, bool) and duration >= 0
+            and duration != float("inf")):
+        raise ParameterError(f"parameter duration must be a finite number >= 0, got {duration!r}")
+    steps = duration / dt
+    if steps > MAX_STEPS:
+        raise ParameterError(f"parameter duration {duration:g} s at dt {dt:g} s is {steps:.3g} steps; "
+                             f"the limit is {MAX_STEPS:.0e} steps (MAX_STEPS)")
+    samples = duration / max(dt, record_interval) * n_walkers
+    if samples > MAX_RECORDED_SAMPLES:
+        raise ParameterError(f"parameter duration {duration:g} s recorded every {max(dt, record_interval):g} s "
+                             f"is {samples:.3g} samples; the limit is {MAX_RECORDED_SAMPLES:.0e} recorded samples "
+                             "(MAX_RECORDED_SAMPLES; record less often)")
+
+
 def validate(p: WalkerParams, check_oscillation: bool = False) -> None:
     """Raise ParameterError naming the first invalid parameter.
 
     ``check_oscillation`` also asks each oscillator pair to satisfy MODEL.md eq. 5,
     1 + τ/τ' < −w_fe < 1 + β, for the hip and for the knee/ankle time constants.
     """
-    positive = {
-        "M": p.body.M, "m1": p.body.m1, "l1": p.body.l1, "m2": p.body.m2, "l2": p.body.l2,
-        "I1": p.body.I1, "I2": p.body.I2,
-        "tau_hip": p.neural.tau_hip, "tau_prime_hip": p.neural.tau_prime_hip,
-        "tau_knee_ankle": p.neural.tau_knee_ankle,
-        "tau_prime_knee_ankle": p.neural.tau_prime_knee_ankle,
-    }
-    non_negative = {
-        "g": p.body.g, "b1": p.joints.b1, "b2": p.joints.b2, "bk": p.joints.bk,
-        "kk": p.joints.kk, "kg": p.ground.kg, "bg": p.ground.bg, "beta": p.neural.beta,
-    }
-    for name, v in {**positive, **non_negative, "u0": p.u0}.items():
-        if not isinstance(v, (int, float)) or isinstance(v, bool) or v != v or abs(v) == float("inf"):
-            raise ParameterError(f"parameter {name} must be a finite number, got {v!r}")
-    for name, v in positive.items():
-        if v <= 0:
-            raise ParameterError(f"parameter {name} must be > 0, got {v}")
-    for name, v in non_negative.items():
-        if v < 0:
-            raise ParameterError(f"parameter {name} must be >= 0, got {v}")
-    if p.joints.knee_stop not in KNEE_STOP_READINGS:
-        raise ParameterError(f"parameter knee_stop must be one of {KNEE_STOP_READINGS}, got {p.joints.knee_stop!r}")
-    if p.joints.hip_viscosity not in HIP_VISCOSITY_FORMS:
-        raise ParameterError(
-            f"parameter hip_viscosity must be one of {HIP_VISCOSITY_FORMS}, got {p.joints.hip_viscosity!r}")
+    for g in _GROUPS:
+        group = getattr(p, g)
+        if not isinstance(group, WalkerParams.__dataclass_fields__[g].default_factory):
+            raise ParameterError(f"parameter group {g} must be a {WalkerParams.__dataclass_fields__[g].type}, "
+                                 f"got {type(group).__name__}")
+    check(p)
     if check_oscillation:
         n = p.neural
         for tau_name, tau, taup_name, taup in (

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import kernel
+from .fields import check, param
 from .kinematics import ankles
 from .params import WalkerParams
 from .terrain import Terrain
@@ -17,15 +18,13 @@ class Start:
     """x: hip position (m); lead: the leg in front ("right" or "left"); spread: each thigh's
     angle from vertical (rad; up to 0.3 walks, 0.4 falls)."""
 
-    x: float = 0.0
-    lead: str = "right"
-    spread: float = 0.3
+    x: float = param(0.0, doc="hip x at the start (m)")
+    lead: str = param("right", choices=("right", "left"), doc="the leg in front")
+    spread: float = param(0.3, ge=0.0, lt=float(np.pi / 2), hint="a thigh cannot start above horizontal",
+                          doc="each thigh's angle from vertical (rad; up to 0.3 walks, 0.4 falls)")
 
     def __post_init__(self):
-        if self.lead not in ("right", "left"):
-            raise ValueError(f"start lead must be 'right' or 'left', got {self.lead!r}")
-        if not 0.0 <= self.spread < np.pi / 2:
-            raise ValueError(f"start spread must be in [0, pi/2) rad, got {self.spread}")
+        check(self, "start")
 
 
 @dataclass

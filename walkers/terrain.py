@@ -13,7 +13,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numba import njit
 
+from .fields import ParameterError, check, param
+
 SLOPE, SINUSOID, PROFILE = 0, 1, 2
+MAX_TERRAIN_SAMPLES = 1_000_000  # floor points the kernel holds (16 per bump); 16 MB of arrays
 
 
 @njit(cache=True, inline="always")
@@ -80,9 +83,15 @@ class Terrain:
     def continued(self, field: str, value: float, x: float) -> "Terrain":
         """This floor with ``field`` set to ``value``, for a continuation that changes it under
         a walker standing at x: subclasses keep the floor's phase at x where that matters."""
-        if field not in self.__dataclass_fields__ or field == "start":
+        if field not in self.continued_fields():
             raise ValueError(f"terrain {type(self).__name__} has no parameter {field!r} to continue")
         return replace(self, **{field: value})
+
+    @classmethod
+    def continued_fields(cls) -> tuple:
+        """The fields a continuation may change under a walker (not where the shape begins, nor
+        the random seed)."""
+        return tuple(f for f in cls.__dataclass_fields__ if f not in ("start", "seed"))
 
     def slope(self, x, dx=1e-6):
         """dy_g/dx by central difference (exact for the piecewise-linear shapes away from kinks)."""
@@ -102,8 +111,11 @@ class Slope(Terrain):
     """Constant grade (rise/run, 0.05 = 5% uphill) beyond x = start (m), flat before it; with
     no start, the slope holds everywhere (through y = 0 at x = 0)."""
 
-    grade: float
-    start: float | None = None
+    grade: float = param(ge=-1.0, le=1.0, hint="100%", doc="rise over run; 0.05 = 5% uphill, negative downhill")
+    start: float | None = param(None, doc="x (m) where the slope begins; none: everywhere")
+
+    def __post_init__(self):
+        check(self, "terrain")
 
     def _pack(self):
         flat_before = 0.0 if self.start is None else 1.0
@@ -115,13 +127,12 @@ class Sinusoid(Terrain):
     """y = amplitude·sin(2π(x − start)/wavelength) beyond x = start (m), flat before it; with no
     start, the waves hold everywhere (phase 0 at x = 0)."""
 
-    amplitude: float
-    wavelength: float
-    start: float | None = None
+    amplitude: float = param(ge=0, doc="m")
+    wavelength: float = param(gt=0, doc="m")
+    start: float | None = param(None, doc="x (m) where the waves begin; none: everywhere")
 
     def __post_init__(self):
-        if not self.wavelength > 0:
-            raise ValueError(f"terrain wavelength must be > 0, got {self.wavelength}")
+        check(self, "terrain")
 
     def _pack(self):
         flat_before = 0.0 if self.start is None else 1.0
@@ -140,14 +151,18 @@ class Sinusoid(Terrain):
 class Profile(Terrain):
     """Piecewise-linear floor through points [(x, y), ...] with increasing x; flat beyond."""
 
-    points: tuple
+    points: tuple[tuple[float, float], ...] = param(doc="[[x, y], ...], x increasing (m)")
 
     def __post_init__(self):
+        check(self, "terrain")
         pts = np.asarray(self.points, dtype=float)
         if pts.ndim != 2 or pts.shape[1] != 2 or pts.shape[0] < 2:
-            raise ValueError("terrain profile points must be a list of at least two [x, y] pairs")
+            raise ParameterError("terrain points must be a list of at least two [x, y] pairs")
+        if pts.shape[0] > MAX_TERRAIN_SAMPLES:
+            raise ParameterError(f"terrain points: {pts.shape[0]} points; the limit is {MAX_TERRAIN_SAMPLES} "
+                                 "(MAX_TERRAIN_SAMPLES)")
         if np.any(np.diff(pts[:, 0]) <= 0):
-            raise ValueError("terrain profile x values must be strictly increasing")
+            raise ParameterError("terrain points must have strictly increasing x values")
         object.__setattr__(self, "points", tuple(map(tuple, pts.tolist())))
 
     def _pack(self):
@@ -160,24 +175,32 @@ class Bumps(Terrain):
     """Seeded random bumps: raised-cosine bumps of random height in [0, height] (m), one per
     ``width`` (m), on flat ground from x = start over ``length`` metres."""
 
-    height_max: float
-    width: float
-    seed: int = 0
-    start: float = 1.0
-    length: float = 400.0
+    height_max: float = param(ge=0, key="height", doc="largest bump height (m)")
+    width: float = param(gt=0, doc="bump width (m)")
+    seed: int = param(0, ge=0, le=2**63 - 1, doc="of the random heights")
+    start: float = param(1.0, doc="x (m) where the bumps begin")
+    length: float = param(400.0, gt=0, doc="m of bumpy floor")
 
     def __post_init__(self):
-        if not self.width > 0:
-            raise ValueError(f"terrain bump width must be > 0, got {self.width}")
-        if self.height_max < 0:
-            raise ValueError(f"terrain bump height must be >= 0, got {self.height_max}")
+        check(self, "terrain")
+        samples = BUMP_SAMPLES * (self.length / self.width + 1) + 1  # (inf when it overflows)
+        if not samples <= MAX_TERRAIN_SAMPLES:
+            raise ParameterError(f"terrain length {self.length:g} m of bumps {self.width:g} m wide is {samples:.3g} "
+                                 f"floor points; the limit is {MAX_TERRAIN_SAMPLES} (MAX_TERRAIN_SAMPLES)")
 
     def _pack(self):
         n = max(1, int(math.ceil(self.length / self.width)))
         amps = np.random.default_rng(self.seed).uniform(0.0, self.height_max, n)
-        per = 16
+        per = BUMP_SAMPLES
         s = (np.arange(n * per + 1) / per)  # bump coordinate
         k = np.minimum((s).astype(int), n - 1)
         y = amps[k] * 0.5 * (1.0 - np.cos(2.0 * np.pi * (s - k)))
         x = self.start + s * self.width
         return PROFILE, np.zeros(1), np.ascontiguousarray(x), np.ascontiguousarray(y)
+
+
+BUMP_SAMPLES = 16  # floor points per bump
+
+# The terrains a scenario can name (``terrain: {type: NAME, ...}``): a new terrain is a class
+# above and an entry here; the scenario schema follows from its fields.
+TERRAINS = {"flat": Flat, "slope": Slope, "sinusoid": Sinusoid, "profile": Profile, "bumps": Bumps}

@@ -10,13 +10,12 @@ import numpy as np
 from . import kernel
 from .inputs import ParamChange, Push, breakpoints, params_at, push_forces
 from .kinematics import ankles
-from .params import ParameterError, WalkerParams
+from .params import MAX_STABLE_DT, Integration, ParameterError, WalkerParams, check_run_size
 from .start import Start, WalkerState, initial
 from .terrain import Flat, Terrain
 from .trajectory import Trajectory
 
 METHODS = {"rk4": kernel.RK4, "gill": kernel.GILL}
-MAX_STABLE_DT = 2e-3  # s; the gait is irregular from ~1e-3 and the contact stiffness limits
 
 
 class Walker:
@@ -29,17 +28,12 @@ class Walker:
     """
 
     def __init__(self, params: WalkerParams | None = None, terrain: Terrain | None = None,
-                 start: Start | None = None, *, dt: float = 2.5e-4, method: str = "rk4",
-                 locate_events: bool = False, fall_height: float = 0.6,
+                 start: Start | None = None, *, dt: float = Integration.dt, method: str = Integration.method,
+                 locate_events: bool = Integration.locate_events, fall_height: float = Integration.fall_height,
                  record_interval: float = 0.005, pushes: Sequence[Push] = (),
                  schedule: Sequence[ParamChange] = (), name: str = "walker"):
-        if not (isinstance(dt, (int, float)) and dt > 0):
-            raise ParameterError(f"parameter dt must be > 0, got {dt!r}")
-        if dt > MAX_STABLE_DT:
-            raise ParameterError(f"parameter dt={dt} is too coarse to be stable (max {MAX_STABLE_DT})")
-        if method not in METHODS:
-            raise ParameterError(f"parameter method must be one of {tuple(METHODS)}, got {method!r}")
-        if not record_interval > 0:
+        Integration(dt, method, locate_events, fall_height)  # ParameterError names a bad one
+        if not (isinstance(record_interval, (int, float)) and record_interval > 0):
             raise ParameterError(f"parameter record_interval must be > 0, got {record_interval!r}")
         self.name = name
         self.params = params if params is not None else WalkerParams()
@@ -116,6 +110,7 @@ class Walker:
 
     def run(self, duration: float, progress: Callable | None = None) -> Trajectory:
         """Advance by ``duration`` seconds (or until a fall) and return the whole trajectory."""
+        check_run_size(duration, self.dt, self.record_every * self.dt)
         run_lockstep([self], duration, progress)
         return self.trajectory
 

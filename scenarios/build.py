@@ -1,0 +1,52 @@
+"""Build the domain objects of a validated scenario: terrain, walkers (with their pushes and
+schedules) and the coupling. Field values reach the domain classes by name
+(``spec.domain_kwargs``), so a renamed or added field needs no change here."""
+
+from __future__ import annotations
+
+from entrain.coupling import Coupling, Edge, PulseRule, TonicRule, chain, leader_follower, mutual
+from entrain.walkers import ParamChange, Push, Start, Terrain, Walker
+from entrain.walkers.terrain import TERRAINS
+
+from .spec import Scenario, domain_kwargs
+
+
+def build_terrain(scn: Scenario) -> Terrain:
+    cls = TERRAINS[scn.terrain.type]
+    fixed = {}
+    if "seed" in cls.__dataclass_fields__ and scn.terrain.seed is None:
+        fixed["seed"] = scn.seed
+    return cls(**domain_kwargs(scn.terrain, cls, **fixed))
+
+
+def build_walkers(scn: Scenario) -> list[Walker]:
+    terrain = build_terrain(scn)
+    record_interval = 1.0 / scn.output.log_rate
+    out = []
+    for spec in scn.walkers:
+        pushes = [Push(**domain_kwargs(p, Push)) for p in scn.perturbations if p.walker == spec.name]
+        schedule = [ParamChange(s.time, {k: v for k, v in s.set if v is not None}, s.ramp)
+                    for s in scn.schedule if s.walker == spec.name]
+        out.append(Walker(spec.walker_params(), terrain, Start(**domain_kwargs(spec.start, Start)),
+                          dt=scn.dt, method=scn.integration.method, locate_events=scn.integration.locate_events,
+                          fall_height=scn.integration.fall_height, record_interval=record_interval,
+                          pushes=pushes, schedule=schedule, name=spec.name))
+    return out
+
+
+def build_coupling(scn: Scenario) -> Coupling | None:
+    c = scn.coupling
+    if c is None:
+        return None
+    names = [w.name for w in scn.walkers]
+    if c.edges is not None:
+        edges = [Edge(**domain_kwargs(e, Edge)) for e in c.edges]
+    elif c.topology == "mutual":
+        edges = mutual(names)
+    elif c.topology == "leader_follower":
+        edges = leader_follower(names, c.leader)
+    else:
+        edges = chain(names, two_way=c.topology == "chain")
+    pulse = None if c.pulse is None else PulseRule(**domain_kwargs(c.pulse, PulseRule))
+    tonic = None if c.tonic is None else TonicRule(**domain_kwargs(c.tonic, TonicRule))
+    return Coupling(pulse=pulse, tonic=tonic, edges=tuple(edges), start=c.start)

@@ -1,0 +1,362 @@
+"""Reading scenario and sweep files: bounded YAML reading, validation against the models, and
+errors of the form ``FILE:LINE: key.path: message``.
+
+The reader is built for files from anyone: at most MAX_FILE_BYTES, UTF-8 only, one document,
+YAML 1.2 core scalars (``yes`` is a string, ``1e-4`` a number; quoted numbers are strings),
+no tags, duplicate keys are errors, nesting at most MAX_DEPTH, at most MAX_ALIASES aliases
+and MAX_NODES values counted with every alias expanded (an alias bomb stops there). Control
+characters in messages are escaped. A sweep is checked at every grid point before it runs.
+"""
+
+from __future__ import annotations
+
+import difflib
+import itertools
+import re
+from pathlib import Path
+
+import yaml
+from pydantic import ValidationError
+
+from .grid import assignment, completed, continuation_values, continued_parameter, point_data, with_path
+from entrain.walkers import WalkerParams
+
+from .spec import TERRAIN_MODELS, Scenario, Sweep, semantic_problems
+
+MAX_FILE_BYTES = 4 * 1024 * 1024
+MAX_DEPTH = 32
+MAX_ALIASES = 1000
+MAX_NODES = 1_000_000
+MAX_PROBLEMS = 50  # lines reported per file
+MAX_POINT_PROBLEMS = 20  # failing grid points reported (validation stops there)
+
+
+class ScenarioError(Exception):
+    """A scenario file is invalid; ``problems`` is a list of 'FILE:LINE: key.path: message'."""
+
+    def __init__(self, problems: list[str]):
+        self.problems = problems
+        super().__init__("\n".join(problems))
+
+
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f\u2028\u2029\n\t]")
+
+
+def escape(text: str, limit: int = 300) -> str:
+    """One printable line: control characters escaped, long text cut."""
+    out = _CONTROL.sub(lambda m: repr(m.group())[1:-1] if m.group() != "\t" else "\\t", str(text))
+    return out if len(out) <= limit else out[:limit] + "..."
+
+
+def fmt_loc(loc) -> str:
+    parts = []
+    for p in loc:
+        if isinstance(p, int):
+            parts.append(f"[{p}]")
+        else:
+            parts.append(("." if parts else "") + str(p))
+    return "".join(parts) or "(top level)"
+
+
+# --- YAML ---------------------------------------------------------------------------------------
+class _Bad(Exception):
+    def __init__(self, line: int, loc: tuple, msg: str):
+        self.line, self.loc, self.msg = line, loc, msg
+
+
+_NULL = re.compile(r"^(~|null|Null|NULL|)$")
+_BOOL = {"true": True, "True": True, "TRUE": True, "false": False, "False": False, "FALSE": False}
+_INT = re.compile(r"^[-+]?[0-9]+$")
+_INT_BASE = re.compile(r"^0(o[0-7]+|x[0-9a-fA-F]+)$")
+_FLOAT = re.compile(r"^[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?$")
+_INF = re.compile(r"^[-+]?\.(inf|Inf|INF)$")
+_NAN = re.compile(r"^\.(nan|NaN|NAN)$")
+_TAGS = {"tag:yaml.org,2002:" + t for t in ("str", "int", "float", "bool", "null", "map", "seq")}
+
+
+def _scalar(ev, line, loc):
+    """A scalar by the YAML 1.2 core schema; quoted scalars are strings."""
+    v = ev.value
+    if ev.tag not in (None, "!") and ev.tag not in _TAGS:
+        raise _Bad(line, loc, f"tag {ev.tag!r} is not supported (plain values only)")
+    if ev.tag == "tag:yaml.org,2002:str" or ev.style not in (None, ""):
+        return v
+    if _NULL.match(v):
+        return None
+    if v in _BOOL:
+        return _BOOL[v]
+    if _INT.match(v):
+        if len(v) > 400:
+            raise _Bad(line, loc, f"number with {len(v)} digits is out of range")
+        return int(v)
+    if _INT_BASE.match(v):
+        return int(v, 0)
+    if _FLOAT.match(v):
+        return float(v)
+    if _INF.match(v):
+        return float("-inf") if v.startswith("-") else float("inf")
+    if _NAN.match(v):
+        return float("nan")
+    return v
+
+
+def read_yaml(text: str):
+    """(data, lines): the document and each key path's 1-based line. Raises _Bad."""
+    lines: dict[tuple, int] = {(): 1}
+    anchors: dict[str, tuple] = {}
+    stack: list[dict] = []
+    state = {"root": None, "have_root": False, "nodes": 0, "aliases": 0, "docs": 0}
+
+    def add(value, size, line, anchor=None):
+        state["nodes"] += size
+        if state["nodes"] > MAX_NODES:
+            raise _Bad(line, stack[-1]["path"] if stack else (),
+                       f"more than {MAX_NODES} values (MAX_NODES, counting every alias expanded)")
+        if anchor:
+            anchors[anchor] = (value, size)
+        if not stack:
+            state["root"], state["have_root"] = value, True
+            return
+        top = stack[-1]
+        top["size"] += size
+        if top["kind"] == "seq":
+            top["value"].append(value)
+        else:
+            if not top["skip"]:
+                top["value"][top["key"]] = value
+            top["key"], top["skip"] = None, False
+
+    def child_path():
+        top = stack[-1]
+        return top["path"] + ((len(top["value"]),) if top["kind"] == "seq" else (top["key"],))
+
+    def note_line(line):
+        if stack:
+            lines.setdefault(child_path(), line)
+
+    for ev in yaml.parse(text, Loader=_LOADER):
+        line = ev.start_mark.line + 1 if ev.start_mark is not None else 1
+        if isinstance(ev, (yaml.StreamStartEvent, yaml.StreamEndEvent, yaml.DocumentEndEvent)):
+            continue
+        if isinstance(ev, yaml.DocumentStartEvent):
+            state["docs"] += 1
+            if state["docs"] > 1:
+                raise _Bad(line, (), "one document per file (found a second '---')")
+            continue
+        top = stack[-1] if stack else None
+        if top is not None and top["kind"] == "map" and top["key"] is None \
+                and not isinstance(ev, yaml.MappingEndEvent):  # a key
+            if not isinstance(ev, yaml.ScalarEvent):
+                raise _Bad(line, top["path"], "keys must be plain names (not lists, mappings or aliases)")
+            key = ev.value
+            if key in top["seen"]:
+                raise _Bad(line, top["path"] + (key,),
+                           f"duplicate key {key!r} (first at line {top['seen'][key]})")
+            top["seen"][key] = line
+            top["key"] = key
+            lines[top["path"] + (key,)] = line
+            continue
+        if isinstance(ev, yaml.AliasEvent):
+            state["aliases"] += 1
+            if state["aliases"] > MAX_ALIASES:
+                raise _Bad(line, child_path() if stack else (), f"more than {MAX_ALIASES} aliases (MAX_ALIASES)")
+            if ev.anchor not in anchors:
+                raise _Bad(line, child_path() if stack else (),
+                           f"alias *{ev.anchor} names no anchor defined before it (or refers to itself)")
+            note_line(line)
+            add(*anchors[ev.anchor], line)
+        elif isinstance(ev, yaml.ScalarEvent):
+            loc = child_path() if stack else ()
+            note_line(line)
+            add(_scalar(ev, line, loc), 1, line, ev.anchor)
+        elif isinstance(ev, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            if ev.tag not in (None, "!") and ev.tag not in _TAGS:
+                raise _Bad(line, child_path() if stack else (), f"tag {ev.tag!r} is not supported")
+            path = child_path() if stack else ()
+            note_line(line)
+            if len(stack) >= MAX_DEPTH:
+                raise _Bad(line, path, f"nested deeper than {MAX_DEPTH} levels (MAX_DEPTH)")
+            is_map = isinstance(ev, yaml.MappingStartEvent)
+            stack.append({"kind": "map" if is_map else "seq", "value": {} if is_map else [], "path": path,
+                          "key": None, "skip": False, "seen": {}, "size": 1, "anchor": ev.anchor, "line": line})
+        elif isinstance(ev, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+            frame = stack.pop()
+            add(frame["value"], frame["size"], frame["line"], frame["anchor"])
+    return state["root"], lines
+
+
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+# --- validation -----------------------------------------------------------------------------------
+_TYPE_PARTS = re.compile(r"^(str|int|float|bool|list|dict|tuple|none|function-\w+|constrained-\w+)(\[.*\])?$")
+
+
+def _clean_loc(loc, tags=()) -> tuple:
+    """A pydantic error location as the key path of the file: union members' names removed."""
+    return tuple(p for p in loc if not (isinstance(p, str) and (p in tags or _TYPE_PARTS.match(p))))
+
+
+
+
+def model_problems(e: ValidationError, prefix: tuple = ()) -> list[tuple[tuple, str]]:
+    """(key path, message) of each error of a model's validation."""
+    out = []
+    tags = tuple(TERRAIN_MODELS)
+    for err in e.errors(include_url=False):
+        loc = prefix + _clean_loc(err["loc"], tags)
+        msg = err["msg"].removeprefix("Value error, ")
+        if err["type"] == "extra_forbidden":
+            key = str(loc[-1]) if loc else ""
+            if len(loc) >= 2 and loc[-2] in ("params", "set"):
+                near = difflib.get_close_matches(key, WalkerParams.names(), n=1)
+                msg = f"unknown parameter {key!r}" + (f"; did you mean {near[0]!r}?" if near else "")
+            else:
+                msg = "unknown key"
+        out.append((loc, msg))
+    return out
+
+
+def _line_for(lines: dict, loc: tuple) -> int:
+    loc = tuple(loc)
+    while loc and loc not in lines:
+        loc = loc[:-1]
+    return lines.get(loc, 1)
+
+
+def _raise(filename, lines, problems):
+    shown = [escape(f"{filename}:{_line_for(lines, loc)}: {fmt_loc(loc)}: {msg}") for loc, msg in problems]
+    if len(shown) > MAX_PROBLEMS:
+        shown = shown[:MAX_PROBLEMS] + [escape(f"{filename}:1: (file): and {len(shown) - MAX_PROBLEMS} more problems")]
+    raise ScenarioError(shown)
+
+
+def parse_scenario(text: str, filename: str = "<string>", model=None):
+    """Validate scenario or sweep text; raise ScenarioError listing every problem with its line."""
+    if len(text) > MAX_FILE_BYTES:
+        raise ScenarioError([escape(f"{filename}:1: (file): larger than {MAX_FILE_BYTES} bytes (MAX_FILE_BYTES)")])
+    try:
+        data, lines = read_yaml(text)
+    except _Bad as b:
+        raise ScenarioError([escape(f"{filename}:{b.line}: {fmt_loc(b.loc)}: {b.msg}")]) from None
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None) or getattr(e, "context_mark", None)
+        line = mark.line + 1 if mark else 1
+        msg = getattr(e, "problem", None) or str(e)
+        raise ScenarioError([escape(f"{filename}:{line}: (yaml): malformed YAML: {msg}")]) from None
+    if not isinstance(data, dict):
+        what = "nothing" if data is None else type(data).__name__
+        raise ScenarioError([f"{filename}:1: (top level): a scenario must be a mapping of keys, got {what}"])
+    if model is None:
+        model = Sweep if data.get("kind") == "sweep" else Scenario
+    try:
+        scn = model.model_validate(data)
+    except ValidationError as e:
+        _raise(filename, lines, model_problems(e))
+    problems = sweep_problems(scn) if isinstance(scn, Sweep) else semantic_problems(scn)
+    if problems:
+        _raise(filename, lines, problems)
+    return scn
+
+
+def load_scenario(path: str | Path):
+    """Read and validate a scenario or sweep file (see the module docstring for the limits)."""
+    path = Path(path)
+    name = escape(str(path))
+    try:
+        with open(path, "rb") as f:
+            raw = f.read(MAX_FILE_BYTES + 1)
+    except OSError as e:
+        raise ScenarioError([f"{name}:0: (file): cannot read: {e.strerror}"]) from None
+    if len(raw) > MAX_FILE_BYTES:
+        raise ScenarioError([f"{name}:1: (file): larger than {MAX_FILE_BYTES} bytes (MAX_FILE_BYTES)"])
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = raw[:e.start].count(b"\n") + 1
+        raise ScenarioError([f"{name}:{line}: (file): not UTF-8 text (byte 0x{raw[e.start]:02x} at offset "
+                             f"{e.start}); scenario files are UTF-8 YAML"]) from None
+    if "\x00" in text:
+        line = text[:text.index("\x00")].count("\n") + 1
+        raise ScenarioError([f"{name}:{line}: (file): a NUL byte: this is a binary file, not YAML"])
+    return parse_scenario(text.removeprefix("\ufeff"), name)
+
+
+# --- sweeps ---------------------------------------------------------------------------------------
+def _axis_of(sw: Sweep, loc: tuple) -> int | None:
+    dotted = ".".join(str(p) for p in loc)
+    for i, v in enumerate(sw.vary):
+        for path in v.paths:
+            if dotted.startswith(path) or path.startswith(dotted + ".") or path == dotted:
+                return i
+    return None
+
+
+def _point_problems(base_data, assign: dict):
+    """Problems of the scenario at one point, as (key path within the scenario, message)."""
+    try:
+        scn = Scenario.model_validate(point_data(base_data, assign))
+    except ValidationError as e:
+        return model_problems(e)
+    return semantic_problems(scn)
+
+
+def sweep_problems(sw: Sweep) -> list[tuple[tuple, str]]:
+    """Problems a sweep has beyond its own fields, as (key path, message): a base that is not a
+    valid scenario, unknown parameter paths, and any grid point (or continuation value) whose
+    scenario is not valid. Stops after MAX_POINT_PROBLEMS failing points."""
+    try:
+        base = Scenario.model_validate(sw.base)
+    except ValidationError as e:
+        return model_problems(e, ("base",))
+    problems = [(("base",) + loc, msg) for loc, msg in semantic_problems(base)]
+    if problems:
+        return problems
+    base_data = completed(sw.base)
+    for i, v in enumerate(sw.vary):  # each path names a field of the base
+        for path in v.paths:
+            try:
+                data = with_path(base_data, path, v.assignment(v.grid()[0])[path])
+            except KeyError as e:
+                problems.append((("vary", i, "path"), f"unknown parameter path {path!r} ({e.args[0]})"))
+                continue
+            try:
+                Scenario.model_validate(data)
+            except ValidationError as e:
+                if any(err["type"] == "extra_forbidden" for err in e.errors()):
+                    problems.append((("vary", i, "path"), f"unknown parameter path {path!r} (no such key)"))
+        if v.stride_phase is not None and v.stride_phase.walker >= len(base.walkers):
+            problems.append((("vary", i, "stride_phase", "walker"),
+                             f"walker index {v.stride_phase.walker}: the base has {len(base.walkers)} walker(s)"))
+        if sw.mode == "continuation":
+            if len(v.paths) > 1:
+                problems.append((("vary", i, "path"), "continuation varies one path"))
+            elif continued_parameter(v.paths[0], base) is None:
+                problems.append((("vary", i, "path"), "continuation varies a walker parameter "
+                                 "(walkers.N.u0 or walkers.N.params.NAME) or a terrain parameter of the base's "
+                                 f"{base.terrain.type} terrain (terrain.NAME, e.g. terrain.amplitude), not {v.path!r}"))
+    if problems:
+        return problems
+    if sw.mode == "continuation":
+        v = sw.vary[0]
+        try:
+            todo = ((k, (value,)) for k, (value, _) in enumerate(continuation_values(sw)))
+        except ValueError as e:
+            return [(("continuation", "down_to"), str(e))]
+    else:
+        todo = enumerate(itertools.product(*[v.grid() for v in sw.vary]))
+    failing = 0
+    for k, point in todo:
+        found = _point_problems(base_data, assignment(sw, point))
+        if not found:
+            continue
+        failing += 1
+        values = ", ".join(f"{p} = {x}" for p, x in assignment(sw, point).items())
+        for loc, msg in found:
+            axis = _axis_of(sw, loc)
+            where = ("vary", axis, "path") if axis is not None else ("vary",)
+            problems.append((where, f"at grid point {k} ({values}): {fmt_loc(loc)}: {msg}"))
+        if failing >= MAX_POINT_PROBLEMS:
+            problems.append((("vary",), f"(validation stopped after {MAX_POINT_PROBLEMS} failing grid points)"))
+            break
+    return problems

@@ -1,0 +1,121 @@
+"""The files a scenario run writes, one class each, listed in ``OUTPUTS``.
+
+An output is a class with ``wanted(scn)`` and ``write(run, folder) -> {key: file name}``; a
+new output file is one class here and an entry in ``OUTPUTS`` (``summary.json`` names every
+file written under ``files``). Each file is written atomically.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from entrain.analysis import figures, gait, sync
+from entrain.recording.files import atomic_write_csv
+
+from .spec import Scenario
+
+
+@dataclass
+class Run:
+    """What a run produced: the scenario, its summary, (name, Trajectory) per walker, the
+    coupled system (its coupling signals) and the floor."""
+
+    scn: Scenario
+    summary: dict
+    runs: list
+    system: object
+    terrain: object
+
+
+class StridesCsv:
+    """strides.csv: every stride of every walker and foot."""
+
+    def wanted(self, scn):
+        return True
+
+    def write(self, run: Run, folder: Path) -> dict:
+        rows = []
+        for name, tr in run.runs:
+            for foot in (0, 1):
+                for row in gait.strides(tr, foot):
+                    rows.append([name, "right" if foot == 0 else "left", *map(float, row)])
+        atomic_write_csv(folder / "strides.csv",
+                         ["walker", "foot", "start_time", "period", "length", "stance_time", "speed"], rows)
+        return {"strides": "strides.csv"}
+
+
+class PhaseCsv:
+    """phase.csv: for each pair of walkers, the relative phase of the second to the first at
+    each of the second's right touchdowns within a stride of the first (degrees, 0 =
+    in-phase, 180 = anti-phase; see analysis.sync)."""
+
+    def wanted(self, scn):
+        return len(scn.walkers) > 1
+
+    def write(self, run: Run, folder: Path) -> dict:
+        rows = []
+        for i, (na, ta) in enumerate(run.runs):
+            for nb, tb in run.runs[i + 1:]:
+                times, phases = sync.relative_phase(ta, tb)
+                rows += [[na, nb, k, float(t), float(p)] for k, (t, p) in enumerate(zip(times, phases))]
+        atomic_write_csv(folder / "phase.csv", ["walker", "partner", "stride", "time", "relative_phase_deg"], rows)
+        return {"phase": "phase.csv"}
+
+
+class RerunRecording:
+    """<name>.rrd: the Rerun recording of the bodies, signals and events."""
+
+    def wanted(self, scn):
+        return scn.output.rerun
+
+    def write(self, run: Run, folder: Path) -> dict:
+        from entrain.recording.rerun import coupling_series, write_recording  # rerun-sdk: loaded when used
+
+        series = coupling_series(run.system.signals) if run.scn.coupling is not None else None
+        write_recording(folder / f"{run.scn.name}.rrd", run.scn.name, run.runs, run.terrain, series)
+        return {"rerun": f"{run.scn.name}.rrd"}
+
+
+class Figures:
+    """PNG figures: stick strips, synchronization, traces, limit cycles, step convergence and,
+    with analysis.dynamics, return maps."""
+
+    def wanted(self, scn):
+        return scn.output.figures
+
+    def write(self, run: Run, folder: Path) -> dict:
+        scn, runs, terrain, files = run.scn, run.runs, run.terrain, {}
+        t_last = max(tr.t[-1] for _, tr in runs)
+        figures.stick_strip(runs, folder / "sticks.png", max(0.0, t_last - 3.0), t_last, 0.1, terrain,
+                            title=f"{scn.name}: the last 3 s, every 0.1 s")
+        files["sticks"] = "sticks.png"
+        if scn.coupling is not None and scn.coupling.start >= 3.0:
+            t_on = scn.coupling.start
+            figures.stick_strip(runs, folder / "sticks_before_coupling.png", t_on - 3.0, t_on, 0.1, terrain,
+                                title=f"{scn.name}: the 3 s before the coupling is switched on")
+            files["sticks_before_coupling"] = "sticks_before_coupling.png"
+        if len(runs) > 1:
+            figures.sync_plot(runs, folder / "sync.png", None if scn.coupling is None else scn.coupling.start,
+                              title=scn.name)
+            files["sync"] = "sync.png"
+        for name, tr in runs:
+            f = figures.traces(name, tr, folder / f"traces_{name}.png", max(0.0, tr.t[-1] - 5.0), tr.t[-1])
+            files[f"traces_{name}"] = f.name
+            a = scn.analysis.start if scn.analysis.start is not None else 0.5 * tr.t[-1]
+            f = figures.phase_portraits(name, tr, folder / f"limit_cycle_{name}.png", a, tr.t[-1])
+            files[f"limit_cycle_{name}"] = f.name
+            f = figures.convergence(name, tr, folder / f"steps_{name}.png")
+            files[f"steps_{name}"] = f.name
+            obs = run.summary["walkers"][name].get("dynamics", {}).get("stride_observables")
+            if obs and len(obs) > 2:
+                wave = scn.terrain.wavelength if scn.terrain.type == "sinusoid" else None
+                f = figures.return_map(name, np.array(obs), folder / f"return_map_{name}.png",
+                                       wavelength=wave, start=getattr(scn.terrain, "start", None) or 0.0)
+                files[f"return_map_{name}"] = f.name
+        return files
+
+
+OUTPUTS = [StridesCsv(), PhaseCsv(), RerunRecording(), Figures()]

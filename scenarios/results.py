@@ -1,0 +1,278 @@
+"""Sweep results: the row format (columns and their types), the rows file, the text table.
+
+Rows reach the analysis typed: numbers as floats (None where a figure is missing), counts as
+ints, flags as bools, stride lists as lists of floats — parsed once here (``typed``), never by
+the figures. The rows file (``RowsFile``) is appended and flushed as each run finishes; every
+row ends with a check (a hash of the sweep's digest and the row), so a torn row, an edited row
+or a row of another sweep is detected whole on reopening and set aside, never taken as done.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from entrain.recording.files import atomic_write_bytes
+
+from .spec import Scenario
+
+GAIT_KEYS = ("status", "fall_time", "speed", "stride_length", "stride_period", "duty_factor",
+             "double_support", "flight", "n_strides", "gait")
+RECOVERY_KEYS = ("recovered", "steps_to_recover", "recovery_time", "max_step_deviation", "steps_after")
+DYNAMICS_KEYS = ("gait_class", "period", "lyapunov_per_s", "leading_multiplier")  # with analysis.dynamics
+SYNC_KEYS = ("locked", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
+STEPS_KEPT = 15  # relative step lengths after a push kept per row (for the recovery plot)
+
+# The type of each result column (by its name after any "walker." / "sync." prefix); any
+# other column (the swept axes) is a number.
+TEXT = ("status", "gait", "gait_class", "direction", "error")
+COUNTS = ("n_strides", "steps_to_recover", "period", "index")
+FLAGS = ("recovered", "locked")
+LISTS = {"steps_after": "{:.5f}", "stride_lengths": "{:.6f}"}  # written with these digits
+CHECK = "check"  # the last column of every row
+
+
+def _kind(column: str) -> str:
+    base = column.rsplit(".", 1)[-1] if column.split(".", 1)[0] != "walkers" else column
+    if base in TEXT:
+        return "text"
+    if base in COUNTS:
+        return "count"
+    if base in FLAGS:
+        return "flag"
+    if base in LISTS:
+        return "list"
+    return "number"
+
+
+def encode(column: str, v) -> str:
+    """A value as its CSV field (missing and non-finite numbers are empty)."""
+    if v is None:
+        return ""
+    kind = _kind(column)
+    if kind == "list":
+        fmt = LISTS[column.rsplit(".", 1)[-1]]
+        return " ".join(fmt.format(x) for x in v)
+    if kind == "flag":
+        return "True" if v else "False"
+    if kind == "text":
+        return str(v)
+    if isinstance(v, bool):
+        return "True" if v else "False"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    v = float(v)
+    return repr(v) if math.isfinite(v) else ""
+
+
+def decode(column: str, field: str):
+    """A CSV field as its typed value (the inverse of ``encode``)."""
+    kind = _kind(column)
+    if kind == "text":
+        return field or None
+    if field == "":
+        return [] if kind == "list" else None
+    if kind == "list":
+        return [float(x) for x in field.split()]
+    if kind == "flag":
+        return field == "True"
+    if kind == "count":
+        return int(float(field))
+    try:
+        return float(field)
+    except ValueError:  # a column this format does not know: kept as text
+        return field
+
+
+def typed(header: list[str], fields: list[str]) -> dict:
+    """One row as a dict of typed values (the check column left out)."""
+    return {h: decode(h, f) for h, f in zip(header, fields) if h != CHECK}
+
+
+# --- row contents -------------------------------------------------------------------------------
+def _keys(scn: Scenario, name: str) -> list[str]:
+    pushed = any(p.walker == name for p in scn.perturbations)
+    return (list(GAIT_KEYS) + (list(RECOVERY_KEYS) if pushed else [])
+            + (list(DYNAMICS_KEYS) if scn.analysis.dynamics else []))
+
+
+def _walker_values(scn, summary, name):
+    s = summary["walkers"][name]
+    if scn.analysis.dynamics:
+        dyn = s.get("dynamics") or {}
+        mu = dyn.get("floquet_multipliers") or []
+        s = {**s, **{k: dyn.get(k) for k in ("gait_class", "period", "lyapunov_per_s")},
+             "leading_multiplier": float(np.hypot(*mu[0])) if mu else None}
+    out = {k: (s["recovery"][k] if k in RECOVERY_KEYS else s[k]) for k in _keys(scn, name)}
+    if "steps_after" in out:
+        out["steps_after"] = list(out["steps_after"][:STEPS_KEPT])
+    return out
+
+
+def result_columns(scn: Scenario) -> list[str]:
+    """The result columns of a sweep point's row (after the index and the axes)."""
+    names = [w.name for w in scn.walkers]
+    if len(names) == 1:
+        return _keys(scn, names[0]) + ["error"]
+    cols = [f"{n}.{k}" for n in names for k in _keys(scn, n)]
+    cols += [f"sync.{k}" for k in SYNC_KEYS]
+    return cols + ["error"]
+
+
+def result_row(scn: Scenario, summary: dict) -> dict:
+    names = [w.name for w in scn.walkers]
+    if len(names) == 1:
+        return _walker_values(scn, summary, names[0])
+    row = {f"{n}.{k}": v for n in names for k, v in _walker_values(scn, summary, n).items()}
+    pair = summary["sync"][f"{names[0]}~{names[1]}"]
+    row.update({f"sync.{k}": pair[k] for k in SYNC_KEYS})
+    return row
+
+
+def error_row(columns: list[str], message: str) -> dict:
+    """The row of a point that could not run: every status 'error', and the message."""
+    row = {c: "error" for c in columns if c.rsplit(".", 1)[-1] == "status"}
+    row["error"] = " ".join(str(message).split())[:500]
+    return row
+
+
+def status_counts(records) -> dict:
+    """Runs by outcome: "ok" when every walker is, "error" when the point could not run, else
+    the first walker's trouble by name."""
+    out = {}
+    for r in records:
+        bad = [(k.removesuffix("status").rstrip(".") or "walker", r[k]) for k in r
+               if k.endswith("status") and r[k] != "ok"]
+        key = "ok" if not bad else ("error" if bad[0][1] == "error" else f"{bad[0][1]} ({bad[0][0]})")
+        out[key] = out.get(key, 0) + 1
+    return out
+
+
+# --- the rows file --------------------------------------------------------------------------------
+def _line(fields: list[str]) -> str:
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerow(fields)
+    return buf.getvalue()
+
+
+class RowsFile:
+    """The rows CSV of one sweep (``digest``): header = ["index", axes..., results..., "check"].
+
+    On opening, every complete row whose check matches and whose index and axis values are
+    those of the grid (``expected(index)`` -> the axis fields, or None for an index outside
+    the grid) is kept and reported done; any other line (torn by a crash, edited, of another
+    sweep, a repeated index) is appended to ``rows.rejected.csv`` and left out."""
+
+    def __init__(self, path: Path, header: list[str], digest: str, expected=None):
+        self.path, self.header, self.digest = Path(path), list(header) + [CHECK], digest
+        self.n_axes = 0
+        self.rows: dict[int, list[str]] = {}
+        rejected = []
+        if self.path.exists():
+            text = self.path.read_bytes().decode("utf-8", errors="replace")
+            lines = text.splitlines(keepends=True)
+            if lines and lines[0].rstrip("\r\n") != _line(self.header).rstrip("\n"):
+                rejected, lines = lines, []
+            for line in lines[1:]:
+                row = self._parse(line, expected)
+                if row is None or int(row[0]) in self.rows:
+                    rejected.append(line if line.endswith("\n") else line + "\n")
+                else:
+                    self.rows[int(row[0])] = row
+        if rejected:
+            with open(self.path.with_name("rows.rejected.csv"), "a") as f:
+                f.writelines(rejected)
+                f.flush()
+                os.fsync(f.fileno())
+        if rejected or not self.path.exists():
+            self._rewrite()
+        self._f = open(self.path, "a", newline="")
+
+    def _check(self, fields: list[str]) -> str:
+        return hashlib.sha256("\x1f".join([self.digest, *fields]).encode()).hexdigest()[:16]
+
+    def _parse(self, line: str, expected):
+        if not line.endswith("\n"):
+            return None  # torn: the crash came before the newline
+        try:
+            row = next(csv.reader([line]))
+        except (csv.Error, StopIteration):
+            return None
+        if len(row) != len(self.header) or not row[0].isdigit() or row[-1] != self._check(row[:-1]):
+            return None
+        if expected is not None:
+            axes = expected(int(row[0]))
+            if axes is None or row[1:1 + len(axes)] != axes:
+                return None
+        return row
+
+    def _rewrite(self):
+        body = "".join(_line(self.rows[i]) for i in sorted(self.rows))
+        atomic_write_bytes(self.path, (_line(self.header) + body).encode())
+
+    def add(self, index: int, values: dict):
+        fields = [str(index)] + [encode(h, values.get(h)) for h in self.header[1:-1]]
+        row = fields + [self._check(fields)]
+        self.rows[index] = row
+        self._f.write(_line(row))
+        self._f.flush()
+        os.fsync(self._f.fileno())
+
+    def close(self):
+        self._f.close()
+        self._rewrite()  # sorted by index
+
+    def records(self) -> list[dict]:
+        """The rows, typed, by index."""
+        return [typed(self.header, self.rows[i]) for i in sorted(self.rows)]
+
+
+def read_rows(path: Path) -> list[dict]:
+    """A rows file's rows, typed (for tools that read a finished sweep's folder)."""
+    with open(path, newline="") as f:
+        r = csv.reader(f)
+        header = next(r, [])
+        return [typed(header, row) for row in r if len(row) == len(header)]
+
+
+# --- the text table -------------------------------------------------------------------------------
+TABLE_COLUMNS = ("direction", "status", "fall_time", "gait", "period", "gait_class", "lyapunov_per_s",
+                 "leading_multiplier", "speed", "stride_length", "stride_period",
+                 "steps_to_recover", "recovery_time", "sync.locked", "sync.plv", "sync.relative_phase_deg",
+                 "sync.dx_max_late")
+
+
+def rows_table(records: list[dict], axes: list[str], max_rows: int = 60, where: str = "rows.csv") -> str:
+    """Typed rows as a plain-text table: the swept columns and the results a reader looks at
+    first (every column is in the CSV); long sweeps show their first and last rows."""
+    if not records:
+        return "(no rows yet)"
+    header = [c for c in records[0] if c in axes] + [c for c in TABLE_COLUMNS if c in records[0]]
+    header += [c for c in records[0] if c.endswith(".status") and c not in header]
+    if any(r.get("error") for r in records):
+        header.append("error")
+
+    def cell(v):
+        if v is None or v == "":
+            return "-"
+        if isinstance(v, bool) or isinstance(v, str):
+            return str(v)[:60]
+        if isinstance(v, list):
+            return f"[{len(v)}]"
+        x = float(v)
+        return f"{x:.4g}" if x != int(x) or abs(x) >= 1e5 else f"{int(x)}"
+
+    shown = records if len(records) <= max_rows else records[:max_rows - 10] + [None] + records[-10:]
+    cells = [[cell(r.get(c)) for c in header] if r else ["..."] * len(header) for r in shown]
+    widths = [max(len(h), *(len(row[i]) for row in cells)) for i, h in enumerate(header)]
+    lines = ["  ".join(h.ljust(w) for h, w in zip(header, widths)).rstrip()]
+    lines += ["  ".join(v.ljust(w) for v, w in zip(row, widths)).rstrip() for row in cells]
+    if len(records) > max_rows:
+        lines.append(f"({len(records)} rows; all of them, with every column, in {where})")
+    return "\n".join(lines)

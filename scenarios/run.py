@@ -1,0 +1,120 @@
+"""Run a scenario: simulate it, then write every output (``outputs.OUTPUTS``) and
+summary.json into its folder.
+
+The folder is honest: the run is written into a fresh staging folder beside it and renamed
+into place when complete, so the folder never mixes two runs' outputs; a run that fails or is
+interrupted leaves its staging folder renamed ``<name>.failed-N`` / ``<name>.interrupted-N``
+(or as ``<name>`` if there was none), with ``run.json`` saying so and why.
+"""
+
+from __future__ import annotations
+
+import math
+import shutil
+import tempfile
+from pathlib import Path
+
+from entrain.analysis import chaos, gait, perturbation, sync
+from entrain.coupling import CoupledSystem
+from entrain.recording.files import atomic_write_json, move_aside
+
+from .build import build_coupling, build_walkers
+from .folders import claim, digest, write_manifest
+from .outputs import OUTPUTS, Run
+from .spec import Scenario
+
+
+def _clean(obj):
+    """JSON-safe: NaN/inf become None."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    return obj
+
+
+def scenario_digest(scn: Scenario) -> str:
+    return digest(scn.model_dump(mode="json"))
+
+
+def simulate_scenario(scn: Scenario, progress=None, log=None):
+    """Run a scenario without writing anything: (summary, runs, system), where runs is a list
+    of (walker name, Trajectory) and system the CoupledSystem (its coupling signals)."""
+    walkers = build_walkers(scn)
+    system = CoupledSystem(walkers, build_coupling(scn))
+    system.run(scn.duration, progress)
+    runs = [(w.name, w.trajectory) for w in walkers]
+    t_end = scn.analysis.end
+    summary = {"scenario": scn.name, "duration": scn.duration, "dt": scn.dt, "seed": scn.seed,
+               "walkers": {}, "files": {}}
+    for name, tr in runs:
+        s = gait.summary(tr, scn.analysis.start, t_end)
+        s["reason"] = tr.reason
+        pushes = [p for p in scn.perturbations if p.walker == name]
+        if pushes:  # recovery from the walker's first push
+            s["recovery"] = perturbation.recovery(tr, min(p.start for p in pushes))
+        summary["walkers"][name] = s
+    if scn.analysis.dynamics:
+        for w in walkers:
+            if w.running:
+                dyn = chaos.gait_dynamics(w, log=log)
+                if "observables" in dyn:  # time, stride length, period, hip height, thigh angle, rate
+                    dyn["stride_observables"] = dyn.pop("observables").tolist()
+                summary["walkers"][w.name]["dynamics"] = dyn
+    if len(runs) > 1:
+        summary["sync"] = {}
+        for i, (na, ta) in enumerate(runs):
+            for nb, tb in runs[i + 1:]:
+                summary["sync"][f"{na}~{nb}"] = sync.pair_sync(ta, tb, scn.analysis.start, t_end)
+    return _clean(summary), runs, system
+
+
+def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print, fresh: bool = False) -> dict:
+    """Run and write every output; returns the summary written to summary.json. Raises
+    folders.FolderInUse when ``out_dir`` holds results of something else (``fresh`` moves
+    them aside)."""
+    out_dir = Path(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    what = scenario_digest(scn)
+    claim(out_dir, "run", what, fresh)
+    stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.partial-", dir=out_dir.parent))
+    write_manifest(stage, "run", scn.name, what, "running")
+    try:
+        summary, runs, system = simulate_scenario(scn, progress, log)
+        for name, tr in runs:
+            if tr.status != "ok":
+                log(f"{scn.name}: walker {name} {tr.status}: {tr.reason}")
+        run = Run(scn, summary, runs, system, system.walkers[0].terrain)
+        for output in OUTPUTS:
+            if output.wanted(scn):
+                summary["files"].update(output.write(run, stage))
+        atomic_write_json(stage / "summary.json", summary)
+        write_manifest(stage, "run", scn.name, what, "complete")
+    except BaseException as e:
+        status = "interrupted" if isinstance(e, KeyboardInterrupt) else "failed"
+        write_manifest(stage, "run", scn.name, what, status, error=f"{type(e).__name__}: {e}")
+        if out_dir.exists() and any(out_dir.iterdir()):
+            stage.rename(out_dir.with_name(f"{out_dir.name}.{status}-{stage.name.rsplit('-', 1)[-1]}"))
+        else:
+            if out_dir.exists():
+                out_dir.rmdir()
+            stage.rename(out_dir)
+        raise
+    _publish(stage, out_dir)
+    return summary
+
+
+def _publish(stage: Path, out_dir: Path) -> None:
+    """Put a complete run in place: the previous run of the same scenario (same digest, the
+    same numbers) is replaced only once the new one is whole."""
+    old = None
+    if out_dir.exists():
+        if any(out_dir.iterdir()):
+            old = move_aside(out_dir, "replaced")
+        else:
+            out_dir.rmdir()
+    stage.rename(out_dir)
+    if old is not None:
+        shutil.rmtree(old)

@@ -1,0 +1,437 @@
+"""The scenario file format as pydantic models, derived from the domain classes.
+
+Every field that a domain class has (walker parameters, start, pushes, schedules, terrains,
+coupling rules, integration) takes its type, default, bounds, choices and description from
+that class's ``param(...)`` declaration (``entrain.walkers.fields``); the model then builds
+the domain object once, so cross-field rules (``u0_min <= u0_max``, increasing profile x)
+are the class's own. Only what exists in files alone (names, outputs, analysis windows,
+sweeps) is declared here. ``semantic_problems`` adds the checks across sections.
+
+Every field is documented in ``scenarios/README.md``; ``entrain schema`` writes the JSON
+schema for editors.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import typing
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, create_model, model_validator
+from pydantic import Strict as StrictMode
+
+from entrain.coupling import Edge, PulseRule, TonicRule
+from entrain.coupling.system import Coupling
+from entrain.walkers import ParameterError, Push, Start, WalkerParams
+from entrain.walkers.fields import Rule, field_types, rule_of
+from entrain.walkers.inputs import ParamChange
+from entrain.walkers.params import Integration as IntegrationRules
+from entrain.walkers.params import check_run_size, parameter_fields
+from entrain.walkers.terrain import TERRAINS
+
+NAME_PATTERN = r"^[A-Za-z0-9_\-]+$"
+MAX_WALKERS = 64  # walkers in one scenario (each is a kernel row; pairs are analysed N²/2 times)
+MAX_GRID_POINTS = 100_000  # points of a sweep (at a minute a run, 70 core-days)
+
+
+class Strict(BaseModel):
+    """The base of every model: unknown keys are errors."""
+
+    model_config = ConfigDict(extra="forbid")
+
+
+# --- fields derived from a domain class's rules -------------------------------------------------
+def _bounds(rule: Rule):
+    def check(v):
+        if v is not None:
+            p = rule.bound_problem(v)
+            if p:
+                raise ValueError(p)
+        return v
+    return AfterValidator(check)
+
+
+def _integral(v):
+    """Integers: an integral float (a grid value 3.0) is 3; booleans and strings are not numbers."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ValueError(f"must be an integer, got {v!r}")
+    if isinstance(v, float):
+        if not (math.isfinite(v) and v.is_integer()):
+            raise ValueError(f"must be an integer, got {v!r}")
+        return int(v)
+    return v
+
+
+FiniteFloat = Annotated[float, StrictMode(), Field(allow_inf_nan=False)]
+Integer = Annotated[int, BeforeValidator(_integral)]
+Flag = Annotated[bool, StrictMode()]
+Text = Annotated[str, StrictMode()]
+
+
+def _schema_bounds(rule: Rule) -> dict:
+    names = {"gt": "exclusiveMinimum", "ge": "minimum", "lt": "exclusiveMaximum", "le": "maximum"}
+    return {names[k]: getattr(rule, k) for k in names if getattr(rule, k) is not None}
+
+
+def annotation(tp, rule: Rule):
+    """The pydantic type of a domain field of type ``tp`` under ``rule``."""
+    origin, args = typing.get_origin(tp), typing.get_args(tp)
+    if origin in (Union, getattr(__import__("types"), "UnionType")) and type(None) in args:
+        rest = [a for a in args if a is not type(None)]
+        return Union[annotation(rest[0], rule), None]
+    if tp is float:
+        return Annotated[FiniteFloat, _bounds(rule)]
+    if tp is int:
+        return Annotated[Integer, _bounds(rule)]
+    if tp is bool:
+        return Flag
+    if tp is str:
+        return Literal[rule.choices] if rule.choices else Text  # type: ignore[valid-type]
+    if origin is tuple:
+        if len(args) == 2 and args[1] is Ellipsis:
+            return list[annotation(args[0], Rule())]
+        return tuple[tuple(annotation(a, Rule()) for a in args)]
+    if tp is dict:
+        return dict
+    raise TypeError(f"no scenario type for {tp!r}")
+
+
+def field_of(cls, name: str, *, default: Any = dataclasses.MISSING, optional: bool = False, doc: str | None = None):
+    """(annotation, FieldInfo) of dataclass field ``name`` of ``cls`` for a model."""
+    f = cls.__dataclass_fields__[name]
+    rule = rule_of(f)
+    ann = annotation(field_types(cls)[name], rule)
+    if optional:
+        ann, default = Union[ann, None], None
+    elif default is dataclasses.MISSING:
+        if f.default is not dataclasses.MISSING:
+            default = f.default
+        elif f.default_factory is not dataclasses.MISSING:
+            default = Field(default_factory=f.default_factory)
+    info = {"description": doc if doc is not None else (rule.doc or f.metadata.get("doc", ""))}
+    if _schema_bounds(rule):
+        info["json_schema_extra"] = _schema_bounds(rule)
+    if isinstance(default, type(Field())):
+        return ann, Field(default_factory=default.default_factory, **info)
+    return ann, (Field(**info) if default is dataclasses.MISSING else Field(default, **info))
+
+
+def key_of(cls, name: str) -> str:
+    """A field's name in scenario files."""
+    return rule_of(cls.__dataclass_fields__[name]).key or name
+
+
+def domain_kwargs(model: BaseModel, cls, **override) -> dict:
+    """The keyword arguments that build ``cls`` from a model derived from it."""
+    out = {}
+    for f in dataclasses.fields(cls):
+        key = key_of(cls, f.name)
+        if f.name in override:
+            out[f.name] = override[f.name]
+        elif key in type(model).model_fields:
+            value = getattr(model, key)
+            out[f.name] = tuple(map(tuple, value)) if isinstance(value, list) else value
+    return out
+
+
+def _domain_check(cls, **fixed):
+    """An after-validator that builds the domain object (its own cross-field rules decide)."""
+    def validate(self):
+        try:
+            cls(**domain_kwargs(self, cls, **fixed))
+        except ParameterError as e:
+            raise ValueError(str(e)) from None
+        return self
+    return model_validator(mode="after")(validate)
+
+
+def model_of(cls, name: str, doc: str, *, exclude=(), extra: dict | None = None, fields: dict | None = None,
+             check: bool = True, fixed: dict | None = None):
+    """A model with every field of dataclass ``cls`` (named by its file key) except ``exclude``;
+    ``extra`` adds file-only fields first, ``fields`` replaces derived ones, ``fixed`` gives
+    values for the domain check of fields the file does not hold."""
+    spec = dict(extra or {})
+    for f in dataclasses.fields(cls):
+        if f.name in exclude:
+            continue
+        spec[key_of(cls, f.name)] = (fields or {}).get(f.name) or field_of(cls, f.name)
+    validators = {"_domain": _domain_check(cls, **(fixed or {}))} if check else {}
+    return create_model(name, __base__=Strict, __doc__=doc, __validators__=validators, **spec)
+
+
+# --- walkers and inputs ----------------------------------------------------------------------------
+WalkerParameters = create_model(
+    "WalkerParameters", __base__=Strict, __doc__="Walker parameters by name (docs/model.md); unset: the published value",
+    **{name: field_of(cls, name, optional=True) for name, (cls, f) in parameter_fields().items()})
+
+
+def _set_values(p: BaseModel) -> dict:
+    return {k: v for k, v in p if v is not None}
+
+
+StartSpec = model_of(Start, "StartSpec", "Where and how a walker starts.")
+
+
+class WalkerSpec(Strict):
+    name: str = Field(min_length=1, max_length=64, pattern=NAME_PATTERN)
+    u0: field_of(WalkerParams, "u0")[0] = field_of(WalkerParams, "u0")[1]  # type: ignore[valid-type]
+    params: WalkerParameters = Field(default_factory=WalkerParameters,  # type: ignore[valid-type]
+                                     description="overrides of the walker's parameters by name")
+    start: StartSpec = Field(default_factory=StartSpec)  # type: ignore[valid-type]
+
+    @model_validator(mode="after")
+    def _params(self):
+        try:
+            self.walker_params()
+        except ParameterError as e:
+            raise ValueError(str(e)) from None
+        return self
+
+    def walker_params(self) -> WalkerParams:
+        return WalkerParams(u0=self.u0).with_overrides(_set_values(self.params))
+
+
+Perturbation = model_of(Push, "Perturbation", "A push on one walker's body.",
+                        extra={"walker": (Text, Field(description="the walker pushed"))})
+
+
+class ScheduleItem(model_of(ParamChange, "ScheduleBase", "", exclude=("set",), check=False,
+                            extra={"walker": (Text, Field(description="the walker whose parameters change"))})):
+    """From ``time`` on, one walker's parameters take new values (moving over ``ramp`` s)."""
+
+    set: WalkerParameters = Field(description="parameter name -> value")  # type: ignore[valid-type]
+
+    @model_validator(mode="after")
+    def _some(self):
+        if not _set_values(self.set):
+            raise ValueError("set names no parameter")
+        try:
+            ParamChange(self.time, _set_values(self.set), self.ramp)
+        except ParameterError as e:
+            raise ValueError(str(e)) from None
+        return self
+
+
+# --- terrain --------------------------------------------------------------------------------------
+def _terrain_model(tag, cls):
+    fields = {}
+    fixed = {}
+    if "seed" in cls.__dataclass_fields__:  # a random floor's seed defaults to the scenario's
+        fields["seed"] = field_of(cls, "seed", optional=True, doc="default: the scenario's seed")
+        fixed["seed"] = 0
+    return model_of(cls, f"{tag.capitalize()}Terrain", (cls.__doc__ or "").strip(), fields=fields, fixed=fixed,
+                    extra={"type": (Literal[tag], Field(description=f"{tag} floor"))})
+
+
+TERRAIN_MODELS = {tag: _terrain_model(tag, cls) for tag, cls in TERRAINS.items()}
+TerrainSpec = Annotated[Union[tuple(TERRAIN_MODELS.values())], Field(discriminator="type")]  # type: ignore
+
+
+# --- coupling -------------------------------------------------------------------------------------
+PulseSpec = model_of(PulseRule, "PulseSpec", "Contact pulse: a partner's touchdown excites one's hip neurons.")
+TonicSpec = model_of(TonicRule, "TonicSpec", "Tonic u0 adjustment toward the partner's position and speed.")
+EdgeSpec = model_of(Edge, "EdgeSpec", "listener <- source, with its own gains.")
+TOPOLOGIES = ("mutual", "leader_follower", "chain", "chain_one_way")
+
+
+class CouplingSpec(Strict):
+    start: field_of(Coupling, "start")[0] = field_of(Coupling, "start")[1]  # type: ignore[valid-type]
+    pulse: PulseSpec | None = Field(default_factory=PulseSpec, description="null: no contact pulse")  # type: ignore
+    tonic: TonicSpec | None = Field(default_factory=TonicSpec, description="null: no tonic adjustment")  # type: ignore
+    topology: Literal[TOPOLOGIES] = "mutual"  # type: ignore[valid-type]
+    leader: Text | None = Field(None, description="for leader_follower")
+    edges: list[EdgeSpec] | None = Field(None, description="explicit graph; replaces topology")  # type: ignore
+
+    @model_validator(mode="after")
+    def _leader(self):
+        if self.topology == "leader_follower" and self.leader is None and self.edges is None:
+            raise ValueError("topology leader_follower needs a leader")
+        return self
+
+
+# --- scenario -------------------------------------------------------------------------------------
+Integration = model_of(IntegrationRules, "Integration", "How the walkers are advanced (dt is top level).",
+                       exclude=("dt",), fixed={"dt": IntegrationRules.dt})
+
+
+class Output(Strict):
+    rerun: Flag = Field(True, description="write <name>.rrd")
+    log_rate: FiniteFloat = Field(100.0, gt=0, le=4000, description="Hz at which states are logged")
+    figures: Flag = Field(True, description="write PNG figures")
+
+
+class Analysis(Strict):
+    start: FiniteFloat | None = Field(None, ge=0, description="gait figures from this time (default: half the run)")
+    end: FiniteFloat | None = Field(None, gt=0, description="gait figures up to this time (default: the end)")
+    dynamics: Flag = Field(False, description="classify each walker's final gait: period-k, quasi-periodic or "
+                                              "chaotic, with Floquet multipliers and Lyapunov exponent (one to two "
+                                              "minutes a walker; each continued alone, without coupling)")
+
+
+class Scenario(Strict):
+    name: str = Field(min_length=1, max_length=100, pattern=NAME_PATTERN, description="used for output file names")
+    kind: Literal["simulation"] = "simulation"
+    description: Text = ""
+    duration: FiniteFloat = Field(gt=0, description="simulated seconds")
+    dt: field_of(IntegrationRules, "dt")[0] = field_of(IntegrationRules, "dt")[1]  # type: ignore[valid-type]
+    seed: Integer = Field(0, ge=0, le=2**63 - 1, description="for anything random (bumpy terrain, randomized starts)")
+    terrain: TerrainSpec = Field(default_factory=lambda: TERRAIN_MODELS["flat"](type="flat"))
+    walkers: list[WalkerSpec] = Field(min_length=1, max_length=MAX_WALKERS)
+    coupling: CouplingSpec | None = None
+    perturbations: list[Perturbation] = Field(default_factory=list)  # type: ignore[valid-type]
+    schedule: list[ScheduleItem] = Field(default_factory=list)
+    integration: Integration = Field(default_factory=Integration)  # type: ignore[valid-type]
+    analysis: Analysis = Field(default_factory=Analysis)
+    output: Output = Field(default_factory=Output)
+
+    @model_validator(mode="after")
+    def _cross_references(self):
+        names = [w.name for w in self.walkers]
+        dup = {n for n in names if names.count(n) > 1}
+        if dup:
+            raise ValueError(f"walker names must be unique; repeated: {sorted(dup)}")
+        return self
+
+
+def semantic_problems(scn: Scenario) -> list[tuple[tuple, str]]:
+    """Checks across sections of a validated scenario, as (key path, message): walkers named
+    by pushes, schedules and the coupling exist; every scheduled value is accepted by that
+    walker's parameters; the run fits the resource bounds."""
+    problems = []
+    names = [w.name for w in scn.walkers]
+    known = ", ".join(names)
+    for section in ("perturbations", "schedule"):
+        for i, item in enumerate(getattr(scn, section)):
+            if item.walker not in names:
+                problems.append(((section, i, "walker"), f"no walker named {item.walker!r} (walkers: {known})"))
+    c = scn.coupling
+    if c is not None:
+        if c.leader is not None and c.leader not in names:
+            problems.append((("coupling", "leader"), f"no walker named {c.leader!r} (walkers: {known})"))
+        for i, e in enumerate(c.edges or []):
+            for key in ("listener", "source"):
+                if getattr(e, key) not in names:
+                    problems.append((("coupling", "edges", i, key),
+                                     f"no walker named {getattr(e, key)!r} (walkers: {known})"))
+    for spec in scn.walkers:  # scheduled values in time order, each on the values in force
+        params = spec.walker_params()
+        for i, item in sorted(enumerate(scn.schedule), key=lambda p: p[1].time):
+            if item.walker == spec.name:
+                try:
+                    params = params.with_overrides(_set_values(item.set))
+                except ParameterError as e:
+                    problems.append((("schedule", i, "set"), str(e)))
+    try:
+        check_run_size(scn.duration, scn.dt, 1.0 / scn.output.log_rate, len(scn.walkers))
+    except ParameterError as e:
+        problems.append((("duration",), str(e).removeprefix("parameter duration ")))
+    a = scn.analysis
+    if a.start is not None and a.end is not None and a.end <= a.start:
+        problems.append((("analysis", "end"), f"must be after analysis.start ({a.start}), got {a.end}"))
+    return problems
+
+
+# --- sweeps ---------------------------------------------------------------------------------------
+Number = Union[Annotated[int, StrictMode()], FiniteFloat]
+
+
+class StridePhase(Strict):
+    walker: Integer = Field(0, ge=0, description="index of the walker whose stride defines the phase")
+    after: FiniteFloat = Field(10.0, ge=0, description="the stride that begins with this walker's first right "
+                                                        "touchdown after this time (s)")
+
+
+class Vary(Strict):
+    path: str | list[str] = Field(description="dot path into the base scenario, e.g. walkers.0.u0 or "
+                                              "walkers.1.params.l1; a list moves several fields together")
+    scale: list[FiniteFloat] | None = Field(None, description="with a list of paths: path k is set to scale[k] x value")
+    label: str | None = Field(None, min_length=1, max_length=100, description="column name of this axis (default: the path)")
+    stride_phase: StridePhase | None = Field(None, description="values are phases (0..1) of a stride of the "
+                                             "unperturbed base run, set as times (for push onsets)")
+    values: list[Number] | None = Field(None, max_length=MAX_GRID_POINTS)
+    from_: FiniteFloat | None = Field(None, alias="from")
+    to: FiniteFloat | None = None
+    step: FiniteFloat | None = None
+
+    @model_validator(mode="after")
+    def _grid(self):
+        if isinstance(self.path, list) and not self.path:
+            raise ValueError("path: give at least one path")
+        if self.scale is not None and len(self.scale) != len(self.paths):
+            raise ValueError(f"scale has {len(self.scale)} entries for {len(self.paths)} paths")
+        ranged = (self.from_, self.to, self.step)
+        if self.values is None and any(v is None for v in ranged):
+            raise ValueError("give either values or from, to and step")
+        if self.values is not None and any(v is not None for v in ranged):
+            raise ValueError("give either values or from/to/step, not both")
+        if self.values is not None and not self.values:
+            raise ValueError("the grid is empty (values: [])")
+        if self.values is None:
+            if self.step == 0 or (self.to - self.from_) * self.step < 0:
+                raise ValueError(f"step {self.step} has the wrong sign to go from {self.from_} to {self.to}")
+            if self.size() > MAX_GRID_POINTS:
+                raise ValueError(f"from {self.from_} to {self.to} by {self.step} is {self.size():.3g} values; the "
+                                 f"limit is {MAX_GRID_POINTS} grid points (MAX_GRID_POINTS)")
+        if self.stride_phase is not None and any(not 0.0 <= v <= 1.0 for v in self.grid()):
+            raise ValueError("with stride_phase the values are phases of a stride, within [0, 1]")
+        return self
+
+    @property
+    def paths(self) -> list[str]:
+        return [self.path] if isinstance(self.path, str) else list(self.path)
+
+    @property
+    def column(self) -> str:
+        return self.label or self.paths[0]
+
+    def size(self) -> int:
+        if self.values is not None:
+            return len(self.values)
+        n = (self.to - self.from_) / self.step + 1e-9
+        return int(math.floor(n)) + 1 if math.isfinite(n) and n < 1e15 else 10**15
+
+    def assignment(self, value, stride=None) -> dict:
+        """The fields this axis sets for one of its values; with ``stride_phase``, ``stride`` =
+        (start time, period) of the reference stride maps a phase to a time."""
+        if self.stride_phase is not None:
+            value = (stride[0] + value * stride[1]) if stride is not None else self.stride_phase.after
+        scale = self.scale or [1.0] * len(self.paths)
+        return {p: (value if s == 1.0 else s * value) for p, s in zip(self.paths, scale)}
+
+    def grid(self) -> list:
+        if self.values is not None:
+            return list(self.values)
+        return [round(self.from_ + i * self.step, 12) for i in range(self.size())]
+
+
+class Continuation(Strict):
+    hold: FiniteFloat = Field(10.0, gt=0, description="s at each value; figures over its second half")
+    settle: FiniteFloat = Field(10.0, ge=0, description="s at the base scenario's values before the first")
+    down_to: FiniteFloat | None = Field(None, description="after going up the grid, come back down to this value")
+
+
+class Sweep(Strict):
+    name: str = Field(min_length=1, max_length=100, pattern=NAME_PATTERN)
+    kind: Literal["sweep"]
+    description: Text = ""
+    base: dict = Field(description="a simulation scenario (its fields inline)")
+    vary: list[Vary] = Field(min_length=1, max_length=8)
+    mode: Literal["independent", "continuation"] = "independent"
+    continuation: Continuation = Field(default_factory=Continuation)
+
+    @model_validator(mode="after")
+    def _shape(self):
+        if self.mode == "continuation" and len(self.vary) != 1:
+            raise ValueError("a continuation sweep varies exactly one parameter")
+        n = math.prod(v.size() for v in self.vary)
+        if n > MAX_GRID_POINTS:
+            raise ValueError(f"the grid has {n:.3g} points ({' x '.join(str(v.size()) for v in self.vary)}); the "
+                             f"limit is {MAX_GRID_POINTS} (MAX_GRID_POINTS)")
+        columns = [v.column for v in self.vary]
+        if len(set(columns)) != len(columns):
+            raise ValueError(f"two axes have the same column name: {columns} (give each a label)")
+        return self
+
+    def n_points(self) -> int:
+        return math.prod(v.size() for v in self.vary)

@@ -1,0 +1,4 @@
+# expect: reject
+name: t
+  duration: 5
+ walkers: []

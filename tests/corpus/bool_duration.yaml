@@ -1,0 +1,4 @@
+# expect: error duration
+name: t
+duration: true
+walkers: [{name: a}]

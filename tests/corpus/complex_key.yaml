@@ -1,0 +1,3 @@
+# expect: reject
+? [a, b]
+: 1

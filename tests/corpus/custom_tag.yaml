@@ -1,0 +1,4 @@
+# expect: reject
+name: !shout t
+duration: 1
+walkers: [{name: a}]

@@ -1,0 +1,5 @@
+# expect: error duration
+name: t
+duration: 1000
+dt: 1e-12
+walkers: [{name: a}]

@@ -1,0 +1,5 @@
+# expect: error perturbations[0].force
+name: t
+duration: 1
+walkers: [{name: a}]
+perturbations: [{walker: a, body: trunk, force: [1, 2, 3], start: 0.1, duration: 0.1}]

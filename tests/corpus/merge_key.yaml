@@ -1,0 +1,5 @@
+# expect: reject
+base: &b {name: a}
+name: t
+duration: 1
+walkers: [{<<: *b}]

@@ -1,0 +1,4 @@
+# expect: error name
+name: ../../etc
+duration: 1
+walkers: [{name: a}]

@@ -1,0 +1,4 @@
+# expect: error duration
+name: t
+duration: null
+walkers: [{name: a}]

@@ -1,0 +1,2 @@
+# expect: error analysis.end
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "analysis": {"end": .inf}}

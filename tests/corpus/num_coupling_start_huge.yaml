@@ -1,0 +1,2 @@
+# expect: either coupling.start
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}, {"name": "b", "start": {"x": -0.4}}], "output": {"rerun": false, "figures": false}, "coupling": {"start": 1e+308, "edges": [{"listener": "a", "source": "b"}]}}

@@ -1,0 +1,2 @@
+# expect: error coupling.tonic.ramp
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}, {"name": "b", "start": {"x": -0.4}}], "output": {"rerun": false, "figures": false}, "coupling": {"start": 0.1, "edges": [{"listener": "a", "source": "b"}], "tonic": {"ramp": -.inf}}}

@@ -1,0 +1,2 @@
+# expect: error duration
+{"name": "t", "duration": .nan, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}}

@@ -1,0 +1,2 @@
+# expect: either output.log_rate
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false, "log_rate": -1e+308}}

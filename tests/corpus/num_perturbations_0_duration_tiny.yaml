@@ -1,0 +1,2 @@
+# expect: either perturbations[0].duration
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "perturbations": [{"walker": "a", "body": "trunk", "force": [10.0, 0.0], "start": 0.1, "duration": 5e-324}]}

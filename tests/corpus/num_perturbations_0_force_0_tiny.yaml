@@ -1,0 +1,2 @@
+# expect: either perturbations[0].force
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "perturbations": [{"walker": "a", "body": "trunk", "force": [5e-324, 0.0], "start": 0.1, "duration": 0.1}]}

@@ -1,0 +1,2 @@
+# expect: either perturbations[0].start
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "perturbations": [{"walker": "a", "body": "trunk", "force": [10.0, 0.0], "start": 5e-324, "duration": 0.1}]}

@@ -1,0 +1,2 @@
+# expect: either schedule[0].set.u0
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "schedule": [{"walker": "a", "time": 0.1, "set": {"u0": 5e-324}, "ramp": 0.1}]}

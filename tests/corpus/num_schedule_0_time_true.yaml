@@ -1,0 +1,2 @@
+# expect: error schedule[0].time
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "schedule": [{"walker": "a", "time": true, "set": {"u0": 6.0}, "ramp": 0.1}]}

@@ -1,0 +1,2 @@
+# expect: error terrain.amplitude
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "terrain": {"type": "sinusoid", "amplitude": true, "wavelength": 1.0, "start": 1.0}}

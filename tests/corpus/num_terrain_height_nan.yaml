@@ -1,0 +1,2 @@
+# expect: error terrain.height
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "terrain": {"type": "bumps", "height": .nan, "width": 0.5, "seed": 1, "start": 1.0, "length": 10.0}}

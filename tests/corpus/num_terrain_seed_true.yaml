@@ -1,0 +1,2 @@
+# expect: error terrain.seed
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "terrain": {"type": "bumps", "height": 0.01, "width": 0.5, "seed": true, "start": 1.0, "length": 10.0}}

@@ -1,0 +1,2 @@
+# expect: either terrain.wavelength
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "terrain": {"type": "sinusoid", "amplitude": 0.01, "wavelength": 1e+308, "start": 1.0}}

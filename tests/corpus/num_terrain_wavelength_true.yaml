@@ -1,0 +1,2 @@
+# expect: error terrain.wavelength
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "terrain": {"type": "sinusoid", "amplitude": 0.01, "wavelength": true, "start": 1.0}}

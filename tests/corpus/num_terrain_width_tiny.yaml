@@ -1,0 +1,2 @@
+# expect: either terrain.width
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "terrain": {"type": "bumps", "height": 0.01, "width": 5e-324, "seed": 1, "start": 1.0, "length": 10.0}}

@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.I2
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"I2": "5"}}], "output": {"rerun": false, "figures": false}}

@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.a1
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"a1": "5"}}], "output": {"rerun": false, "figures": false}}

@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.a2
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"a2": .nan}}], "output": {"rerun": false, "figures": false}}

@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.a3
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"a3": .inf}}], "output": {"rerun": false, "figures": false}}

@@ -1,0 +1,2 @@
+# expect: either walkers[0].params.a5
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"a5": 1e+308}}], "output": {"rerun": false, "figures": false}}

@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.a6
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"a6": true}}], "output": {"rerun": false, "figures": false}}

@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.a7
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"a7": .nan}}], "output": {"rerun": false, "figures": false}}

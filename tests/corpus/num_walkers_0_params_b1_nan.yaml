@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.b1
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"b1": .nan}}], "output": {"rerun": false, "figures": false}}

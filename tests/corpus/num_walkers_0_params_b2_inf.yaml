@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.b2
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"b2": .inf}}], "output": {"rerun": false, "figures": false}}

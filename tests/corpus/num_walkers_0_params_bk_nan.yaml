@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.bk
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"bk": .nan}}], "output": {"rerun": false, "figures": false}}

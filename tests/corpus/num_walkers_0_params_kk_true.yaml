@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.kk
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"kk": true}}], "output": {"rerun": false, "figures": false}}

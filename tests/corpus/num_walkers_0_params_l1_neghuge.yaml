@@ -1,0 +1,2 @@
+# expect: either walkers[0].params.l1
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"l1": -1e+308}}], "output": {"rerun": false, "figures": false}}

@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.pea
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"pea": .nan}}], "output": {"rerun": false, "figures": false}}

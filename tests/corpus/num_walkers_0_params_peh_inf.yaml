@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.peh
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"peh": .inf}}], "output": {"rerun": false, "figures": false}}

@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.pfk
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"pfk": "5"}}], "output": {"rerun": false, "figures": false}}

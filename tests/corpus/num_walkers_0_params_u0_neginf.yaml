@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.u0
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"u0": -.inf}}], "output": {"rerun": false, "figures": false}}

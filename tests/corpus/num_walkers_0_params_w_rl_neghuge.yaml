@@ -1,0 +1,2 @@
+# expect: either walkers[0].params.w_rl
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"w_rl": -1e+308}}], "output": {"rerun": false, "figures": false}}

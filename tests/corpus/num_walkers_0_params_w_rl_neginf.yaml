@@ -1,0 +1,2 @@
+# expect: error walkers[0].params.w_rl
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "params": {"w_rl": -.inf}}], "output": {"rerun": false, "figures": false}}

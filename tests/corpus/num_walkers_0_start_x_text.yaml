@@ -1,0 +1,2 @@
+# expect: error walkers[0].start.x
+{"name": "t", "duration": 0.3, "walkers": [{"name": "a", "start": {"x": "5"}}], "output": {"rerun": false, "figures": false}}

@@ -1,0 +1,5 @@
+# expect: error terrain.points
+name: t
+duration: 1
+walkers: [{name: a}]
+terrain: {type: profile, points: 7}

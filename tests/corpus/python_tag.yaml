@@ -1,0 +1,2 @@
+# expect: reject
+name: !!python/object/apply:os.system ["touch pwned"]

@@ -1,0 +1,4 @@
+# expect: error duration
+name: t
+duration: "5"
+walkers: [{name: a}]

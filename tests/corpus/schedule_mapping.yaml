@@ -1,0 +1,5 @@
+# expect: error schedule
+name: t
+duration: 1
+walkers: [{name: a}]
+schedule: {walker: a}

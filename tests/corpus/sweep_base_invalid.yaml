@@ -1,0 +1,2 @@
+# expect: error base.duration
+{"name": "s", "kind": "sweep", "base": {"name": "b", "duration": -1, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}}, "vary": [{"path": "walkers.0.u0", "values": [5]}]}

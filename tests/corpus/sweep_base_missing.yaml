@@ -1,0 +1,2 @@
+# expect: error base
+{"name": "s", "kind": "sweep", "vary": [{"path": "walkers.0.u0", "values": [5]}]}

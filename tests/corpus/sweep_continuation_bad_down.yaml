@@ -1,0 +1,2 @@
+# expect: error vary[0].path
+{"name": "s", "kind": "sweep", "base": {"name": "b", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}}, "vary": [{"path": "walkers.0.params.l1", "values": [0.5, 0.6]}], "mode": "continuation", "continuation": {"down_to": -0.5}}

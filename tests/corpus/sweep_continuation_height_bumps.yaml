@@ -1,0 +1,3 @@
+# expect: ok
+# run: yes
+{"name": "s", "kind": "sweep", "base": {"name": "b", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "terrain": {"type": "bumps", "height": 0.01, "width": 0.5, "seed": 1, "start": 1.0, "length": 10.0}}, "vary": [{"path": "terrain.height", "values": [0.0, 0.005]}], "mode": "continuation", "continuation": {"hold": 0.2, "settle": 0.2}}

@@ -1,0 +1,2 @@
+# expect: error (top level)
+{"name": "s", "kind": "sweep", "base": {"name": "b", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}}, "vary": [{"path": "walkers.0.u0", "values": [5]}, {"path": "walkers.0.start.x", "values": [0]}], "mode": "continuation"}

@@ -1,0 +1,2 @@
+# expect: error vary
+{"name": "s", "kind": "sweep", "base": {"name": "b", "duration": 0.3, "walkers": [{"name": "a"}, {"name": "b"}], "output": {"rerun": false, "figures": false}, "coupling": {}}, "vary": [{"path": "coupling.tonic.u0_min", "values": [4.5, 8.0]}, {"path": "coupling.tonic.u0_max", "values": [7.5]}]}

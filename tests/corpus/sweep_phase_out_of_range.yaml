@@ -1,0 +1,2 @@
+# expect: error vary[0]
+{"name": "s", "kind": "sweep", "base": {"name": "t", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "perturbations": [{"walker": "a", "body": "trunk", "force": [10.0, 0.0], "start": 0.1, "duration": 0.1}]}, "vary": [{"path": "perturbations.0.start", "values": [2.0], "stride_phase": {"walker": 0, "after": 1}}]}

@@ -1,0 +1,2 @@
+# expect: error (top level)
+{"name": "s", "kind": "sweep", "base": {"name": "b", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}}, "vary": [{"path": "walkers.0.u0", "from": 5, "to": 6, "step": 0.0001}, {"path": "walkers.0.start.x", "from": 0, "to": 1, "step": 0.0001}]}

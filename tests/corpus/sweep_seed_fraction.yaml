@@ -1,0 +1,2 @@
+# expect: error vary[0].path
+{"name": "s", "kind": "sweep", "base": {"name": "b", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}, "terrain": {"type": "bumps", "height": 0.01, "width": 0.5, "seed": 1, "start": 1.0, "length": 10.0}}, "vary": [{"path": "terrain.seed", "values": [1.5]}]}

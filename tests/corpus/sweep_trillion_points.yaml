@@ -1,0 +1,2 @@
+# expect: error vary[0]
+{"name": "s", "kind": "sweep", "base": {"name": "b", "duration": 0.3, "walkers": [{"name": "a"}], "output": {"rerun": false, "figures": false}}, "vary": [{"path": "walkers.0.u0", "from": 0, "to": 1000000000000.0, "step": 1}]}

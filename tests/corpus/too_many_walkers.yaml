@@ -1,0 +1,4 @@
+# expect: error walkers
+name: t
+duration: 1
+walkers: [{name: w0}, {name: w1}, {name: w2}, {name: w3}, {name: w4}, {name: w5}, {name: w6}, {name: w7}, {name: w8}, {name: w9}, {name: w10}, {name: w11}, {name: w12}, {name: w13}, {name: w14}, {name: w15}, {name: w16}, {name: w17}, {name: w18}, {name: w19}, {name: w20}, {name: w21}, {name: w22}, {name: w23}, {name: w24}, {name: w25}, {name: w26}, {name: w27}, {name: w28}, {name: w29}, {name: w30}, {name: w31}, {name: w32}, {name: w33}, {name: w34}, {name: w35}, {name: w36}, {name: w37}, {name: w38}, {name: w39}, {name: w40}, {name: w41}, {name: w42}, {name: w43}, {name: w44}, {name: w45}, {name: w46}, {name: w47}, {name: w48}, {name: w49}, {name: w50}, {name: w51}, {name: w52}, {name: w53}, {name: w54}, {name: w55}, {name: w56}, {name: w57}, {name: w58}, {name: w59}, {name: w60}, {name: w61}, {name: w62}, {name: w63}, {name: w64}]

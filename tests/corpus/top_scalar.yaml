@@ -1,0 +1,2 @@
+# expect: reject
+just a sentence

@@ -1,0 +1,4 @@
+# expect: reject
+name: t
+---
+name: u

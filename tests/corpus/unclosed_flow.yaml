@@ -1,0 +1,5 @@
+# expect: reject
+name: t
+duration: 5
+walkers:
+  - {name: a

@@ -1,0 +1,3 @@
+# expect: reject
+name: t
+duration: *d

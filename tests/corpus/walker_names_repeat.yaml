@@ -1,0 +1,4 @@
+# expect: error (top level)
+name: t
+duration: 1
+walkers: [{name: a}, {name: a}]

@@ -1,0 +1,4 @@
+# expect: error walkers[0]
+name: t
+duration: 1
+walkers: [a]

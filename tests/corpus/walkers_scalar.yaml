@@ -1,0 +1,4 @@
+# expect: error walkers
+name: t
+duration: 1
+walkers: 5

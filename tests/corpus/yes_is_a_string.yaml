@@ -1,0 +1,5 @@
+# expect: error output.rerun
+name: t
+duration: 1
+walkers: [{name: a}]
+output: {rerun: yes}

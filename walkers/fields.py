@@ -1,0 +1,119 @@
+"""The rules of a parameter, declared once on the domain dataclass that uses it.
+
+A field declared with ``param(default, gt=0, doc="m")`` carries its bounds, choices and
+description in the dataclass field's metadata. The class checks its own values with
+``check(self)`` (finite numbers of the right type, within the bounds, one of the choices),
+and the scenario schema is derived from the same declarations
+(``entrain.scenarios.spec``), so the Python API and the YAML format cannot drift apart.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import numbers
+import typing
+from dataclasses import MISSING, dataclass
+from functools import lru_cache
+
+
+class ParameterError(ValueError):
+    """A parameter value is invalid; the message names the parameter."""
+
+
+@dataclass(frozen=True)
+class Rule:
+    """What a field accepts. Bounds: gt/ge/lt/le; ``choices`` for strings; ``key``: its name in
+    scenario files when that differs from the field's (``Bumps.height_max`` is ``height``);
+    ``hint``: why the upper bound is there (shown with its message)."""
+
+    doc: str = ""
+    gt: float | None = None
+    ge: float | None = None
+    lt: float | None = None
+    le: float | None = None
+    choices: tuple | None = None
+    key: str | None = None
+    hint: str = ""
+
+    def bound_problem(self, v: float) -> str | None:
+        for op, bound, ok, upper in (("> ", self.gt, lambda: v > self.gt, False),
+                                     (">= ", self.ge, lambda: v >= self.ge, False),
+                                     ("< ", self.lt, lambda: v < self.lt, True),
+                                     ("<= ", self.le, lambda: v <= self.le, True)):
+            if bound is not None and not ok():
+                hint = f" ({self.hint})" if self.hint and upper else ""
+                return f"must be {op}{bound:g}{hint}, got {v!r}"
+        return None
+
+
+def param(default=MISSING, *, default_factory=MISSING, doc: str = "", gt=None, ge=None, lt=None, le=None,
+          choices=None, key=None, hint: str = ""):
+    """A dataclass field with its rule (see ``Rule``)."""
+    rule = Rule(doc, gt, ge, lt, le, tuple(choices) if choices is not None else None, key, hint)
+    return dataclasses.field(default=default, default_factory=default_factory, metadata={"rule": rule})
+
+
+def rule_of(f: dataclasses.Field) -> Rule:
+    return f.metadata.get("rule") or Rule()
+
+
+@lru_cache(maxsize=None)
+def field_types(cls) -> dict:
+    """The resolved type of every field of a dataclass (annotations are strings here)."""
+    return typing.get_type_hints(cls)
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, numbers.Real) and not isinstance(v, bool)
+
+
+def value_problem(tp, rule: Rule, v) -> str | None:
+    """What is wrong with value ``v`` for a field of type ``tp`` and rule ``rule`` (None: fine)."""
+    origin, args = typing.get_origin(tp), typing.get_args(tp)
+    if origin in (typing.Union, getattr(__import__("types"), "UnionType", None)) and type(None) in args:
+        if v is None:
+            return None
+        rest = [a for a in args if a is not type(None)]
+        tp = rest[0] if len(rest) == 1 else typing.Union[tuple(rest)]
+        origin, args = typing.get_origin(tp), typing.get_args(tp)
+    if tp is float:
+        if not _is_number(v):
+            return f"must be a number, got {v!r}"
+        if not math.isfinite(v):
+            return f"must be a finite number, got {v!r}"
+        return rule.bound_problem(float(v))
+    if tp is int:
+        if not isinstance(v, numbers.Integral) or isinstance(v, bool):
+            return f"must be an integer, got {v!r}"
+        return rule.bound_problem(int(v))
+    if tp is bool:
+        return None if isinstance(v, bool) else f"must be true or false, got {v!r}"
+    if tp is str:
+        if not isinstance(v, str):
+            return f"must be a string, got {v!r}"
+        if rule.choices is not None and v not in rule.choices:
+            return f"must be one of {', '.join(map(repr, rule.choices))}, got {v!r}"
+        return None
+    if origin is tuple:
+        if not isinstance(v, (tuple, list)):
+            return f"must be a list, got {v!r}"
+        items = args[:1] * len(v) if (len(args) == 2 and args[1] is Ellipsis) else args
+        if len(items) != len(v):
+            return f"must have {len(items)} entries, got {len(v)}"
+        for i, (t, x) in enumerate(zip(items, v)):
+            p = value_problem(t, Rule(), x)
+            if p:
+                return f"entry {i} {p}"
+        return None
+    return None  # other types (nested dataclasses) check themselves
+
+
+def check(obj, what: str = "parameter") -> None:
+    """Raise ParameterError naming the first field of dataclass ``obj`` whose value breaks its
+    rule (type, finiteness, bounds, choices)."""
+    types = field_types(type(obj))
+    for f in dataclasses.fields(obj):
+        p = value_problem(types[f.name], rule_of(f), getattr(obj, f.name))
+        if p:
+            raise ParameterError(f"{what} {rule_of(f).key or f.name} {p}")
