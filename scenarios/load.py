@@ -18,7 +18,7 @@ from pathlib import Path
 import yaml
 from pydantic import ValidationError
 
-from .grid import assignment, completed, continuation_values, continued_parameter, point_data, with_path
+from .grid import assignment, completed, continuation_values, continued_parameter, with_path
 from entrain.walkers import WalkerParams
 
 from .spec import TERRAIN_MODELS, Scenario, Sweep, semantic_problems
@@ -292,13 +292,50 @@ def _axis_of(sw: Sweep, loc: tuple) -> int | None:
     return None
 
 
-def _point_problems(base_data, assign: dict):
-    """Problems of the scenario at one point, as (key path within the scenario, message)."""
-    try:
-        scn = Scenario.model_validate(point_data(base_data, assign))
-    except ValidationError as e:
-        return model_problems(e)
-    return semantic_problems(scn)
+class _PointChecker:
+    """Problems of the scenario at each grid point, as (key path within the scenario, message).
+
+    The same validators as a whole-file validation, made cheap: a point differs from the base
+    only in the top-level sections its paths touch; each section is validated once per
+    distinct set of values (pydantic's own field validation, ``validate_assignment``, which
+    also runs the model's checks), then the checks across sections run on the point."""
+
+    def __init__(self, base: Scenario, base_data: dict):
+        self.base, self.data, self.memo = base, base_data, {}
+
+    def _section(self, key, items):
+        data = self.data
+        for path, value in items:
+            data = with_path(data, path, value)
+        probe = self.base.model_copy()
+        try:
+            Scenario.__pydantic_validator__.validate_assignment(probe, key, data[key])
+        except ValidationError as e:
+            return False, model_problems(e)
+        return True, probe.__dict__[key]
+
+    def problems(self, assign: dict):
+        sections: dict[str, list] = {}
+        for path, value in assign.items():
+            sections.setdefault(path.split(".")[0], []).append((path, value))
+        scn, found = self.base.model_copy(), []
+        for key, items in sections.items():
+            memo_key = (key, tuple(items))
+            if memo_key not in self.memo:
+                self.memo[memo_key] = self._section(key, items)
+            ok, value = self.memo[memo_key]
+            if ok:
+                scn.__dict__[key] = value
+            else:
+                found += value
+        if found:
+            return found
+        if len(sections) > 1:  # the model's own checks over the sections together
+            try:
+                scn._cross_references()
+            except ValueError as e:
+                return [((), str(e))]
+        return semantic_problems(scn)
 
 
 def sweep_problems(sw: Sweep) -> list[tuple[tuple, str]]:
@@ -346,8 +383,9 @@ def sweep_problems(sw: Sweep) -> list[tuple[tuple, str]]:
     else:
         todo = enumerate(itertools.product(*[v.grid() for v in sw.vary]))
     failing = 0
+    checker = _PointChecker(base, base_data)
     for k, point in todo:
-        found = _point_problems(base_data, assignment(sw, point))
+        found = checker.problems(assignment(sw, point))
         if not found:
             continue
         failing += 1

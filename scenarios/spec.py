@@ -18,7 +18,8 @@ import math
 import typing
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, create_model, model_validator
+from pydantic import (AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr, create_model,
+                      model_validator)
 from pydantic import Strict as StrictMode
 
 from entrain.coupling import Edge, PulseRule, TonicRule
@@ -166,8 +167,11 @@ WalkerParameters = create_model(
     **{name: field_of(cls, name, optional=True) for name, (cls, f) in parameter_fields().items()})
 
 
+_PUBLISHED = WalkerParams()
+
+
 def _set_values(p: BaseModel) -> dict:
-    return {k: v for k, v in p if v is not None}
+    return {k: v for k, v in p.__dict__.items() if v is not None}
 
 
 StartSpec = model_of(Start, "StartSpec", "Where and how a walker starts.")
@@ -179,17 +183,21 @@ class WalkerSpec(Strict):
     params: WalkerParameters = Field(default_factory=WalkerParameters,  # type: ignore[valid-type]
                                      description="overrides of the walker's parameters by name")
     start: StartSpec = Field(default_factory=StartSpec)  # type: ignore[valid-type]
+    _built: WalkerParams | None = PrivateAttr(None)
 
     @model_validator(mode="after")
     def _params(self):
         try:
-            self.walker_params()
+            self._built = _PUBLISHED.with_overrides({"u0": self.u0, **_set_values(self.params)})
         except ParameterError as e:
             raise ValueError(str(e)) from None
         return self
 
     def walker_params(self) -> WalkerParams:
-        return WalkerParams(u0=self.u0).with_overrides(_set_values(self.params))
+        """The walker's parameters (built once, when the spec was validated)."""
+        if self._built is None:
+            self._params()
+        return self._built
 
 
 Perturbation = model_of(Push, "Perturbation", "A push on one walker's body.",

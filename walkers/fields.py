@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
+import types
 import typing
 from dataclasses import MISSING, dataclass
 from functools import lru_cache
@@ -37,6 +38,9 @@ class Rule:
     hint: str = ""
 
     def bound_problem(self, v: float) -> str | None:
+        if ((self.gt is None or v > self.gt) and (self.ge is None or v >= self.ge)
+                and (self.lt is None or v < self.lt) and (self.le is None or v <= self.le)):
+            return None
         for op, bound, ok, upper in (("> ", self.gt, lambda: v > self.gt, False),
                                      (">= ", self.ge, lambda: v >= self.ge, False),
                                      ("< ", self.lt, lambda: v < self.lt, True),
@@ -71,7 +75,7 @@ def _is_number(v) -> bool:
 def value_problem(tp, rule: Rule, v) -> str | None:
     """What is wrong with value ``v`` for a field of type ``tp`` and rule ``rule`` (None: fine)."""
     origin, args = typing.get_origin(tp), typing.get_args(tp)
-    if origin in (typing.Union, getattr(__import__("types"), "UnionType", None)) and type(None) in args:
+    if origin in (typing.Union, types.UnionType) and type(None) in args:
         if v is None:
             return None
         rest = [a for a in args if a is not type(None)]
@@ -90,11 +94,9 @@ def value_problem(tp, rule: Rule, v) -> str | None:
     if tp is bool:
         return None if isinstance(v, bool) else f"must be true or false, got {v!r}"
     if tp is str:
-        if not isinstance(v, str):
-            return f"must be a string, got {v!r}"
-        if rule.choices is not None and v not in rule.choices:
+        if rule.choices is not None and not (isinstance(v, str) and v in rule.choices):
             return f"must be one of {', '.join(map(repr, rule.choices))}, got {v!r}"
-        return None
+        return None if isinstance(v, str) else f"must be a string, got {v!r}"
     if origin is tuple:
         if not isinstance(v, (tuple, list)):
             return f"must be a list, got {v!r}"
@@ -109,11 +111,42 @@ def value_problem(tp, rule: Rule, v) -> str | None:
     return None  # other types (nested dataclasses) check themselves
 
 
+def _fast_number(tp, rule: Rule):
+    """A quick test for the common case (a float or int within the bounds); anything else goes
+    to ``value_problem`` for the verdict and the message."""
+    optional = typing.get_origin(tp) in (typing.Union, types.UnionType) and type(None) in typing.get_args(tp)
+    base = [a for a in typing.get_args(tp) if a is not type(None)][0] if optional else tp
+    if base is not float:
+        return None
+    lo = rule.gt if rule.gt is not None else rule.ge
+    hi = rule.lt if rule.lt is not None else rule.le
+    lo_open, hi_open = rule.gt is not None, rule.lt is not None
+    lo = -math.inf if lo is None else lo
+    hi = math.inf if hi is None else hi
+
+    def fine(v):
+        if v is None:
+            return optional
+        if type(v) is not float and type(v) is not int:
+            return False
+        return (v > lo if lo_open else v >= lo) and (v < hi if hi_open else v <= hi) and v - v == 0
+    return fine
+
+
+@lru_cache(maxsize=None)
+def _checkers(cls) -> tuple:
+    hints = field_types(cls)
+    return tuple((f.name, hints[f.name], rule_of(f), _fast_number(hints[f.name], rule_of(f)))
+                 for f in dataclasses.fields(cls))
+
+
 def check(obj, what: str = "parameter") -> None:
     """Raise ParameterError naming the first field of dataclass ``obj`` whose value breaks its
     rule (type, finiteness, bounds, choices)."""
-    types = field_types(type(obj))
-    for f in dataclasses.fields(obj):
-        p = value_problem(types[f.name], rule_of(f), getattr(obj, f.name))
+    for name, tp, rule, fine in _checkers(type(obj)):
+        v = getattr(obj, name)
+        if fine is not None and fine(v):
+            continue
+        p = value_problem(tp, rule, v)
         if p:
-            raise ParameterError(f"{what} {rule_of(f).key or f.name} {p}")
+            raise ParameterError(f"{what} {rule.key or name} {p}")
