@@ -1,8 +1,9 @@
 """The ``entrain`` command line: one function per command, ``build_parser`` wires them.
 
-Exit codes: 0 done (a fall or a divergence is a result), 2 bad input (``FILE:LINE: key.path:
-message``) or an output folder that holds something else, 130 interrupted (Ctrl-C, or
-SIGTERM: the partial results are kept and marked).
+Exit codes: 0 done (a fall or a divergence is a result), 1 a run failed (a bug: one line, the
+traceback in its run.json), 2 bad input (``FILE:LINE: key.path: message``) or an output folder
+that holds something else, 130 interrupted (Ctrl-C, or SIGTERM: the partial results are kept
+and marked).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import signal
 import sys
 
 EXIT_BAD_INPUT = 2
+EXIT_FAILED = 1
 EXIT_INTERRUPTED = 130
 
 
@@ -198,6 +200,12 @@ def _run(args) -> int:
     except KeyboardInterrupt:
         raise _Interrupted(f"{scn.name}: interrupted; the partial run is kept beside {out} (marked interrupted "
                            "in its run.json)") from None
+    except _Interrupted:
+        raise
+    except Exception as e:  # a bug of ours: one line here, the traceback in the run's run.json
+        print(f"entrain run: {scn.name} failed: {type(e).__name__}: {e} (the partial run, with the traceback "
+              f"in run.json, is kept beside {out})", file=sys.stderr)
+        return EXIT_FAILED
     for name, s in summary["walkers"].items():
         figs = (f"speed {s['speed']:.3f} m/s, stride {s['stride_length']:.3f} m / {s['stride_period']:.3f} s, "
                 f"{s['gait']}" if s["n_strides"] else "no complete stride")

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import shutil
 import tempfile
+import traceback
 from pathlib import Path
 
 from entrain.analysis import chaos, gait, perturbation, sync
@@ -94,7 +95,8 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print, fresh: 
         write_manifest(stage, "run", scn.name, what, "complete")
     except BaseException as e:
         status = "interrupted" if isinstance(e, KeyboardInterrupt) else "failed"
-        write_manifest(stage, "run", scn.name, what, status, error=f"{type(e).__name__}: {e}")
+        write_manifest(stage, "run", scn.name, what, status, error=f"{type(e).__name__}: {e}",
+                       traceback=traceback.format_exc())
         if out_dir.exists() and any(out_dir.iterdir()):
             stage.rename(out_dir.with_name(f"{out_dir.name}.{status}-{stage.name.rsplit('-', 1)[-1]}"))
         else:

@@ -27,7 +27,7 @@ from .continuation import continuation_header, run_continuation
 from .executors import run_points
 from .folders import claim, digest, write_manifest
 from .grid import assignment, completed, continuation_values, points
-from .results import RowsFile, encode, result_columns, status_counts
+from .results import RowsFile, encode, error_row, result_columns, status_counts
 from .run import simulate_scenario
 from .spec import Scenario, StridePhase, Sweep
 
@@ -95,13 +95,23 @@ def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: boo
     if progress:
         progress(done, len(grid))
     try:
-        strides = {i: reference_stride(base_scn, v.stride_phase) for i, v in enumerate(sw.vary) if v.stride_phase}
-        tasks = [(i, sw.base, assignment(sw, grid[i], strides)) for i in todo]
-        for i, res in run_points(tasks, workers=workers, dask=dask, address=address):
+        try:
+            strides = {i: reference_stride(base_scn, v.stride_phase) for i, v in enumerate(sw.vary)
+                       if v.stride_phase}
+        except Exception as e:  # no phase to set: every point is an error row, with the reason
+            failed = error_row(header, f"stride_phase: {type(e).__name__}: {e}")
+            results = ((i, failed) for i in todo)
+        else:
+            results = run_points([(i, sw.base, assignment(sw, grid[i], strides)) for i in todo],
+                                 workers=workers, dask=dask, address=address)
+        for i, res in results:
             rows.add(i, {**dict(zip(columns, grid[i])), **res})
             done += 1
             if progress:
                 progress(done, len(grid))
+    except KeyboardInterrupt:
+        write_manifest(out_dir, "sweep", sw.name, what, "interrupted", n_grid=len(grid), n_rows=len(rows.rows))
+        raise
     finally:
         rows.close()
     records = rows.records()
