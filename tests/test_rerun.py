@@ -9,8 +9,8 @@ import rerun.chunk as rc
 import yaml
 
 from entrain.recording import rerun as rec_rerun
-from entrain.scenarios.runner import run_scenario
-from entrain.scenarios.schema import parse_scenario
+from entrain.scenarios.run import run_scenario
+from entrain.scenarios.load import parse_scenario
 
 COUPLED = {"name": "c", "duration": 4.0, "output": {"log_rate": 50, "figures": False},
            "walkers": [{"name": "a"}, {"name": "b", "params": {"l1": 0.52, "l2": 0.624}, "start": {"x": -0.4}}],
