@@ -421,3 +421,95 @@ def write_recording(path: Path, name: str, runs, terrain, coupling_signals: dict
     finally:
         rec.close()
     return rec.recording_id
+
+
+# --- live viewing ----------------------------------------------------------------------------------
+def grpc_url(address: str) -> str:
+    """A viewer's gRPC address as Rerun wants it: ``9876``, ``host:9876`` or a full
+    ``rerun+http://host:9876/proxy`` URL. ValueError names what is wrong."""
+    a = str(address).strip()
+    if a.isdigit():
+        a = f"127.0.0.1:{a}"
+    if "://" not in a:
+        host, _, port = a.rpartition(":")
+        if not host or not port.isdigit() or not 0 < int(port) < 65536:
+            raise ValueError(f"--connect: {address!r} is not HOST:PORT, PORT or rerun+http://HOST:PORT/proxy")
+        a = f"rerun+http://{host}:{port}/proxy"
+    if not a.startswith(("rerun://", "rerun+http://", "rerun+https://")) or not a.endswith("/proxy"):
+        raise ValueError(f"--connect: {address!r} must be rerun+http://HOST:PORT/proxy (or HOST:PORT)")
+    return a
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class LiveViewers:
+    """The sinks for watching a run while it is made: ``view`` spawns the native viewer,
+    ``connect`` streams to a viewer or server already running, ``web_port`` starts a web
+    viewer (and its gRPC server) on 127.0.0.1 for machines without a display. The servers
+    this starts are ended by ``close`` (the spawned native viewer stays open)."""
+
+    def __init__(self, *, view: bool = False, connect: str | None = None, web_port: int | None = None):
+        import subprocess
+        import sys
+        import time
+
+        self.sinks, self.notes, self._procs = [], [], []
+        if connect:
+            self.sinks.append(rr.GrpcSink(grpc_url(connect)))
+        if view:
+            port = _free_port()
+            rr.spawn(port=port, connect=False, hide_welcome_screen=True)
+            self.sinks.append(rr.GrpcSink(f"rerun+http://127.0.0.1:{port}/proxy"))
+        if web_port is not None:
+            grpc_port = _free_port()
+            proc = subprocess.Popen([sys.executable, "-m", "rerun", "--serve-web", "--bind", "127.0.0.1",
+                                     "--web-viewer-port", str(web_port), "--port", str(grpc_port)],
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+            self._procs.append(proc)
+            for _ in range(100):  # the server listens within a second or two
+                if proc.poll() is not None:
+                    raise RuntimeError(f"the Rerun web viewer did not start (is port {web_port} free?)")
+                try:
+                    import socket
+
+                    socket.create_connection(("127.0.0.1", grpc_port), timeout=0.2).close()
+                    break
+                except OSError:
+                    time.sleep(0.1)
+            url = f"rerun+http://127.0.0.1:{grpc_port}/proxy"
+            self.sinks.append(rr.GrpcSink(url))
+            from urllib.parse import quote
+
+            self.web_url = f"http://127.0.0.1:{web_port}/?url={quote(url, safe='')}"
+            self.notes.append(f"web viewer: {self.web_url}  (remote machine: ssh -L {web_port}:127.0.0.1:{web_port} "
+                              f"-L {grpc_port}:127.0.0.1:{grpc_port} HOST)")
+
+    @property
+    def serving(self) -> bool:
+        return any(p.poll() is None for p in self._procs)
+
+    def wait(self) -> None:
+        """Keep the web viewer up until Ctrl-C (or its server ends)."""
+        try:
+            for p in self._procs:
+                p.wait()
+        except KeyboardInterrupt:
+            pass
+        finally:
+            self.close()
+
+    def close(self) -> None:
+        for p in self._procs:
+            if p.poll() is None:
+                p.terminate()
+                try:
+                    p.wait(5)
+                except Exception:
+                    p.kill()
+        self._procs = []

@@ -180,20 +180,40 @@ def _validate(args) -> int:
 def _run(args) -> int:
     from pathlib import Path
 
-    from .folders import FolderInUse
-    from .progress import Progress
-    from .run import run_scenario
-
     scn, err = _load(args.file)
     if err:
         return err
     out = Path(args.out) if args.out else Path("runs") / scn.name
+    live = None
+    if (args.view or args.connect or args.web is not None) and scn.kind != "sweep":
+        from entrain.recording.rerun import LiveViewers
+
+        try:
+            live = LiveViewers(view=args.view, connect=args.connect, web_port=args.web)
+        except (ValueError, RuntimeError) as e:
+            print(f"entrain run: {e}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        for note in live.notes:
+            print(note, file=sys.stderr)
+    try:
+        return _run_one(scn, out, args, live)
+    finally:
+        if live is not None:
+            live.close()  # the servers this run started end with it
+
+
+def _run_one(scn, out, args, live) -> int:
+    from .folders import FolderInUse
+    from .progress import Progress
+    from .run import run_scenario
+
     _note_first_compile("entrain.coupling", "system.simulate_coupled")
     try:
         if scn.kind == "sweep":
             return _run_sweep(scn, out, args)
         summary = run_scenario(scn, out, progress=Progress(scn.name, min_total=2.0),
-                               log=lambda m: print(m, file=sys.stderr), fresh=args.fresh)
+                               log=lambda m: print(m, file=sys.stderr), fresh=args.fresh,
+                               sinks=live.sinks if live else ())
     except FolderInUse as e:
         print(f"entrain run: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -211,6 +231,9 @@ def _run(args) -> int:
                 f"{s['gait']}" if s["n_strides"] else "no complete stride")
         print(f"{name}: {s['status']}" + (f" ({s['reason']})" if s["reason"] else "") + f" — {figs}")
     print(f"outputs in {out}/: " + ", ".join(summary["files"].values()) + ", summary.json")
+    if live is not None and live.serving:
+        print(f"the web viewer stays up at {live.web_url} — Ctrl-C to stop it", file=sys.stderr)
+        live.wait()
     return 0
 
 
@@ -276,6 +299,13 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--workers", type=int, help="sweeps: local worker processes (default: all cores)")
     r.add_argument("--dask", action="store_true", help="sweeps: run on a local Dask cluster")
     r.add_argument("--address", help="sweeps: run on the Dask scheduler at this address (tcp://host:8786)")
+    r.add_argument("--view", action="store_true", help="watch it live: spawn the Rerun viewer and stream to it "
+                                                     "(the .rrd is written as well)")
+    r.add_argument("--connect", metavar="ADDR", help="stream live to a Rerun viewer/server already running at "
+                                                     "ADDR (PORT, HOST:PORT or rerun+http://HOST:PORT/proxy)")
+    r.add_argument("--web", metavar="PORT", type=int, nargs="?", const=9090,
+                   help="no display: serve a web viewer on 127.0.0.1:PORT (default 9090) and stream to it; "
+                        "it stays up after the run until Ctrl-C")
     r.add_argument("--fresh", action="store_true",
                    help="the output folder holds other results: move them aside (to NAME.old-N) and start anew")
     r.set_defaults(func=_run)
