@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import signal
+from pathlib import Path
 import sys
 from typing import Iterable, Iterator
 
@@ -20,12 +21,19 @@ from .run import simulate_scenario
 from .spec import Scenario
 
 
-def run_point(base: dict, assignment: dict) -> dict:
+def run_point(base: dict, assignment: dict, record_to: str | None = None) -> dict:
     """Run one grid point (in a worker process) and return its result columns; any failure
-    is the row's status ``error`` with the message."""
+    is the row's status ``error`` with the message. ``record_to``: write the point's Rerun
+    recording there (.rrd)."""
     try:
         scn = point_scenario(base, assignment)
-        summary, _, _ = simulate_scenario(scn)
+        summary, runs, system = simulate_scenario(scn)
+        if record_to is not None:
+            from .outputs import RerunRecording, Run, open_recording
+
+            path = Path(record_to)
+            run = Run(scn, summary, runs, system, system.walkers[0].terrain, open_recording(scn, path))
+            RerunRecording().write(run, path.parent)
         return result_row(scn, summary)
     except Exception as e:  # a point that cannot run is a result, not the end of the sweep
         return error_row(result_columns(Scenario.model_validate(base)), f"{type(e).__name__}: {e}")
@@ -49,7 +57,7 @@ def _local(tasks, workers) -> Iterator[tuple[int, dict]]:
     pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init)
     finished = False
     try:
-        futures = {pool.submit(run_point, base, assign): i for i, base, assign in tasks}
+        futures = {pool.submit(run_point, *task[1:]): task[0] for task in tasks}
         for fut in as_completed(futures):
             yield futures[fut], fut.result()
         finished = True
@@ -77,7 +85,7 @@ def _dask(tasks, address, workers) -> Iterator[tuple[int, dict]]:
     else:
         client = Client(address)
     try:
-        futures = {client.submit(run_point, base, assign, pure=False): i for i, base, assign in tasks}
+        futures = {client.submit(run_point, *task[1:], pure=False): task[0] for task in tasks}
         for fut in as_completed(list(futures)):
             yield futures[fut], fut.result()
     finally:
@@ -88,7 +96,7 @@ def _dask(tasks, address, workers) -> Iterator[tuple[int, dict]]:
 
 def run_points(tasks: Iterable[tuple[int, dict, dict]], *, workers: int | None = None, dask: bool = False,
                address: str | None = None) -> Iterator[tuple[int, dict]]:
-    """(index, row) for each (index, base, assignment) task, as the runs finish."""
+    """(index, row) for each (index, base, assignment[, recording path]) task, as the runs finish."""
     tasks = list(tasks)
     if not tasks:
         return iter(())

@@ -64,6 +64,20 @@ def reference_stride(scn: Scenario, phase: StridePhase) -> tuple[float, float]:
     return float(td[0]), float(td[1] - td[0])
 
 
+def recording_of(sw: Sweep, out_dir: Path, index: int, point) -> list[str]:
+    """[the .rrd path of a grid point] when the base asks for recordings (``output: {rerun:
+    true}`` written in the base: a sweep records no point by default), else []. Named by the
+    point: recordings/0007_u0=5.6.rrd."""
+    import re
+
+    if (sw.base.get("output") or {}).get("rerun") is not True:
+        return []
+    label = "_".join(f"{v.column}={x:g}" if isinstance(x, float) else f"{v.column}={x}" for v, x in zip(sw.vary, point))
+    name = re.sub(r"[^A-Za-z0-9_.=+-]", "-", f"{index:04d}_{label}")[:120]
+    (out_dir / "recordings").mkdir(exist_ok=True)
+    return [str(out_dir / "recordings" / f"{name}.rrd")]
+
+
 def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: bool = False,
               address: str | None = None, progress=None, limit: int | None = None, fresh: bool = False) -> dict:
     """Run (or resume) a sweep, writing sweep.json, rows.csv and summary.json into out_dir.
@@ -102,8 +116,8 @@ def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: boo
             failed = error_row(header, f"stride_phase: {type(e).__name__}: {e}")
             results = ((i, failed) for i in todo)
         else:
-            results = run_points([(i, sw.base, assignment(sw, grid[i], strides)) for i in todo],
-                                 workers=workers, dask=dask, address=address)
+            results = run_points([(i, sw.base, assignment(sw, grid[i], strides), *recording_of(sw, out_dir, i, grid[i]))
+                                  for i in todo], workers=workers, dask=dask, address=address)
         for i, res in results:
             rows.add(i, {**dict(zip(columns, grid[i])), **res})
             done += 1

@@ -142,3 +142,22 @@ def test_walker_colours_are_distinct_and_readable_on_both_themes():
     assert len(set(colors)) == 4
     for c in colors:  # mid-luminance: neither lost on white nor on the dark theme's near-black
         assert 0.15 < luminance(c) < 0.6, c
+
+
+def test_a_sweep_records_each_point_when_its_base_asks(tmp_path):
+    from entrain.scenarios.sweep import run_sweep
+
+    base = {"name": "p", "duration": 1.5, "walkers": [{"name": "a"}],
+            "output": {"rerun": True, "figures": False, "log_rate": 50}}
+    sw = parse_scenario(yaml.safe_dump({"name": "s", "kind": "sweep", "base": base,
+                                        "vary": [{"path": "walkers.0.u0", "values": [5.4, 5.6]}]}))
+    summary = run_sweep(sw, tmp_path / "s", workers=1)
+    assert summary["complete"]
+    files = sorted(p.name for p in (tmp_path / "s" / "recordings").iterdir())
+    assert files == ["0000_walkers.0.u0=5.4.rrd", "0001_walkers.0.u0=5.6.rrd"]
+    ids = {rc.RrdReader(str(tmp_path / "s" / "recordings" / f)).recordings()[0].recording_id for f in files}
+    assert len(ids) == 2
+    quiet = parse_scenario(yaml.safe_dump({"name": "q", "kind": "sweep", "base": {**base, "output": {"figures": False}},
+                                           "vary": [{"path": "walkers.0.u0", "values": [5.5]}]}))
+    run_sweep(quiet, tmp_path / "q", workers=1)
+    assert not (tmp_path / "q" / "recordings").exists()  # a sweep records nothing unless asked
