@@ -30,11 +30,19 @@ def _coupled(n, duration):
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--rerun-only", action="store_true", help="only the Rerun logging overhead")
     args = ap.parse_args(argv)
+    rows = []
+    dur = 20.0
+    if not args.rerun_only:
+        _speeds(args, rows, dur)
+    _rerun_overhead(args, rows)
+    print_table(f"coupling benchmark — dt = 2.5e-4, {dur:g} s runs, median of {args.repeats}", rows, 14)
+
+
+def _speeds(args, rows, dur):
     _coupled(2, 0.1)
     run_lockstep([Walker()], 0.01)
-    dur = 20.0
-    rows = []
     t_one = median_seconds(lambda: Walker().run(dur), args.repeats)
     rows.append(("one walker, uncoupled", f"{dur / t_one:.0f} sim-s/s"))
     t_two_free = median_seconds(lambda: run_lockstep([Walker(name="a"), Walker(name="b")], dur), args.repeats)
@@ -45,6 +53,8 @@ def main(argv=None):
     t_four = median_seconds(lambda: _coupled(4, dur), args.repeats)
     rows.append(("four walkers, chain-coupled", f"{dur / t_four:.0f} sim-s/s"))
 
+
+def _rerun_overhead(args, rows):
     scn = load_scenario(ROOT / "scenarios" / "examples" / "side_by_side.yaml")
     scn.duration = 60.0
     scn.output.figures = False
@@ -63,7 +73,6 @@ def main(argv=None):
     rows.append(("side_by_side, 60 s, Rerun off", f"{t_off:.2f} s"))
     rows.append(("side_by_side, 60 s, Rerun on (log_rate 100 Hz)", f"{t_on:.2f} s"))
     rows.append(("Rerun logging overhead", f"{100 * (t_on / t_off - 1):+.1f} %"))
-    print_table(f"coupling benchmark — dt = 2.5e-4, {dur:g} s runs, median of {args.repeats}", rows, 14)
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@ the physics by ``control_period`` (default 10 ms = 40 RK4 steps); the built-in c
   relative to own (±10 m/s), [29:31] partner's contact flags, [31:33] seconds since the
   partner's last right / left touchdown (0..5, 5 if none). The partner of walker i is walker
   i + 1 (mod N).
+  ``OBS_NAMES`` names the 33 entries in this order (``OBS_LOW``/``OBS_HIGH`` are their bounds).
 **State** (``state()``): all agents' observations concatenated (for centralized critics).
 **Rewards** per step, weights in ``reward_weights`` (defaults): progress (1.0 per metre the hip
   moved forward), abreast (−1.0 per metre of |Δx| to the partner, per second), phase (0.5 ×
@@ -31,6 +32,12 @@ the physics by ``control_period`` (default 10 ms = 40 RK4 steps); the built-in c
 **Seeding**: ``reset(seed)`` draws, within ``randomize`` ranges (defaults below): each walker's
   start spread, its start offset behind walker_0, its leg-length scale and u0. Same seed, same
   episode. ``randomize=None`` keeps the given ``params``/``starts`` exactly.
+**Recording**: ``rerun_path="run.rrd"`` writes every episode as its own Rerun recording,
+  run-0001.rrd, run-0002.rrd, ... (each with a fresh recording id; open them together with
+  ``rerun run-*.rrd``); ``recorder`` takes any callable (episode number, [(agent, Trajectory)],
+  terrain, coupling signals) instead. ``render_fps`` is the control rate (100 at 10 ms).
+**First use**: the first ``reset()`` compiles the simulation kernel when it is not cached yet
+  (~30 s, said on stderr), so that no ``step()`` stalls.
 """
 
 from __future__ import annotations
@@ -44,11 +51,27 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils import wrappers
 from pettingzoo.utils.conversions import parallel_to_aec
 
+import numbers
+import sys
+from pathlib import Path
+
 from entrain.walkers import Start, Walker, WalkerParams
 
 from .system import CoupledSystem, Coupling
 
 N_OBS = 33
+OBS_NAMES = (("R thigh angle", "L thigh angle", "R shank angle", "L shank angle")  # x5, x8, x11, x14 − π/2 (rad)
+             + ("R thigh rate", "L thigh rate", "R shank rate", "L shank rate")  # rad/s
+             + ("R foot contact", "L foot contact")  # 0/1
+             + tuple(f"{side} {joint} {role} y{2 * k + r + 1}"  # neural outputs y1..y12
+                     for k, (side, joint) in enumerate([("R", "hip"), ("L", "hip"), ("R", "knee"), ("L", "knee"),
+                                                        ("R", "ankle"), ("L", "ankle")])
+                     for r, role in enumerate(("flexor", "extensor")))
+             + ("hip height", "hip vx", "hip vy")  # m above the floor, m/s
+             + ("partner dx", "partner dy", "partner dvx", "partner dvy")  # partner's hip relative to own (m, m/s)
+             + ("partner R contact", "partner L contact")
+             + ("s since partner R touchdown", "s since partner L touchdown"))  # 0..5 s
+assert len(OBS_NAMES) == N_OBS
 OBS_LOW = np.array([-math.pi] * 4 + [-30.0] * 4 + [0.0] * 2 + [0.0] * 12 + [-2.0] + [-10.0] * 2
                    + [-50.0] * 2 + [-10.0] * 2 + [0.0] * 2 + [0.0] * 2, dtype=np.float32)
 OBS_HIGH = np.array([math.pi] * 4 + [30.0] * 4 + [1.0] * 2 + [20.0] * 12 + [3.0] + [10.0] * 2
@@ -76,9 +99,27 @@ class EntrainEnv(ParallelEnv):
                  coupling: str | Coupling | None = "on", params: list[WalkerParams] | None = None,
                  starts: list[Start] | None = None, randomize: dict | None = DEFAULT_RANDOMIZE,
                  reward_weights: dict | None = None, terminate_on_fall: str = "all", dt: float = 2.5e-4,
-                 render_mode: str | None = None, rerun_path: str | None = None):
-        if n_walkers < 2:
-            raise ValueError(f"n_walkers must be >= 2, got {n_walkers}")
+                 render_mode: str | None = None, rerun_path: str | None = None, recorder=None):
+        if isinstance(n_walkers, bool) or not isinstance(n_walkers, numbers.Integral) or n_walkers < 2:
+            raise ValueError(f"n_walkers must be an integer >= 2, got {n_walkers!r}")
+        if isinstance(max_cycles, bool) or not isinstance(max_cycles, numbers.Integral) or max_cycles < 1:
+            raise ValueError(f"max_cycles must be an integer >= 1, got {max_cycles!r}")
+        for name, v in (("control_period", control_period), ("dt", dt)):
+            if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v) or v <= 0:
+                raise ValueError(f"{name} must be a positive finite number, got {v!r}")
+        for name, given in (("params", params), ("starts", starts)):
+            if given is not None and len(given) != n_walkers:
+                raise ValueError(f"{name} must have one entry per walker ({n_walkers}), got {len(given)}")
+        unknown = set(randomize or {}) - set(DEFAULT_RANDOMIZE)
+        if unknown:
+            raise ValueError(f"randomize: unknown keys {sorted(unknown)}; known: {sorted(DEFAULT_RANDOMIZE)}")
+        for k, w in (reward_weights or {}).items():
+            if isinstance(w, bool) or not isinstance(w, numbers.Real) or not math.isfinite(w):
+                raise ValueError(f"reward_weights[{k!r}] must be a finite number, got {w!r}")
+        if recorder is not None and rerun_path is not None:
+            raise ValueError("give rerun_path or recorder, not both")
+        if recorder is not None and not callable(recorder):
+            raise ValueError(f"recorder must be callable (episode, runs, terrain, coupling signals), got {recorder!r}")
         steps = control_period / dt
         if control_period <= 0 or abs(steps - round(steps)) > 1e-9:
             raise ValueError(f"control_period ({control_period}) must be a positive multiple of dt ({dt})")
@@ -97,6 +138,14 @@ class EntrainEnv(ParallelEnv):
         self.weights = {**DEFAULT_REWARDS, **(reward_weights or {})}
         self.terminate_on_fall = terminate_on_fall
         self.render_mode, self.rerun_path = render_mode, rerun_path
+        self.metadata = {**self.metadata, "render_fps": round(1.0 / control_period)}  # one frame per step
+        if rerun_path is not None:
+            from entrain.recording.rerun import EpisodeRecordings
+
+            recorder = EpisodeRecordings(rerun_path)
+        self.recorder = recorder
+        self.episode = 0  # episodes begun (reset calls)
+        self._recorded = True  # the current episode's recording is written (or there is none)
         self.possible_agents = [f"walker_{i}" for i in range(n_walkers)]
         self.agents: list[str] = []
         self._obs_space = spaces.Box(OBS_LOW, OBS_HIGH, dtype=np.float32)
@@ -113,6 +162,16 @@ class EntrainEnv(ParallelEnv):
 
     # --- episode ----------------------------------------------------------------------------
     def reset(self, seed=None, options=None):
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0):
+            raise ValueError(f"seed must be a non-negative integer or None, got {seed!r}")
+        if options is not None and not isinstance(options, dict):
+            raise ValueError(f"options must be a dict or None, got {type(options).__name__}")
+        if options:  # PettingZoo's API test passes {"options": 1} and requires reset to accept it
+            import warnings
+
+            warnings.warn(f"reset(options=...): unknown keys {sorted(map(str, options))} ignored; reset takes none "
+                          "(set randomize, params and starts on the environment)", stacklevel=2)
+        _warm_up(self.dt)
         if seed is not None:
             self._rng = np.random.default_rng(seed)
             for i, a in enumerate(self.possible_agents):
@@ -133,6 +192,8 @@ class EntrainEnv(ParallelEnv):
         self.system = CoupledSystem(walkers, self.coupling)
         self.agents = list(self.possible_agents)
         self.cycles = 0
+        self.episode += 1
+        self._recorded = False
         n = self.n_walkers
         self._ep = _Episode(np.full((n, 2), -1e9), np.full(n, np.nan), np.zeros(n, dtype=int))
         obs = self._observe()
@@ -141,6 +202,11 @@ class EntrainEnv(ParallelEnv):
     def step(self, actions):
         if not self.agents:
             raise RuntimeError("step() called on a finished episode; call reset()")
+        if not isinstance(actions, dict):
+            raise ValueError(f"actions must be a dict agent -> action, got {type(actions).__name__}")
+        unknown = [a for a in actions if a not in self.possible_agents]
+        if unknown:
+            raise ValueError(f"actions: unknown agent {unknown[0]!r}; agents are {self.possible_agents}")
         walkers = self.system.walkers
         x_before = np.array([w.state.y[0] for w in walkers])
         effort = np.zeros(self.n_walkers)
@@ -152,6 +218,12 @@ class EntrainEnv(ParallelEnv):
             if np.size(a) != 4:
                 raise ValueError(f"action of {self.possible_agents[i]} must be 4 numbers (hip, knee, ankle, "
                                  f"turn), got {np.size(a)}")
+            try:
+                a = np.asarray(a, dtype=float)
+            except (TypeError, ValueError):
+                raise ValueError(f"action of {self.possible_agents[i]} must be 4 numbers, got {a!r}") from None
+            if not np.isfinite(a).all():
+                raise ValueError(f"action of {self.possible_agents[i]} must be finite, got {a.ravel().tolist()}")
             hip, knee, ankle, turn = (min(max(float(v), ACT_BOUND[0]), ACT_BOUND[1]) for v in np.ravel(a))
             s = w.supraspinal
             s[0:4] = hip
@@ -260,16 +332,31 @@ class EntrainEnv(ParallelEnv):
         return render_rgb(self.system.walkers)
 
     def _write_recording(self):
-        if self.rerun_path and self.system is not None and self.cycles:
-            from entrain.recording.rerun import coupling_series, write_recording
-
+        """Hand the episode to the recorder once (at its end, or at reset/close if cut short)."""
+        if self.recorder is not None and self.system is not None and self.cycles and not self._recorded:
+            self._recorded = True
             runs = [(w.name, w.trajectory) for w in self.system.walkers]
-            write_recording(self.rerun_path, "episode", runs, self.system.walkers[0].terrain,
-                            coupling_series(self.system.signals))
+            self.recorder(self.episode, runs, self.system.walkers[0].terrain, self.system.signals)
 
     def close(self):
         self._write_recording()
-        self.rerun_path = None
+        self.recorder = None
+
+
+_WARM = set()  # dt values whose compiled code is loaded in this process
+
+
+def _warm_up(dt: float) -> None:
+    """Load (or, the first time on a machine, compile) the coupled kernel with a 2-step run, so
+    that the first step() does not stall; say so when it compiles."""
+    if dt in _WARM:
+        return
+    cache = Path(__file__).resolve().parent / "__pycache__"
+    if not list(cache.glob("system.simulate_coupled-*.nbi")):
+        print("entrain: compiling the simulation kernel (first use on this machine, ~30 s; later runs load it "
+              "from the cache)", file=sys.stderr, flush=True)
+    CoupledSystem([Walker(dt=dt, name="a"), Walker(dt=dt, start=Start(x=-0.4), name="b")], Coupling(start=0.0)).run(2 * dt)
+    _WARM.add(dt)
 
 
 def render_rgb(walkers, width=640, height=240) -> np.ndarray:

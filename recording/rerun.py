@@ -513,3 +513,18 @@ class LiveViewers:
                 except Exception:
                     p.kill()
         self._procs = []
+
+
+class EpisodeRecordings:
+    """The environment's recorder for ``rerun_path``: every episode its own recording, in its
+    own file: ``run.rrd`` -> run-0001.rrd, run-0002.rrd, ... (episode numbers from 1)."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+
+    def file_of(self, episode: int) -> Path:
+        return self.path.with_name(f"{self.path.stem}-{episode:04d}{self.path.suffix or '.rrd'}")
+
+    def __call__(self, episode: int, runs, terrain, coupling_signals=None) -> None:
+        write_recording(self.file_of(episode), f"episode {episode}", runs, terrain,
+                        coupling_series(coupling_signals) if coupling_signals else None)

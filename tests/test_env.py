@@ -105,17 +105,76 @@ def test_bad_arguments():
         entrain_env.parallel_env(n_walkers=1)
 
 
-def test_three_walkers_and_rerun_recording(tmp_path):
+def test_three_walkers_and_every_episode_recorded(tmp_path):
     import rerun.chunk as rc
 
     path = tmp_path / "episode.rrd"
     env = entrain_env.parallel_env(n_walkers=3, max_cycles=50, rerun_path=str(path))
-    env.reset(seed=1)
-    while env.agents:
-        env.step({a: np.zeros(4, dtype=np.float32) for a in env.agents})
+    for seed in (1, 2):
+        env.reset(seed=seed)
+        while env.agents:
+            env.step({a: np.zeros(4, dtype=np.float32) for a in env.agents})
+    env.reset(seed=3)
+    env.step({a: np.zeros(4, dtype=np.float32) for a in env.agents})
+    env.close()  # the third episode, cut short, is recorded too
     assert env.state().shape == (3 * entrain_env.N_OBS,)
-    ents = {c.entity_path for c in rc.RrdReader(str(path)).store().stream()}
-    assert {"/world/walker_2/trunk", "/signals/coupling/walker_0/pulse"} <= ents
+    files = sorted(p.name for p in tmp_path.iterdir())
+    assert files == ["episode-0001.rrd", "episode-0002.rrd", "episode-0003.rrd"]
+    ids = set()
+    for f in files:
+        reader = rc.RrdReader(str(tmp_path / f))
+        ids.add(reader.recordings()[0].recording_id)
+        ents = {c.entity_path for c in reader.stream()}
+        assert {"/world/walker_2/trunk", "/signals/coupling/walker_0/pulse", "/pairs/walker_0/walker_1/dx"} <= ents
+    assert len(ids) == 3
+
+
+def test_spaces_named_and_render_fps_is_the_control_rate():
+    assert len(entrain_env.OBS_NAMES) == entrain_env.N_OBS == entrain_env.OBS_LOW.size
+    assert entrain_env.OBS_NAMES[10] == "R hip flexor y1" and entrain_env.OBS_NAMES[22] == "hip height"
+    assert entrain_env.parallel_env().metadata["render_fps"] == 100
+    assert entrain_env.parallel_env(control_period=0.02).metadata["render_fps"] == 50
+
+
+@pytest.mark.parametrize("make, call, words", [
+    ({}, lambda e: e.step({"walker_0": np.array([np.nan, 0, 0, 0]), "walker_1": np.zeros(4)}),
+     "action of walker_0 must be finite"),
+    ({}, lambda e: e.step({"walker_0": np.array([np.inf, 0, 0, 0])}), "must be finite"),
+    ({}, lambda e: e.step({"walker_9": np.zeros(4)}), "unknown agent 'walker_9'"),
+    ({}, lambda e: e.step({"walker_0": ["a", "b", "c", "d"]}), "action of walker_0 must be 4 numbers"),
+    ({}, lambda e: e.step([np.zeros(4)] * 2), "actions must be a dict"),
+    ({}, lambda e: e.reset(seed=-1), "seed must be a non-negative integer"),
+    ({}, lambda e: e.reset(seed=1.5), "seed must be a non-negative integer"),
+    ({}, lambda e: e.reset(seed="7"), "seed must be a non-negative integer"),
+    ({}, lambda e: e.reset(options=[1]), "options must be a dict"),
+])
+def test_bad_input_is_a_value_error_naming_the_argument(make, call, words):
+    env = entrain_env.parallel_env(**make)
+    env.reset(seed=0)
+    with pytest.raises(ValueError) as e:
+        call(env)
+    assert words in str(e.value)
+
+
+def test_unknown_reset_options_are_named_in_a_warning():
+    env = entrain_env.parallel_env()
+    with pytest.warns(UserWarning, match="unknown keys"):
+        env.reset(seed=0, options={"level": 3})
+
+
+@pytest.mark.parametrize("kwargs, words", [
+    ({"n_walkers": 2.5}, "n_walkers must be an integer"),
+    ({"max_cycles": 0}, "max_cycles must be an integer >= 1"),
+    ({"dt": float("nan")}, "dt must be a positive finite number"),
+    ({"randomize": {"speed": (1, 2)}}, "randomize: unknown keys ['speed']"),
+    ({"reward_weights": {"progress": float("nan")}}, "reward_weights['progress'] must be a finite number"),
+    ({"params": [WalkerParams()]}, "params must have one entry per walker"),
+    ({"recorder": "file.rrd"}, "recorder must be callable"),
+])
+def test_bad_construction_is_a_value_error_naming_the_argument(kwargs, words):
+    with pytest.raises(ValueError) as e:
+        entrain_env.parallel_env(**kwargs)
+    assert words in str(e.value)
 
 
 def test_training_example_improves_synchronization():
