@@ -97,11 +97,10 @@ def pair_path(a: str, b: str) -> str:
 
 # --- blueprint ---------------------------------------------------------------------------------
 def _plot(duration=None, **kw) -> rrb.TimeSeriesView:
-    """A time-series view over the whole run whose time axis moves with every other one's
-    (zoom one, all follow)."""
+    """A time-series view showing the whole run (every plot the same time span, so they line up)."""
     span = None if not duration else rr.TimeRange(start=rr.TimeRangeBoundary.absolute(seconds=0.0),
                                                    end=rr.TimeRangeBoundary.absolute(seconds=float(duration)))
-    return rrb.TimeSeriesView(axis_x=rrb.TimeAxis(link="LinkToGlobal", view_range=span), **kw)
+    return rrb.TimeSeriesView(axis_x=rrb.TimeAxis(view_range=span), **kw)
 
 
 def blueprint(walker_names, coupled: bool = False, duration: float | None = None) -> rrb.Blueprint:
