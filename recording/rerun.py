@@ -330,9 +330,10 @@ class RunRecording:
         {walker: (start times, periods)}; both from the analysis layer."""
         rec = self.rec
         self.update(runs)
-        ends = [float(tr.q[:, 0].max()) for _, tr in runs if len(tr.t)]
-        if ends:  # the floor the walkers covered (the one drawn ahead for live viewing is a guess)
-            self._log_floor(min(float(tr.q[0, 0]) for _, tr in runs if len(tr.t)) - 2.0, max(ends) + 3.0)
+        hip_x = np.concatenate([tr.q[:, 0] for _, tr in runs if len(tr.t)] or [np.zeros(0)])
+        hip_x = hip_x[np.isfinite(hip_x)]  # a diverged walker's last samples are not numbers
+        if len(hip_x):  # the floor the walkers covered (the one drawn ahead for live viewing is a guess)
+            self._log_floor(float(hip_x.min()) - 2.0, float(hip_x.max()) + 3.0)
         for sig, (t, values, names) in (coupling_signals or {}).items():
             w = sig.split("/")[0]
             color = walker_color(self.names.index(w)) if w in self.names else None
@@ -349,8 +350,8 @@ class RunRecording:
             dx = [_held(trs[b].q[:, 0], 0, n) - _held(trs[a].q[:, 0], 0, n) for a, b in neighbour_pairs(self.names)]
             # each marker spans its plot's data (or a typical range when there is none yet)
             lo_hi = {"phase": (-180.0, 180.0), "dx": (-1.0, 1.0), "period": (0.8, 1.4)}
-            if dx and n:
-                lo_hi["dx"] = (float(np.min(dx)), float(np.max(dx)))
+            if dx and n and np.isfinite(dx).any():
+                lo_hi["dx"] = (float(np.nanmin(dx)), float(np.nanmax(dx)))
             if periods:
                 lo_hi["period"] = (float(np.nanmin(periods)), float(np.nanmax(periods)))
             for plot, (lo, hi) in lo_hi.items():
