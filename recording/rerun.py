@@ -377,7 +377,10 @@ class RunRecording:
         if self._closed:
             return
         self._closed = True
-        self.rec.flush()
+        try:
+            self.rec.flush()
+        except RuntimeError:  # a live viewer that went away: the file is written all the same
+            pass
         self.rec.disconnect()
         if self._tmp is not None and self._tmp.exists():
             os.replace(self._tmp, self.path)
@@ -440,6 +443,24 @@ def grpc_url(address: str) -> str:
     return a
 
 
+def _listening(url: str, timeout: float) -> bool:
+    """Whether something accepts connections at a rerun+http://HOST:PORT/proxy URL."""
+    import socket
+    import time
+    from urllib.parse import urlparse
+
+    u = urlparse(url.replace("rerun+", "", 1).replace("rerun://", "http://", 1))
+    end = time.time() + timeout
+    while True:
+        try:
+            socket.create_connection((u.hostname, u.port or 9876), timeout=0.5).close()
+            return True
+        except OSError:
+            if time.time() > end:
+                return False
+            time.sleep(0.2)
+
+
 def _free_port() -> int:
     import socket
 
@@ -461,11 +482,19 @@ class LiveViewers:
 
         self.sinks, self.notes, self._procs = [], [], []
         if connect:
-            self.sinks.append(rr.GrpcSink(grpc_url(connect)))
+            url = grpc_url(connect)
+            if not _listening(url, 3.0):
+                raise ValueError(f"--connect: no Rerun viewer or server answers at {url}")
+            self.sinks.append(rr.GrpcSink(url))
         if view:
             port = _free_port()
-            rr.spawn(port=port, connect=False, hide_welcome_screen=True)
-            self.sinks.append(rr.GrpcSink(f"rerun+http://127.0.0.1:{port}/proxy"))
+            # the native viewer, detached: it stays open after the run (as rerun's own spawn does)
+            subprocess.Popen([sys.executable, "-m", "rerun", "--port", str(port), "--expect-data-soon"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+            url = f"rerun+http://127.0.0.1:{port}/proxy"
+            if not _listening(url, 20.0):
+                raise RuntimeError("--view: the Rerun viewer did not start (no display here? use --web)")
+            self.sinks.append(rr.GrpcSink(url))
         if web_port is not None:
             grpc_port = _free_port()
             proc = subprocess.Popen([sys.executable, "-m", "rerun", "--serve-web", "--bind", "127.0.0.1",

@@ -31,7 +31,7 @@ SHOTS = [  # file, scenario, time cursor as a fraction of the run (None: where t
 def small_png(png: bytes, path: Path, width: int = 1200) -> None:
     img = Image.open(io.BytesIO(png)).convert("RGB")
     img = img.resize((width, round(img.height * width / img.width)), Image.LANCZOS)
-    img.quantize(colors=128, method=Image.Quantize.MEDIANCUT).save(path, optimize=True)
+    img.save(path, optimize=True)  # no palette: a quantized one shifts the walkers' colours
 
 
 def main(only=()):
