@@ -161,3 +161,30 @@ def test_a_sweep_records_each_point_when_its_base_asks(tmp_path):
                                            "vary": [{"path": "walkers.0.u0", "values": [5.5]}]}))
     run_sweep(quiet, tmp_path / "q", workers=1)
     assert not (tmp_path / "q" / "recordings").exists()  # a sweep records nothing unless asked
+
+
+def test_live_viewing_streams_and_still_writes_the_file(tmp_path):
+    """--web: a web viewer's gRPC server on 127.0.0.1 receives the run while the .rrd is
+    written; --connect to nothing is refused up front (exit 2), not a failed run."""
+    import socket
+
+    from entrain.recording.rerun import LiveViewers
+    from entrain.scenarios.cli import main
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    live = LiveViewers(web_port=port)
+    try:
+        assert live.serving and live.web_url.startswith(f"http://127.0.0.1:{port}/?url=rerun%2Bhttp")
+        scn = parse_scenario(yaml.safe_dump({**COUPLED, "duration": 2.0}))
+        run_scenario(scn, tmp_path / "live", log=lambda m: None, sinks=live.sinks)
+    finally:
+        live.close()
+    assert not live.serving
+    temporal, _ = _read(tmp_path / "live" / "c.rrd")
+    assert "/pairs/a/b/dx" in temporal and "/signals/b/torques" in temporal
+    (tmp_path / "x.yaml").write_text(yaml.safe_dump({**COUPLED, "name": "x"}))
+    assert main(["run", str(tmp_path / "x.yaml"), "--out", str(tmp_path / "x"), "--connect", "127.0.0.1:1"]) == 2
+    assert main(["run", str(tmp_path / "x.yaml"), "--out", str(tmp_path / "x"), "--connect", "no-port"]) == 2
+    assert not (tmp_path / "x").exists()  # refused before anything ran
