@@ -255,6 +255,16 @@ def _schema(args) -> int:
     return 0
 
 
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if not 1 <= n <= 4096:
+        raise argparse.ArgumentTypeError(f"must be between 1 and 4096, got {n}")
+    return n
+
+
 def build_parser() -> argparse.ArgumentParser:
     import entrain
     from entrain.walkers.params import Integration
@@ -273,7 +283,7 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="run a scenario file (or a shipped example by name) and write its outputs")
     r.add_argument("file", help="a scenario file, or the name of a shipped example (see `entrain examples`)")
     r.add_argument("--out", help="output folder (default runs/<name>/)")
-    r.add_argument("--workers", type=int, help="sweeps: local worker processes (default: all cores)")
+    r.add_argument("--workers", type=_positive_int, help="sweeps: local worker processes (default: all cores)")
     r.add_argument("--dask", action="store_true", help="sweeps: run on a local Dask cluster")
     r.add_argument("--address", help="sweeps: run on the Dask scheduler at this address (tcp://host:8786)")
     r.add_argument("--fresh", action="store_true",

@@ -155,6 +155,11 @@ def status_counts(records) -> dict:
 
 
 # --- the rows file --------------------------------------------------------------------------------
+def _no_follow(path, flags):
+    """Open without following a symlink at the last component (a planted link is an error)."""
+    return os.open(path, flags | os.O_NOFOLLOW, 0o644)
+
+
 def _line(fields: list[str]) -> str:
     buf = io.StringIO()
     csv.writer(buf, lineterminator="\n").writerow(fields)
@@ -174,6 +179,8 @@ class RowsFile:
         self.n_axes = 0
         self.rows: dict[int, list[str]] = {}
         rejected = []
+        if self.path.is_symlink():  # a planted link would have rows appended wherever it points
+            raise OSError(f"{self.path} is a symbolic link, not a rows file; move it away or rerun with --fresh")
         if self.path.exists():
             text = self.path.read_bytes().decode("utf-8", errors="replace")
             lines = text.splitlines(keepends=True)
@@ -186,13 +193,13 @@ class RowsFile:
                 else:
                     self.rows[int(row[0])] = row
         if rejected:
-            with open(self.path.with_name("rows.rejected.csv"), "a") as f:
+            with open(self.path.with_name("rows.rejected.csv"), "a", opener=_no_follow) as f:
                 f.writelines(rejected)
                 f.flush()
                 os.fsync(f.fileno())
         if rejected or not self.path.exists():
             self._rewrite()
-        self._f = open(self.path, "a", newline="")
+        self._f = open(self.path, "a", newline="", opener=_no_follow)
 
     def _check(self, fields: list[str]) -> str:
         return hashlib.sha256("\x1f".join([self.digest, *fields]).encode()).hexdigest()[:16]

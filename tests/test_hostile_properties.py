@@ -8,7 +8,6 @@ import re
 import tempfile
 from pathlib import Path
 
-import pytest
 import yaml
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
@@ -196,11 +195,11 @@ def test_generated_and_mutated_sweeps_meet_the_contract(data):
     _assert_contract(data)
 
 
-@pytest.mark.study
-@settings(max_examples=25, **SETTINGS)
+@settings(max_examples=40, **SETTINGS)
 @given(SCENARIOS)
 def test_accepted_generated_scenarios_run_to_a_summary(data):
-    scn = _assert_contract({**data, "duration": 0.05, "output": {"rerun": False, "figures": False}})
+    scn = _assert_contract({**data, "duration": 0.05, "output": {"rerun": False, "figures": False},
+                            "analysis": {"dynamics": False}})  # classification: minutes a walker
     assume(scn is not None)
     with tempfile.TemporaryDirectory() as d:
         summary = run_scenario(scn, Path(d) / "out", log=lambda m: None)
