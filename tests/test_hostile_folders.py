@@ -258,3 +258,29 @@ def test_ctrl_c_ends_with_one_line_and_130_and_workers_die_with_their_parent(tmp
     alive = [w for w in workers if Path(f"/proc/{w}").exists()
              and Path(f"/proc/{w}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"]
     assert workers and not alive
+
+
+def test_a_planted_rows_symlink_is_never_written_through(tmp_path):
+    out = tmp_path / "s"
+    run_sweep(_parse(_sweep()), out, workers=2, limit=1)
+    victim = tmp_path / "victim.csv"
+    victim.write_text("precious\n")
+    (out / "rows.csv").unlink()
+    (out / "rows.csv").symlink_to(victim)
+    with pytest.raises(OSError, match="symbolic link"):
+        run_sweep(_parse(_sweep()), out, workers=2)
+    assert victim.read_text() == "precious\n"
+
+
+def test_cli_fresh_moves_a_different_run_aside(tmp_path):
+    a, b = tmp_path / "a.yaml", tmp_path / "b.yaml"
+    a.write_text(yaml.safe_dump(SCN))
+    b.write_text(yaml.safe_dump({**SCN, "duration": 1.5}))
+    out = tmp_path / "w"
+    assert _entrain("run", str(a), "--out", str(out)).returncode == 0
+    first = (out / "summary.json").read_text()
+    proc = _entrain("run", str(b), "--out", str(out))
+    assert proc.returncode == 2 and "--fresh" in proc.stderr and str(out) in proc.stderr
+    assert _entrain("run", str(b), "--out", str(out), "--fresh").returncode == 0
+    assert (tmp_path / "w.old-1" / "summary.json").read_text() == first
+    assert json.loads((out / "summary.json").read_text())["duration"] == 1.5
