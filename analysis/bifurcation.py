@@ -19,12 +19,14 @@ def _f(x):
 
 
 def _going(records, pname, direction) -> str:
-    """"going up" or "going down": which way the parameter moved on that pass (a grid can
-    run downward, as when continuing u0 down from the walk)."""
+    """"going up" or "going down": which way the parameter actually moved on that pass (the
+    second pass of u0 5.5 → 8.2 → 3.0 goes down; a grid can also start downward, as when
+    continuing a wavelength down from 4.45 m). A pass of one value keeps its pass name."""
     xs = [_f(r[pname]) for r in records if r["direction"] == direction]
     xs = [x for x in xs if x is not None]
-    flip = len(xs) > 1 and xs[-1] < xs[0]
-    return ("going down" if flip else "going up") if direction == "up" else ("going up" if flip else "going down")
+    if len(xs) > 1 and xs[-1] != xs[0]:
+        return "going down" if xs[-1] < xs[0] else "going up"
+    return "going up" if direction == "up" else "going down"
 
 
 def headline(records, pname: str) -> dict:

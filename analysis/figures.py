@@ -54,7 +54,7 @@ def stick_strip(runs, path, t_from, t_to, every=0.1, terrain=None, title=""):
         ax.set_aspect("equal")
         ax.set_ylabel(f"{name}\ny (m)")
         ax.set_title(f"{name}: {tr.status}" + (f" at {tr.fall_time:.2f} s" if tr.fall_time else ""), fontsize=9, loc="left")
-    axes[-1, 0].set_xlabel("x (m)")
+    axes[-1, 0].set_xlabel("x (m)    (red: right leg, blue: left leg, dots: hip)")
     if title:
         fig.suptitle(title)
     return _save(fig, path)
@@ -133,14 +133,23 @@ def _edges(v):
     return np.r_[v[0] - (mid[0] - v[0]), mid, v[-1] + (v[-1] - mid[-1])]
 
 
+_MARKS = {  # how a true mark column is drawn on a map, strongest first
+    "sync.in_step": (dict(marker="o", color="white", mec="k", ms=7, ls="none"), "in step (|φ| ≤ 30°, |Δx| ≤ 0.2 m)"),
+    "sync.locked": (dict(marker="o", mfc="none", mec="white", mew=1.5, ms=7, ls="none"),
+                    "1:1 locked, not in step (another phase, or apart)"),
+}
+
+
 def outcome_map(records, xkey, ykey, value_key, path, title="", label=None, vmin=None, vmax=None,
                 mark_key=None):
     """A two-parameter sweep as a map: colour = ``value_key``, a cross where a walker fell, a
-    dot where ``mark_key`` is true (e.g. sync.locked)."""
+    marker where a ``mark_key`` column is true. ``mark_key`` is one column or several, strongest
+    first (e.g. ``("sync.in_step", "sync.locked")``: each cell shows the first that holds)."""
+    marks = [] if mark_key is None else [mark_key] if isinstance(mark_key, str) else list(mark_key)
     xs = sorted({float(r[xkey]) for r in records})
     ys = sorted({float(r[ykey]) for r in records})
     grid = np.full((len(ys), len(xs)), np.nan)
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, ax = plt.subplots(figsize=(7.5, 5.5))
     if len(xs) > 1 and xs[0] > 0 and xs[-1] / xs[0] >= 8:
         edges_x = np.exp(_edges(np.log(xs)))
     else:
@@ -154,18 +163,28 @@ def outcome_map(records, xkey, ykey, value_key, path, title="", label=None, vmin
         grid[i, j] = float(r[value_key]) if r[value_key] not in ("", None) else np.nan
     im = ax.pcolormesh(edges_x, edges_y, grid, vmin=vmin, vmax=vmax, cmap="viridis")
     fig.colorbar(im, ax=ax, label=label or value_key)
+    shown = set()
     for r in records:
         x, y = float(r[xkey]), float(r[ykey])
         if any(r[k] != "ok" for k in r if k.endswith("status")):
-            ax.plot(x, y, "x", color="red", ms=8)
-        elif mark_key and r[mark_key] == "True":
-            ax.plot(x, y, "o", color="white", ms=5, mec="k")
+            ax.plot(x, y, "x", color="red", ms=8, mew=2, label=None if "fell" in shown else "fell")
+            shown.add("fell")
+            continue
+        for k in marks:
+            if str(r.get(k)) == "True":
+                style, text = _MARKS.get(k, (dict(marker="o", color="white", mec="k", ms=5, ls="none"), k))
+                ax.plot(x, y, **style, label=None if k in shown else text)
+                shown.add(k)
+                break
     for vals, setter in ((xs, ax.set_xscale), (ys, ax.set_yscale)):
         if len(vals) > 1 and vals[0] > 0 and vals[-1] / vals[0] >= 8:  # wide positive range: log
             setter("log")
     ax.set_xlabel(xkey)
     ax.set_ylabel(ykey)
-    ax.set_title(title + ("  (o locked, x fell)" if mark_key else "  (x fell)"))
+    ax.set_title(title)
+    if shown:  # below the axes, where it hides no cell
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3,
+                  facecolor="0.55", framealpha=1.0)
     return _save(fig, path)
 
 

@@ -18,6 +18,13 @@ from . import gait
 LOCK_PLV = 0.95
 LOCK_PERIOD_RATIO = 0.005
 LOCK_DRIFT = 0.5  # degrees per stride
+# "Walking in step side by side" (the paper's §6-6 criterion) asks more than a 1:1 lock: the same
+# leg down together and the hips level. A lock at any phase is not in step (legs 15% longer
+# lock 1:1 at PLV 1.000 but 104 deg apart). In step: locked, the circular mean within 30 deg of
+# 0 (a twelfth of the stride, the band fraction_near uses for in-phase) and the late |dx| at most
+# 0.2 m (about a seventh of the 1.48 m stride: a hand's reach at the hip).
+IN_STEP_PHASE = 30.0  # degrees
+ABREAST_DX = 0.2  # m
 
 
 def touchdowns(tr, foot=0):
@@ -88,9 +95,10 @@ def _hip_x_common(tr_a, tr_b):
 
 def pair_sync(tr_a, tr_b, t_from=None, t_to=None) -> dict:
     """The ``sync`` block of summary.json for walkers a and b over [t_from, t_to] (default:
-    the second half). ``locked`` (a 1:1 phase lock): phase-locking value ≥ 0.95, stride-period
-    ratio within 0.5% of 1 and relative phase drifting by at most 0.5° per stride;
-    ``dx_max_late`` says whether they are also abreast."""
+    the second half). ``locked`` (a 1:1 phase lock at any phase): phase-locking value ≥ 0.95,
+    stride-period ratio within 0.5% of 1 and relative phase drifting by at most 0.5° per stride.
+    ``in_step`` (walking in step side by side, the paper's criterion): locked, the relative
+    phase within ±30° of in-phase and the late |Δx| at most 0.2 m."""
     t, dx = _hip_x_common(tr_a, tr_b)
     t_to = float(t[-1]) if t_to is None else t_to
     t_from = 0.5 * t_to if t_from is None else t_from
@@ -105,9 +113,11 @@ def pair_sync(tr_a, tr_b, t_from=None, t_to=None) -> dict:
     drift = phase_drift(phases[sel])
     locked = bool(plv >= LOCK_PLV and abs(ratio - 1.0) <= LOCK_PERIOD_RATIO and abs(drift) <= LOCK_DRIFT)
     bouts = locked_bouts(phases[sel])
+    dx_late = float(np.abs(dx[late]).max()) if late.any() else math.nan
+    in_step = bool(locked and abs(mean) <= IN_STEP_PHASE and dx_late <= ABREAST_DX)
     return {
         "dx_final": float(dx[-1]) if len(dx) else math.nan,
-        "dx_max_late": float(np.abs(dx[late]).max()) if late.any() else math.nan,
+        "dx_max_late": dx_late,
         "period_ratio": ratio,
         "relative_phase_deg": mean,
         "phase_spread_deg": std,
@@ -118,4 +128,5 @@ def pair_sync(tr_a, tr_b, t_from=None, t_to=None) -> dict:
         "longest_locked_bout": int(max(bouts)) if bouts else 0,
         "n_phases": int(sel.sum()),
         "locked": locked,
+        "in_step": in_step,
     }

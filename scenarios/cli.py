@@ -211,6 +211,20 @@ def _schema(args) -> int:
     return 0
 
 
+def _reproduce(args) -> int:
+    from pathlib import Path
+
+    from .reproduce import ReproduceError, reproduce
+
+    out = Path(args.out) if args.out else Path("runs") / ("reproduce_quick" if args.quick else "reproduce")
+    try:
+        reproduce(out, quick=args.quick, log=lambda m: print(m, flush=True), workers=args.workers)
+    except ReproduceError as e:
+        print(f"entrain reproduce: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     import entrain
 
@@ -237,6 +251,11 @@ def build_parser() -> argparse.ArgumentParser:
     v.set_defaults(func=_validate)
     e = sub.add_parser("examples", help="list the shipped scenarios: name, estimated run time, what each shows")
     e.set_defaults(func=_examples)
+    p = sub.add_parser("reproduce", help="run the paper's studies and write a report, one row per claim")
+    p.add_argument("--quick", action="store_true", help="short versions (a few minutes; what CI runs)")
+    p.add_argument("--out", help="output folder (default runs/reproduce/ or runs/reproduce_quick/)")
+    p.add_argument("--workers", type=int, help="sweeps: local worker processes (default: all cores)")
+    p.set_defaults(func=_reproduce)
     s = sub.add_parser("schema", help="print the JSON schema of scenario files")
     s.set_defaults(func=_schema)
     return ap

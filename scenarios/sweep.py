@@ -32,7 +32,7 @@ GAIT_KEYS = ("status", "fall_time", "speed", "stride_length", "stride_period", "
 RECOVERY_KEYS = ("recovered", "steps_to_recover", "recovery_time", "max_step_deviation", "steps_after")
 DYNAMICS_KEYS = ("gait_class", "period", "lyapunov_per_s", "leading_multiplier")  # with analysis.dynamics
 STEPS_KEPT = 15  # relative step lengths after a push kept per row (for the recovery plot)
-SYNC_KEYS = ("locked", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
+SYNC_KEYS = ("locked", "in_step", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
 
 
 class StridePhase(Strict):
@@ -422,6 +422,7 @@ def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: boo
                "status_counts": _status_counts(records)}
     if "sync.locked" in header:
         summary["locked_fraction"] = float(np.mean([r["sync.locked"] == "True" for r in records])) if records else None
+        summary["in_step_fraction"] = float(np.mean([r["sync.in_step"] == "True" for r in records])) if records else None
     if summary["complete"] and records:
         summary["figure"] = _sweep_figure(sw, columns, header, records, out_dir)
     atomic_write_json(out_dir / "summary.json", summary)
@@ -434,7 +435,7 @@ def _sweep_figure(sw, columns, header, records, out_dir):
 
     if len(columns) == 2:
         if "sync.plv" in header:
-            key, label, lim, mark = "sync.plv", "phase-locking value", (0, 1), "sync.locked"
+            key, label, lim, mark = "sync.plv", "phase-locking value", (0, 1), ("sync.in_step", "sync.locked")
         elif "recovery_time" in header:
             key, label, lim, mark = "recovery_time", "recovery time (s)", (None, None), None
         else:

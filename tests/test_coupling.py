@@ -49,7 +49,7 @@ def test_both_mechanisms_lock_side_by_side_within_15s(kind, lead):
     assert abs(s["period_ratio"] - 1) < 0.005
     assert s["plv"] > 0.95
     assert abs(np.radians(s["relative_phase_deg"])) < 0.3
-    assert s["locked"]
+    assert s["locked"] and s["in_step"]
     sig = system.signals["b"]
     assert sig[:, 1].max() > 0 and np.abs(sig[:, 2]).max() > 0  # pulses and u0 adjustment recorded
 
@@ -59,6 +59,7 @@ def test_pulse_alone_locks_phase_but_drifts_apart():
     s = sync.pair_sync(ta, tb, t_from=SWITCH_ON + 15.0)
     assert s["locked"] and abs(s["relative_phase_deg"]) < 20
     assert s["dx_max_late"] > 0.5
+    assert not s["in_step"]  # in phase but not abreast
 
 
 def test_tonic_alone_holds_position_at_another_phase():
@@ -66,6 +67,7 @@ def test_tonic_alone_holds_position_at_another_phase():
     s = sync.pair_sync(ta, tb, t_from=SWITCH_ON + 15.0)
     assert s["dx_max_late"] < 0.1
     assert abs(s["relative_phase_deg"]) > 45
+    assert not s["in_step"]  # abreast, perhaps locked, but not in phase
 
 
 def test_identical_uncoupled_walkers_stay_identical():

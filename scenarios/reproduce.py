@@ -1,0 +1,626 @@
+"""``entrain reproduce``: the paper's studies, run from the shipped scenarios, and one report
+row per claim of the paper, judged by the paper's own criterion.
+
+Each study is a shipped example with a few fields changed (shorter grids for ``--quick``);
+each claim reads the outputs of one or more studies and says what entrain measures and
+whether it agrees with what the paper shows. Studies run through ``entrain run`` into
+``OUT/<study>/`` and are skipped when their outputs are complete, so an interrupted run
+resumes where it stopped (a sweep resumes row by row). The report is ``OUT/report.md``, with
+the figures it shows copied to ``OUT/figures/``: the pair is self-contained.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import json
+import math
+import shutil
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import yaml
+
+EXAMPLES = Path(__file__).resolve().parent / "examples"
+
+
+@dataclass(frozen=True)
+class Study:
+    """A shipped example (``source``) with fields set by dotted path; ``quick`` and ``full``
+    say what changes in each mode (``None``: the study is not run in that mode)."""
+
+    name: str
+    source: str
+    quick: dict | None = field(default_factory=dict)
+    full: dict | None = field(default_factory=dict)
+    estimate_s: tuple[float, float] = (5.0, 5.0)  # wall seconds on 2 cores (quick, full), measured
+
+    def scenario(self, quick: bool) -> dict | None:
+        changes = self.quick if quick else self.full
+        if changes is None:
+            return None
+        data = yaml.safe_load((EXAMPLES / f"{self.source}.yaml").read_text())
+        for path, value in changes.items():
+            _set(data, path, value)
+        return data
+
+
+def _set(data, path: str, value):
+    keys = path.split(".")
+    node = data
+    for k in keys[:-1]:
+        node = node[int(k)] if isinstance(node, list) else node.setdefault(k, {})
+    last = keys[-1]
+    if isinstance(node, list):
+        node[int(last)] = value
+    else:
+        node[last] = value
+
+
+NO_RERUN = {"output.rerun": False}
+LONG = {"analysis.dynamics": False, "duration": 235.0, "analysis.start": 120.0}
+
+STUDIES = [
+    # located contact events: exact stride lengths (on the step grid they scatter by ~1 mm)
+    Study("walk", "flat_walk", {"integration.locate_events": True}, {"integration.locate_events": True}, (3, 3)),
+    Study("push_swing", "push_swing_leg", NO_RERUN, NO_RERUN, (3, 3)),
+    Study("push_trunk", "push_trunk", NO_RERUN, NO_RERUN, (3, 3)),
+    Study("push_large", "push_trunk", {**NO_RERUN, "name": "push_large", "perturbations.0.force": [700.0, 0.0]},
+          {**NO_RERUN, "name": "push_large", "perturbations.0.force": [700.0, 0.0]}, (3, 3)),
+    Study("slopes", "slope_sweep_enter",
+          {"vary.0": {"path": "terrain.grade",
+                                        "values": [-0.16, -0.15, -0.14, -0.13, -0.12, 0.0, 0.04, 0.05, 0.06, 0.10]}},
+          {}, (15, 40)),
+    Study("slope_drive", "slope_drive_map",
+          {"vary.0": {"path": "terrain.grade", "values": [0.06, 0.08, 0.10]},
+           "vary.1": {"path": "schedule.0.set.u0", "label": "u0", "values": [5.5, 6.5, 7.5]}},
+          {}, (15, 120)),
+    Study("uphill_downhill", "uphill_downhill", NO_RERUN, NO_RERUN, (3, 3)),
+    Study("sinusoid", "sinusoid_map",
+          {"vary.0": {"path": "terrain.wavelength", "values": [1.0, 1.25, 1.48, 1.6, 2.0, 6.0]},
+           "vary.1": {"path": "terrain.amplitude", "values": [0.01]}},
+          {}, (10, 90)),
+    Study("bumps", "bumps_sweep",
+          {"vary.0": {"path": "terrain.height", "values": [0.02]},
+           "vary.1": {"path": "terrain.width", "values": [0.25, 1.0]}},
+          {}, (15, 120)),
+    Study("u0", "u0_hysteresis", {}, {}, (20, 20)),
+    Study("running", "running", NO_RERUN, NO_RERUN, (3, 3)),
+    Study("running_8_3", "flat_walk", {**NO_RERUN, "name": "running_8_3", "duration": 10.0, "walkers.0.u0": 8.3},
+          {**NO_RERUN, "name": "running_8_3", "duration": 10.0, "walkers.0.u0": 8.3}, (2, 2)),
+    # --quick: no classification, but the run as long as the classification's own continuation
+    # (100 s + 20 s transient + 100 strides) and its recurrence test on the last 100 strides
+    Study("period2", "chaos_period2", {**NO_RERUN, **LONG}, NO_RERUN, (10, 150)),
+    Study("period3", "sinusoid_period3", {**NO_RERUN, **LONG}, NO_RERUN, (10, 150)),
+    Study("chaotic", "sinusoid_chaotic", {**NO_RERUN, **LONG}, NO_RERUN, (10, 150)),
+    Study("resonance", "bifurcation_resonance", None, {}, (0, 120)),
+    Study("pair_uncoupled", "side_by_side", {**NO_RERUN, "name": "pair_uncoupled", "coupling": None},
+          {**NO_RERUN, "name": "pair_uncoupled", "coupling": None}, (5, 5)),
+    Study("pair", "side_by_side", {}, {}, (8, 8)),
+    Study("entrainment_map", "entrainment_map",
+          {"vary.0.values": [1.0, 1.04, 1.10, 1.16, 1.20], "vary.1.values": [0.0, 0.25, 0.5, 1.0]},
+          {}, (40, 200)),
+]
+
+
+# --- reading a study's outputs ------------------------------------------------------------------
+def _f(x):
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
+
+
+class Outputs:
+    """What one study folder holds: summary.json, rows.csv, strides.csv, figures."""
+
+    def __init__(self, folder: Path):
+        self.folder = folder
+
+    @property
+    def summary(self) -> dict:
+        return json.loads((self.folder / "summary.json").read_text())
+
+    def rows(self) -> list[dict]:
+        with open(self.folder / "rows.csv", newline="") as f:
+            return list(csv.DictReader(f))
+
+    def strides(self, walker="a", foot="right", t_from=0.0) -> list[dict]:
+        with open(self.folder / "strides.csv", newline="") as f:
+            return [r for r in csv.DictReader(f)
+                    if r["walker"] == walker and r["foot"] == foot and float(r["start_time"]) >= t_from]
+
+    def walker(self, name="a") -> dict:
+        return self.summary["walkers"][name]
+
+    def figure(self, name) -> Path | None:
+        p = self.folder / name
+        return p if p.exists() else None
+
+
+@dataclass
+class Verdict:
+    entrain: str
+    verdict: str  # "agrees", "partly", "differs", "extends" (no figure in the paper to compare)
+    reason: str = ""
+    figures: list = field(default_factory=list)  # (study, file name)
+
+
+@dataclass(frozen=True)
+class Claim:
+    key: str
+    section: str  # where in the paper
+    paper: str  # what the paper shows
+    paper_figure: str  # the paper's figure, described
+    studies: tuple[str, ...]
+    judge: Callable[..., Verdict]
+
+
+# --- the claims ---------------------------------------------------------------------------------
+def _walk(o: Outputs) -> Verdict:
+    s = o.walker()
+    st = sorted(o.strides(foot="right") + o.strides(foot="left"), key=lambda r: float(r["start_time"]))
+    L = [float(r["length"]) for r in st]
+    T = [float(r["period"]) for r in st]
+    L0, T0 = sum(L[-6:]) / 6, sum(T[-6:]) / 6
+    k = len(st)
+    while k > 0 and abs(L[k - 1] / L0 - 1) <= 0.03 and abs(T[k - 1] / T0 - 1) <= 0.03:
+        k -= 1
+    ok = s["status"] == "ok" and s["gait"] == "walk" and s["double_support"] > 0 and s["flight"] == 0
+    text = (f"walks 30 s: {s['speed']:.3f} m/s, stride {s['stride_length']:.3f} m / {s['stride_period']:.3f} s, "
+            f"duty factor {s['duty_factor']:.3f}, double support {100 * s['double_support']:.1f}% of the stride, "
+            f"no flight; every stride from the {_ordinal(k + 1)} on (both feet in time order) within 3% "
+            f"of the steady one")
+    return Verdict(text, "agrees" if ok and k <= 6 else "differs", "" if ok else "not a walk",
+                   [("walk", "sticks.png"), ("walk", "steps_a.png")])
+
+
+def _ordinal(n):
+    return f"{n}{'th' if 10 <= n % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(n % 10, 'th')}"
+
+
+def _limit_cycle(o: Outputs) -> Verdict:
+    L = [float(r["length"]) for r in o.strides(t_from=15.0)]
+    spread = (max(L) - min(L)) / (sum(L) / len(L))
+    return Verdict(f"over the last 15 s ({len(L)} strides) the stride length varies by {spread:.1e} of its mean: "
+                   "every portrait closes on one orbit", "agrees" if spread < 1e-3 else "differs", "",
+                   [("walk", "limit_cycle_a.png")])
+
+
+def _recovery_text(rec, T):
+    if not rec.get("recovered"):
+        return "not recovered"
+    return (f"recovered in {rec['steps_to_recover']} steps, {rec['recovery_time']:.2f} s "
+            f"({rec['recovery_time'] / T:.1f} stride periods; every later step within 5% of the steady one)")
+
+
+def _push_swing(o: Outputs) -> Verdict:
+    s = o.walker()
+    rec = s.get("recovery", {})
+    ok = s["status"] == "ok" and rec.get("recovered")
+    T = s["stride_period"] or 1.12
+    quick = ok and rec["recovery_time"] <= 1.5 * T
+    text = (f"{s['status']}; largest step change {100 * (rec.get('max_step_deviation') or 0):.0f}%; "
+            + _recovery_text(rec, T))
+    reason = "" if quick else ("recovery judged by a 5% band on step length and time, stricter than the "
+                               "paper's look at the stick figures" if ok else "")
+    return Verdict(text, "agrees" if quick else "partly" if ok else "differs", reason,
+                   [("push_swing", "sticks.png"), ("push_swing", "steps_a.png")])
+
+
+def _push_trunk(o: Outputs) -> Verdict:
+    s = o.walker()
+    rec = s.get("recovery", {})
+    after = rec.get("steps_after") or []
+    T = s["stride_period"] or 1.12
+    shape = len(after) >= 3 and after[1] > 1.05 and after[2] < 0.95
+    ok = s["status"] == "ok" and rec.get("recovered")
+    steps = ", ".join(f"{v:.2f}" for v in after[:5])
+    text = f"{s['status']}; steps after the push / steady step: {steps}; " + _recovery_text(rec, T)
+    back = ok and rec["recovery_time"] <= 5.0 * T
+    verdict = "agrees" if shape and back else "partly" if ok else "differs"
+    reason = "" if shape else "the step lengths after the push do not follow the longer-then-shorter order"
+    return Verdict(text, verdict, reason, [("push_trunk", "steps_a.png"), ("push_trunk", "sticks.png")])
+
+
+def _push_large(o: Outputs) -> Verdict:
+    s = o.walker()
+    fell = s["status"] == "fell"
+    return Verdict(f"700 N for 0.2 s on the trunk: {s['status']}" + (f" ({s['reason']})" if s.get("reason") else ""),
+                   "agrees" if fell else "differs", "", [("push_large", "sticks.png")])
+
+
+def _walkable_range(rows, key):
+    ok = sorted(_f(r[key]) for r in rows if r["status"] == "ok")
+    bad = sorted(_f(r[key]) for r in rows if r["status"] != "ok")
+    below = [b for b in bad if b < 0]
+    above = [b for b in bad if b > 0]
+    lo = min((v for v in ok if not below or v > max(below)), default=None)
+    hi = max((v for v in ok if not above or v < min(above)), default=None)
+    return lo, hi, bad
+
+
+def _pct(v):
+    return f"{100 * v:+.0f}%"
+
+
+def _slopes(o: Outputs, drive: Outputs) -> Verdict:
+    lo, hi, bad = _walkable_range(o.rows(), "terrain.grade")
+    tried = sorted(_f(r["terrain.grade"]) for r in o.rows())
+    text = (f"u0 5.5, entered from flat ground: walkable from {_pct(lo)} to {_pct(hi)} "
+            f"(grades tried {_pct(tried[0])} to {_pct(tried[-1])}; falls at {', '.join(_pct(b) for b in bad) or 'none'})")
+    drv = drive.rows()
+    steep = sorted((_f(r["u0"]), _f(r["terrain.grade"])) for r in drv if r["status"] == "ok" and _f(r["terrain.grade"]) >= 0.06)
+    by_u0 = {}
+    for u0, g in steep:
+        by_u0[u0] = max(g, by_u0.get(u0, g))
+    text += "; with more tonic drive (ramped before the slope) the steepest uphill walked: " + ", ".join(
+        f"u0 {u0:g}: {_pct(g)}" for u0, g in sorted(by_u0.items())) if by_u0 else ""
+    agrees = lo is not None and hi is not None and lo <= -0.15 and hi >= 0.10
+    return Verdict(text, "agrees" if agrees else "partly",
+                   "the downhill and uphill limits are narrower at the published u0 = 5.5; the paper does not "
+                   "state u0 on slopes, and the uphill limit rises with it", [("slopes", "profile.png"),
+                                                                              ("slope_drive", "map.png")])
+
+
+def _uphill_downhill(o: Outputs) -> Verdict:
+    s = o.walker()
+    return Verdict(f"a 5% rise over 10 m and a 5% descent: {s['status']}, {s['speed']:.2f} m/s on the flat after",
+                   "agrees" if s["status"] == "ok" else "differs", "", [("uphill_downhill", "sticks.png")])
+
+
+def _sinusoid(o: Outputs) -> Verdict:
+    rows = o.rows()
+    amp = sorted({_f(r["terrain.amplitude"]) for r in rows})[0]
+    at = [r for r in rows if _f(r["terrain.amplitude"]) == amp]
+    fell = sorted(_f(r["terrain.wavelength"]) for r in at if r["status"] != "ok")
+    ok = sorted(_f(r["terrain.wavelength"]) for r in at if r["status"] == "ok")
+    stride = 1.48
+    near = [w for w in fell if abs(w / stride - 1) <= 0.2]
+    long_ok = all(w in ok for w in (_f(r["terrain.wavelength"]) for r in at) if w >= 2 * stride)
+    text = (f"amplitude {100 * amp:g} cm: falls at wavelengths {', '.join(f'{w:g}' for w in fell) or 'none'} m, "
+            f"walks at {', '.join(f'{w:g}' for w in ok)} m (stride 1.48 m)")
+    equal_falls = stride in fell
+    verdict = "agrees" if near and long_ok and not equal_falls else "partly" if near and long_ok else "differs"
+    reason = "it also falls when the wavelength equals the stride, where the paper says it walks" if equal_falls else ""
+    return Verdict(text, verdict, reason, [("sinusoid", "map.png")])
+
+
+def _bumps(o: Outputs) -> Verdict:
+    rows = o.rows()
+    surv = {}
+    for r in rows:
+        key = (_f(r["terrain.height"]), _f(r["terrain.width"]))
+        surv.setdefault(key, []).append(r["status"] == "ok")
+    parts, ordered, strict = [], True, False
+    for h in sorted({k[0] for k in surv}):
+        widths = sorted(w for (hh, w) in surv if hh == h)
+        frac = [sum(surv[(h, w)]) / len(surv[(h, w)]) for w in widths]
+        n = len(surv[(h, widths[0])])
+        parts.append(f"bumps up to {100 * h:g} cm: " + ", ".join(
+            f"{w:g} m wide {round(fr * n)}/{n} survive" for w, fr in zip(widths, frac)))
+        ordered &= all(a <= b for a, b in zip(frac, frac[1:]))
+        strict |= frac[0] < frac[-1]
+    verdict = "agrees" if ordered and strict else "partly" if ordered else "differs"
+    return Verdict("; ".join(parts), verdict, "" if strict else "no difference between the widths tried",
+                   [("bumps", "map.png")])
+
+
+def _u0_trend(o: Outputs) -> Verdict:
+    rows = [r for r in o.rows() if r["direction"] == "up" and r["status"] == "ok" and r["gait"] == "walk"]
+    u = [_f(r["u0"]) for r in rows]
+    L = [_f(r["stride_length"]) for r in rows]
+    T = [_f(r["stride_period"]) for r in rows]
+    V = [_f(r["speed"]) for r in rows]
+    rising = all(b >= a - 0.005 for a, b in zip(L, L[1:]))
+    falling = all(b <= a + 0.005 for a, b in zip(T, T[1:]))
+    text = (f"walking, u0 {u[0]:g} → {u[-1]:g}: stride {L[0]:.2f} → {L[-1]:.2f} m, period {T[0]:.2f} → "
+            f"{T[-1]:.2f} s, speed {V[0]:.2f} → {V[-1]:.2f} m/s")
+    return Verdict(text, "agrees" if rising and falling else "partly",
+                   "" if rising and falling else "not monotonic over every 0.1 step", [("u0", "bifurcation.png")])
+
+
+def _hysteresis(o: Outputs) -> Verdict:
+    s = o.summary
+    w2r, r2w, co = s.get("walk_to_run_u0"), s.get("run_to_walk_u0"), s.get("coexistence_u0")
+    text = (f"walk → run at u0 = {w2r} going up, run → walk at {r2w} going down; both gaits held for "
+            f"{co[0]:g}–{co[1]:g} (0.1 steps, {s['hold']:g} s holds); walking down to {s.get('walk_min_u0')}"
+            if w2r and r2w and co else f"transitions not found: {w2r}, {r2w}")
+    close = bool(w2r and r2w and abs(w2r - 8.0) <= 0.3 and abs(r2w - 6.8) <= 0.35)
+    return Verdict(text, "agrees" if close else "partly" if (w2r and r2w) else "differs",
+                   "" if close else "thresholds off by more than 0.3", [("u0", "bifurcation.png")])
+
+
+def _running(o: Outputs, rest: Outputs) -> Verdict:
+    s, r = o.walker(), rest.walker()
+    text = (f"u0 ramped 5.5 → 8.0: {s['gait']}, flight {100 * s['flight']:.0f}% of the stride, {s['speed']:.2f} m/s, "
+            f"stride {s['stride_length']:.2f} m; u0 8.3 from rest: {r['status']}"
+            + (f" ({r['reason']})" if r.get("reason") else ""))
+    runs = s["status"] == "ok" and s["gait"] == "run"
+    return Verdict(text, "agrees" if runs and r["status"] == "ok" else "partly" if runs else "differs",
+                   "running is held at u0 8.0, but at 8.3 a left/right alternation of long and short steps grows "
+                   "until the fall (a flip instability of the step-to-step map)" if runs else "",
+                   [("running", "sticks.png"), ("running_8_3", "sticks.png")])
+
+
+def _period(o: Outputs):
+    """The recurrence period of the right stride lengths over the analysis window (the first
+    signal of the classification; on a floor it also asks the floor phase to repeat)."""
+    from entrain.analysis.chaos import recurrence_period
+
+    scn = yaml.safe_load((o.folder / "scenario.yaml").read_text())
+    L = [float(r["length"]) for r in o.strides(t_from=scn["analysis"]["start"])]
+    return recurrence_period(L), len(L)
+
+
+def _dyn(o: Outputs):
+    return o.walker().get("dynamics") or {}
+
+
+def _chaos(p2: Outputs, p3: Outputs, ch: Outputs, res: Outputs | None) -> Verdict:
+    parts, ok = [], True
+    for label, o, want in (("knee/ankle τ 0.062 s, flat", p2, 2), ("4 cm floor, wavelength 4.3 m", p3, 3),
+                           ("4 cm floor, 4.25 m", ch, None)):
+        s = o.walker()
+        d = _dyn(o)
+        if d.get("gait_class"):  # the full run: the three signals of the classification
+            k, lam = d.get("period"), d.get("lyapunov_per_s")
+            parts.append(f"{label}: {s['status']}, classified {d['gait_class']} (Lyapunov exponent {lam:+.3f}/s)")
+            ok &= s["status"] == "ok" and (k == want if want else d["gait_class"] == "chaotic")
+        else:
+            k, n = _period(o)
+            parts.append(f"{label}: {s['status']} for {o.summary['duration']:g} s, stride lengths repeat with period "
+                         f"{k if k else 'none up to 16'} over the last {n} strides")
+            ok &= s["status"] == "ok" and (k == want if want else k is None)
+    figs = [(st, "return_map_a.png" if o.figure("return_map_a.png") else "steps_a.png")
+            for st, o in (("period3", p3), ("chaotic", ch))]
+    if res is not None:
+        periods = {}
+        for r in res.rows():
+            if r["status"] == "ok" and r.get("period"):
+                periods.setdefault(int(float(r["period"])), []).append(_f(r["terrain.wavelength"]))
+        parts.append("continued through the 3:1 lock (4 cm, 4.45 → 4.05 m): " + ", ".join(
+            f"period-{k} at {min(v):g}–{max(v):g} m" for k, v in sorted(periods.items())))
+        figs = [("resonance", "bifurcation_diagram.png")] + figs
+    chaotic_checked = _dyn(ch).get("gait_class") is not None
+    reason = ("" if chaotic_checked else
+              "--quick checks the recurrence only: an aperiodic gait is called chaotic by its positive Lyapunov "
+              "exponent, measured in the full run")
+    return Verdict("; ".join(parts), ("agrees" if chaotic_checked else "partly") if ok else "differs", reason, figs)
+
+
+def _uncoupled(o: Outputs) -> Verdict:
+    p = o.summary["sync"]["a~b"]
+    a, b = o.walker("a"), o.walker("b")
+    text = (f"b's legs 4% longer: strides {a['stride_length']:.3f} / {b['stride_length']:.3f} m, periods "
+            f"{a['stride_period']:.3f} / {b['stride_period']:.3f} s (ratio {p['period_ratio']:.4f}), final Δx "
+            f"{p['dx_final']:+.2f} m, PLV {p['plv']:.2f}: {'locked' if p['locked'] else 'not locked'}")
+    ok = abs(p["period_ratio"] - 1) > 0.005 and not p["locked"]
+    return Verdict(text, "agrees" if ok else "differs", "", [("pair_uncoupled", "sync.png")])
+
+
+def _coupled(o: Outputs) -> Verdict:
+    p = o.summary["sync"]["a~b"]
+    text = (f"coupled at 10 s (contact pulses + tonic u0 from Δx): relative phase {p['relative_phase_deg']:+.1f}°, "
+            f"PLV {p['plv']:.3f}, period ratio {p['period_ratio']:.4f}, late |Δx| ≤ {p['dx_max_late']:.3f} m: "
+            + ("in step, abreast" if p["in_step"] else "locked, not in step" if p["locked"] else "not locked"))
+    return Verdict(text, "agrees" if p["in_step"] else "differs", "",
+                   [("pair", "sync.png"), ("pair", "sticks.png")])
+
+
+def _tongue(o: Outputs) -> Verdict:
+    rows = o.rows()
+    strengths = sorted({_f(r["coupling_strength"]) for r in rows})
+    parts = []
+    for k in strengths:
+        at = sorted((r for r in rows if _f(r["coupling_strength"]) == k), key=lambda r: _f(r["leg_scale_b"]))
+        locked = [_f(r["leg_scale_b"]) for r in at if r["sync.locked"] == "True"]
+        in_step = [_f(r["leg_scale_b"]) for r in at if r["sync.in_step"] == "True"]
+        other = [f"{_f(r['leg_scale_b']):g} ({_f(r['sync.relative_phase_deg']):+.0f}°, |Δx| up to "
+                 f"{_f(r['sync.dx_max_late']):.2f} m)" for r in at
+                 if r["sync.locked"] == "True" and r["sync.in_step"] != "True"]
+
+        def span(v):
+            return f"{min(v):g}–{max(v):g}" if v else "none"
+
+        parts.append(f"strength {k:g}: 1:1 locked at leg scales {span(locked)}, in step at {span(in_step)}"
+                     + (f" (locked out of step: {', '.join(other)})" if other else ""))
+    return Verdict("; ".join(parts), "extends",
+                   "the paper shows one pair, not a map; judged by its criterion, in step and abreast, the tongue "
+                   "is narrower than the 1:1 tongue", [("entrainment_map", "map.png")])
+
+
+CLAIMS = [
+    Claim("walk", "§6-1, Fig. 3–4", "At u0 = 5.5 on flat ground the walk converges from rest within a few steps and "
+          "continues, double- and single-support phases alternating.",
+          "Stick figures every 0.05 s over about 10 s of walking from rest; joint angles and neuron outputs "
+          "settle into a regular rhythm after the first steps.", ("walk",), _walk),
+    Claim("limit_cycle", "§6-1, Fig. 5", "Body and nervous system converge to one global limit cycle.",
+          "Phase portraits (joint angle against its rate, neuron against neuron) closing on one orbit.",
+          ("walk",), _limit_cycle),
+    Claim("push_swing", "§6-2, Fig. 6a", "A 200 N forward push for 0.2 s on the swing leg throws it up nearly "
+          "horizontal; the gait returns within about one step cycle.",
+          "Stick figures before and after the push, the swing leg kicked forward, regular steps soon after.",
+          ("push_swing",), _push_swing),
+    Claim("push_trunk", "§6-2, Fig. 6b", "288 N for 0.2 s on the trunk: the 2nd step after the push is longer, "
+          "the 3rd shorter, back after about 4 step cycles.",
+          "Stick figures and step lengths after a trunk push.", ("push_trunk",), _push_trunk),
+    Claim("push_large", "§6-2", "Large pushes make it fall.", "(text only)", ("push_large",), _push_large),
+    Claim("slopes", "§6-3, Fig. 7", "Slopes from −15% to +10% are walkable.",
+          "Stick figures walking up a +10% and down a −15% slope.", ("slopes", "slope_drive"), _slopes),
+    Claim("uphill_downhill", "§6-3, Fig. 7", "Uphill then downhill is walked too.",
+          "Stick figures over a rise and a descent.", ("uphill_downhill",), _uphill_downhill),
+    Claim("sinusoid", "§6-3", "A sinusoidal floor is walkable when its wavelength is long compared with the stride, "
+          "unstable when it is close to (but not equal to) the stride.", "(text only)", ("sinusoid",), _sinusoid),
+    Claim("bumps", "§6-3", "On rough floors, the higher the spatial frequency of the bumps, the easier it falls.",
+          "(text only)", ("bumps",), _bumps),
+    Claim("u0_trend", "§6-4, Fig. 10", "As u0 rises, the stride length grows and the stride period shrinks.",
+          "Stride length and period against u0.", ("u0",), _u0_trend),
+    Claim("hysteresis", "§6-4, Fig. 11", "Walking → running at u0 = 8.0 when raising u0, running → walking at 6.8 "
+          "when lowering it: two stable gaits coexist in between.",
+          "Gait (walk/run) against u0, up and down branches, a hysteresis loop between 6.8 and 8.0.",
+          ("u0",), _hysteresis),
+    Claim("running", "§6-4, Fig. 9", "u0 = 8.3 gives running: flight phases instead of double support.",
+          "Stick figures of 10 s of running with both feet off the floor at times.",
+          ("running", "running_8_3"), _running),
+    Claim("chaos", "§6-5, Fig. 12", "Changing floor conditions or oscillator time constants gives period-3 and "
+          "chaotic gaits, stable overall and distinct from the transient before a fall.",
+          "Return maps / stride sequences of a period-3 gait and of a chaotic one that keeps walking.",
+          ("period2", "period3", "chaotic", "resonance"), _chaos),
+    Claim("uncoupled", "§6-6", "Two walkers with slightly different parameters and no interaction walk at shifted "
+          "positions with different strides and periods.", "Two walkers drifting apart, out of step.",
+          ("pair_uncoupled",), _uncoupled),
+    Claim("coupled", "§6-6, Fig. 13", "With contact pulses into the hip oscillators and the tonic input adjusted from "
+          "position and speed differences, they walk fully coordinated, in step side by side.",
+          "Two stick-figure rows walking in step, abreast.", ("pair",), _coupled),
+    Claim("tongue", "§6-6 (beyond)", "(no figure) How large a mismatch the coupling brings in step.",
+          "(none: the paper shows one pair)", ("entrainment_map",), _tongue),
+]
+
+
+# --- running ------------------------------------------------------------------------------------
+class ReproduceError(Exception):
+    pass
+
+
+def _done(folder: Path, data: dict) -> bool:
+    """A study's outputs are complete: the summary of a simulation, or of a complete sweep."""
+    s = folder / "summary.json"
+    if not s.exists():
+        return False
+    if data.get("kind") == "sweep":
+        return bool(json.loads(s.read_text()).get("complete"))
+    return True
+
+
+def _prepare(folder: Path, data: dict) -> Path:
+    """Write the study's scenario into its folder, or check that the one there is the same (a
+    folder holding another scenario's outputs is not overwritten)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / "scenario.yaml"
+    text = yaml.safe_dump(data, sort_keys=False)
+    if path.exists() and path.read_text() != text:
+        raise ReproduceError(f"{path} holds a different scenario (a run of the other mode?): choose another --out "
+                             "or remove that folder")
+    if not path.exists():
+        tmp = path.with_name(".scenario.yaml.tmp")
+        tmp.write_text(text)
+        tmp.replace(path)
+    return path
+
+
+def run_studies(out: Path, quick: bool, log=print, workers: int | None = None) -> dict:
+    """Run every study of the mode not yet complete in ``out``; returns {study: Outputs}."""
+    todo = [(st, st.scenario(quick)) for st in STUDIES]
+    todo = [(st, d) for st, d in todo if d is not None]
+    total = sum(st.estimate_s[0 if quick else 1] for st, _ in todo)
+    left = sum(st.estimate_s[0 if quick else 1] for st, d in todo if not _done(out / st.name, d))
+    log(f"entrain reproduce: {len(todo)} studies ({'quick' if quick else 'full'}), expected ~{_dur(left)} of "
+        f"~{_dur(total)} on 2 cores (finished studies are kept: run again to resume)")
+    outputs, t0 = {}, time.monotonic()
+    for i, (st, data) in enumerate(todo, 1):
+        folder = out / st.name
+        path = _prepare(folder, data)
+        if _done(folder, data):
+            log(f"[{i}/{len(todo)}] {st.name}: done before, kept")
+        else:
+            log(f"[{i}/{len(todo)}] {st.name} ({st.source}, ~{_dur(st.estimate_s[0 if quick else 1])}) ...")
+            t1 = time.monotonic()
+            cmd = [sys.executable, "-m", "entrain", "run", str(path), "--out", str(folder)]
+            if workers and data.get("kind") == "sweep":
+                cmd += ["--workers", str(workers)]
+            with open(folder / "run.log", "a") as logf:
+                res = subprocess.run(cmd, stdout=logf, stderr=subprocess.STDOUT)
+            if res.returncode != 0 or not _done(folder, data):
+                raise ReproduceError(f"study {st.name} failed (exit {res.returncode}): see {folder / 'run.log'}")
+            log(f"    {st.name}: {time.monotonic() - t1:.0f} s (total {time.monotonic() - t0:.0f} s)")
+        outputs[st.name] = Outputs(folder)
+    return outputs
+
+
+def _dur(s):
+    return f"{s:.0f} s" if s < 120 else f"{s / 60:.0f} min"
+
+
+def judge(outputs: dict) -> list[tuple[Claim, Verdict]]:
+    out = []
+    for c in CLAIMS:
+        args = [outputs.get(name) for name in c.studies]
+        if any(a is None for a in args[:-1]) or (args[-1] is None and c.key != "chaos"):
+            continue
+        try:
+            v = c.judge(*args)
+        except (KeyError, ValueError, TypeError, ZeroDivisionError, IndexError, FileNotFoundError) as e:
+            v = Verdict(f"could not be judged: {type(e).__name__}: {e}", "differs", "the study's outputs lack it")
+        out.append((c, v))
+    return out
+
+
+def _revision() -> str:
+    try:
+        root = Path(__file__).resolve().parents[1]
+        r = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True).stdout.strip()
+        return (r.stdout.strip() + (" (with local changes)" if dirty else "")) if r.returncode == 0 else "unknown"
+    except OSError:
+        return "unknown"
+
+
+def write_report(out: Path, results, quick: bool, seconds: float) -> Path:
+    """``out/report.md`` and the figures it shows in ``out/figures/``."""
+    figs = out / "figures"
+    figs.mkdir(exist_ok=True)
+    counts = {}
+    for _, v in results:
+        counts[v.verdict] = counts.get(v.verdict, 0) + 1
+    lines = ["# The paper reproduced", "",
+             f"`entrain reproduce{' --quick' if quick else ''}` on revision {_revision()}, "
+             f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {seconds / 60:.1f} min. "
+             "Every number below was measured by this run, from the shipped scenarios named in each section "
+             "(their scenario files are in the study folders). "
+             + ("A quick run: shorter grids, no Lyapunov exponents." if quick else ""), "",
+             "Verdicts: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items())) + ". "
+             "*agrees*: what the paper shows holds by its own criterion; *partly*: it holds in part (the reason "
+             "says which part); *differs*: it does not hold; *extends*: no figure in the paper to compare.", "",
+             "| claim | the paper | entrain | verdict |", "|---|---|---|---|"]
+    for c, v in results:
+        lines.append(f"| [{c.key}](#{c.key.replace('_', '-')}) ({c.section}) | {c.paper} | {v.entrain} | "
+                     f"**{v.verdict}**{': ' + v.reason if v.reason else ''} |")
+    for c, v in results:
+        lines += ["", f"## {c.key}", "", f"*{c.section}.* **The paper:** {c.paper}", "",
+                  f"**entrain** (studies: {', '.join(c.studies)}): {v.entrain}", "",
+                  f"**Verdict: {v.verdict}.**" + (f" {v.reason}." if v.reason else ""), ""]
+        shown = []
+        for study, name in v.figures:
+            src = out / study / name
+            if src.exists():
+                dst = figs / f"{study}_{name}"
+                shutil.copyfile(src, dst)
+                shown.append(f"![{study}: {name}](figures/{dst.name})")
+        if shown:
+            lines += ["| entrain | the paper's figure |", "|---|---|",
+                      f"| {' '.join(shown)} | {c.paper_figure} |"]
+        else:
+            lines += [f"The paper's figure: {c.paper_figure}"]
+    path = out / "report.md"
+    tmp = path.with_name(".report.md.tmp")
+    tmp.write_text("\n".join(lines) + "\n")
+    tmp.replace(path)
+    return path
+
+
+def reproduce(out: Path, quick: bool = False, log=print, workers: int | None = None) -> Path:
+    t0 = time.monotonic()
+    outputs = run_studies(Path(out), quick, log, workers)
+    results = judge(outputs)
+    path = write_report(Path(out), results, quick, time.monotonic() - t0)
+    for c, v in results:
+        log(f"  {c.key:16s} {v.verdict}")
+    log(f"report: {path}")
+    return path

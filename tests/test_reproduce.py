@@ -1,0 +1,52 @@
+"""`entrain reproduce --quick`: every claim of the paper gets a row, judged from a fresh run;
+the claims entrain is known to reproduce agree; a rerun resumes instead of redoing."""
+
+import re
+
+import pytest
+
+from entrain.scenarios import reproduce as rp
+
+
+def test_studies_are_shipped_scenarios_with_valid_changes(tmp_path):
+    from entrain.scenarios.schema import parse_scenario
+    import yaml
+
+    for st in rp.STUDIES:
+        for quick in (True, False):
+            data = st.scenario(quick)
+            if data is not None:
+                parse_scenario(yaml.safe_dump(data), f"{st.name}.yaml")  # raises with the key at fault
+    studies = {st.name for st in rp.STUDIES}
+    assert all(set(c.studies) <= studies for c in rp.CLAIMS)
+
+
+def test_a_folder_holding_another_scenario_is_not_overwritten(tmp_path):
+    st = rp.STUDIES[0]
+    rp._prepare(tmp_path / st.name, st.scenario(True))
+    (tmp_path / st.name / "scenario.yaml").write_text("name: other\n")
+    with pytest.raises(rp.ReproduceError, match="different scenario"):
+        rp._prepare(tmp_path / st.name, st.scenario(True))
+
+
+@pytest.mark.study
+def test_quick_reproduction_writes_one_row_per_claim(tmp_path):
+    logs = []
+    report = rp.reproduce(tmp_path, quick=True, log=logs.append)
+    text = report.read_text()
+    rows = [l for l in text.splitlines() if l.startswith("| [")]
+    assert len(rows) == len(rp.CLAIMS)
+    verdicts = {re.match(r"\| \[(\w+)\]", r).group(1): re.search(r"\*\*(agrees|partly|differs|extends)\*\*", r).group(1)
+                for r in rows}
+    # what entrain reproduces by the paper's own criterion (see docs/reproduction)
+    for key in ("walk", "limit_cycle", "push_trunk", "push_large", "uphill_downhill", "u0_trend", "hysteresis",
+                "uncoupled", "coupled"):
+        assert verdicts[key] == "agrees", (key, [r for r in rows if f"[{key}]" in r])
+    assert verdicts["tongue"] == "extends"
+    for link in re.findall(r"\(figures/([^)]+)\)", text):
+        assert (tmp_path / "figures" / link).stat().st_size > 1000
+    assert any("expected" in m for m in logs)
+    # a second run keeps every finished study
+    logs.clear()
+    rp.reproduce(tmp_path, quick=True, log=logs.append)
+    assert sum("done before, kept" in m for m in logs) == len([s for s in rp.STUDIES if s.quick is not None])
