@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from .figures import _save, plt
+from .figures import _save, axis_label, plt
 
 
 def _f(x):
@@ -88,7 +88,7 @@ def hysteresis_plot(records, pname, path, title=""):
             ax.axvline(x, color="k", lw=0.6, ls=":")
     if axes[0].get_legend_handles_labels()[0]:
         axes[0].legend(fontsize=8)
-    axes[-1].set_xlabel(pname + ("  (dotted: fell)" if fell else ""))
+    axes[-1].set_xlabel(axis_label(pname) + ("  (dotted: fell)" if fell else ""))
     fig.suptitle(title or f"gait against {pname}")
     return _save(fig, path)
 
@@ -108,7 +108,7 @@ def bifurcation_diagram(records, pname, path, title=""):
             ys += vals
         if xs:
             ax.plot(xs, ys, "o", ms=3, ls="none", **style)
-    ax.set_xlabel(pname)
+    ax.set_xlabel(axis_label(pname))
     ax.set_ylabel("stride length (m)")
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8)

@@ -16,6 +16,18 @@ from entrain.walkers.kinematics import coordinates, joints  # noqa: E402
 
 RIGHT, LEFT = "#d23c28", "#285ad2"
 
+# units of the parameters sweeps vary, by the last part of their column name
+_UNITS = {"wavelength": "m", "amplitude": "m", "height": "m", "width": "m", "grade": "rise/run", "latency": "s",
+          "force_x": "N", "onset_phase": "fraction of a stride", "spread": "rad", "kg": "N/m", "bg": "N·s/m",
+          "tau_knee_ankle": "s", "tau_prime_knee_ankle": "s", "tau_hip": "s", "tau_prime_hip": "s",
+          "leg_scale_b": "× published leg lengths", "coupling_strength": "× pulse 1.5 and kx 6/m", "l1": "m", "l2": "m"}
+
+
+def axis_label(key: str) -> str:
+    """A sweep column as an axis label, with its unit where known: "terrain.wavelength (m)"."""
+    unit = _UNITS.get(key.rsplit(".", 1)[-1])
+    return f"{key} ({unit})" if unit else key
+
 
 def _save(fig, path):
     path = Path(path)
@@ -179,8 +191,8 @@ def outcome_map(records, xkey, ykey, value_key, path, title="", label=None, vmin
     for vals, setter in ((xs, ax.set_xscale), (ys, ax.set_yscale)):
         if len(vals) > 1 and vals[0] > 0 and vals[-1] / vals[0] >= 8:  # wide positive range: log
             setter("log")
-    ax.set_xlabel(xkey)
-    ax.set_ylabel(ykey)
+    ax.set_xlabel(axis_label(xkey))
+    ax.set_ylabel(axis_label(ykey))
     ax.set_title(title)
     if shown:  # below the axes, where it hides no cell
         ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3,
@@ -196,7 +208,7 @@ def survival_map(records, xkey, ykey, over, path, title=""):
         pooled.setdefault(key, []).append(all(r[k] == "ok" for k in r if k.endswith("status")))
     rows = [{xkey: x, ykey: y, "survived": float(np.mean(v)), "status": "ok"} for (x, y), v in pooled.items()]
     n = max(len(v) for v in pooled.values())
-    return outcome_map(rows, xkey, ykey, "survived", path, f"{title}: survival over {n} {over}",
+    return outcome_map(rows, xkey, ykey, "survived", path, f"{title}: fraction of {n} runs ({over}) that did not fall",
                        "fraction survived", 0.0, 1.0)
 
 
@@ -212,7 +224,7 @@ def sweep_profile(records, xkey, path, title=""):
         for xf in fell:
             ax.axvline(xf, color="red", lw=0.8, ls=":")
         ax.set_ylabel(lab)
-    axes[-1].set_xlabel(xkey + ("  (red dotted: fell)" if fell else ""))
+    axes[-1].set_xlabel(axis_label(xkey) + ("  (red dotted: fell)" if fell else ""))
     fig.suptitle(title)
     return _save(fig, path)
 
@@ -228,13 +240,18 @@ def sync_profile(records, xkey, path, title=""):
         style = dict(color="#285ad2", mfc="#285ad2" if locked else "white")
         ax.plot(x, float(r["sync.relative_phase_deg"]), "o", **style)
         ax2.plot(x, float(r["sync.dx_max_late"]), "o", ms=4, **style)
+    from .sync import ABREAST_DX, IN_STEP_PHASE
+
+    ax.axhspan(-IN_STEP_PHASE, IN_STEP_PHASE, color="0.9", zorder=0)
+    ax2.axhspan(0.0, ABREAST_DX, color="0.9", zorder=0)
     ax.axhline(0.0, color="0.5", lw=0.6)
     ax.set_ylim(-180, 180)
     ax.set_yticks(range(-180, 181, 60))
-    ax.set_ylabel("relative phase (deg)")
+    ax.set_ylabel("relative phase (deg, 0 = in step)")
     ax2.set_ylabel("late |Δx| max (m)")
-    ax2.set_xlabel(xkey)
-    ax.set_title(title + "  (filled: locked)")
+    ax2.set_xlabel(axis_label(xkey))
+    ax.set_title(title + f"  (filled: 1:1 locked; grey: in step, |φ| ≤ {IN_STEP_PHASE:g}°, |Δx| ≤ {ABREAST_DX:g} m)",
+                 fontsize=10)
     return _save(fig, path)
 
 
@@ -264,7 +281,7 @@ def dynamics_profile(records, xkey, path, title="", zero_band=0.05):
                 a.axvline(float(r[xkey]), color="k", lw=0.6, ls=":")
     ax.set_ylabel("Lyapunov exponent (1/s)")
     ax2.set_ylabel("stride length (m)")
-    ax2.set_xlabel(xkey)
+    ax2.set_xlabel(axis_label(xkey))
     if seen:
         ax.legend(fontsize=8)
     ax.set_title(title + f"  (grey: |exponent| < {zero_band}/s; numbers: period in strides)")

@@ -37,7 +37,7 @@ class Study:
     source: str
     quick: dict | None = field(default_factory=dict)
     full: dict | None = field(default_factory=dict)
-    estimate_s: tuple[float, float] = (5.0, 5.0)  # wall seconds on 2 cores (quick, full), measured
+    estimate_s: tuple[float, float] = (5.0, 5.0)  # wall seconds on 2 cores (quick, full), as measured
 
     def scenario(self, quick: bool) -> dict | None:
         changes = self.quick if quick else self.full
@@ -66,44 +66,44 @@ LONG = {"analysis.dynamics": False, "duration": 235.0, "analysis.start": 120.0}
 
 STUDIES = [
     # located contact events: exact stride lengths (on the step grid they scatter by ~1 mm)
-    Study("walk", "flat_walk", {"integration.locate_events": True}, {"integration.locate_events": True}, (3, 3)),
-    Study("push_swing", "push_swing_leg", NO_RERUN, NO_RERUN, (3, 3)),
+    Study("walk", "flat_walk", {"integration.locate_events": True}, {"integration.locate_events": True}, (5, 5)),
+    Study("push_swing", "push_swing_leg", NO_RERUN, NO_RERUN, (3, 4)),
     Study("push_trunk", "push_trunk", NO_RERUN, NO_RERUN, (3, 3)),
     Study("push_large", "push_trunk", {**NO_RERUN, "name": "push_large", "perturbations.0.force": [700.0, 0.0]},
           {**NO_RERUN, "name": "push_large", "perturbations.0.force": [700.0, 0.0]}, (3, 3)),
     Study("slopes", "slope_sweep_enter",
           {"vary.0": {"path": "terrain.grade",
                                         "values": [-0.16, -0.15, -0.14, -0.13, -0.12, 0.0, 0.04, 0.05, 0.06, 0.10]}},
-          {}, (15, 40)),
+          {}, (3, 10)),
     Study("slope_drive", "slope_drive_map",
           {"vary.0": {"path": "terrain.grade", "values": [0.06, 0.08, 0.10]},
            "vary.1": {"path": "schedule.0.set.u0", "label": "u0", "values": [5.5, 6.5, 7.5]}},
-          {}, (15, 120)),
+          {}, (4, 30)),
     Study("uphill_downhill", "uphill_downhill", NO_RERUN, NO_RERUN, (3, 3)),
     Study("sinusoid", "sinusoid_map",
           {"vary.0": {"path": "terrain.wavelength", "values": [1.0, 1.25, 1.48, 1.6, 2.0, 6.0]},
            "vary.1": {"path": "terrain.amplitude", "values": [0.01]}},
-          {}, (10, 90)),
+          {}, (3, 16)),
     Study("bumps", "bumps_sweep",
           {"vary.0": {"path": "terrain.height", "values": [0.02]},
            "vary.1": {"path": "terrain.width", "values": [0.25, 1.0]}},
-          {}, (15, 120)),
-    Study("u0", "u0_hysteresis", {}, {}, (20, 20)),
-    Study("running", "running", NO_RERUN, NO_RERUN, (3, 3)),
+          {}, (3, 30)),
+    Study("u0", "u0_hysteresis", {}, {}, (10, 11)),
+    Study("running", "running", NO_RERUN, NO_RERUN, (3, 6)),
     Study("running_8_3", "flat_walk", {**NO_RERUN, "name": "running_8_3", "duration": 10.0, "walkers.0.u0": 8.3},
           {**NO_RERUN, "name": "running_8_3", "duration": 10.0, "walkers.0.u0": 8.3}, (2, 2)),
     # --quick: no classification, but the run as long as the classification's own continuation
     # (100 s + 20 s transient + 100 strides) and its recurrence test on the last 100 strides
-    Study("period2", "chaos_period2", {**NO_RERUN, **LONG}, NO_RERUN, (10, 150)),
-    Study("period3", "sinusoid_period3", {**NO_RERUN, **LONG}, NO_RERUN, (10, 150)),
-    Study("chaotic", "sinusoid_chaotic", {**NO_RERUN, **LONG}, NO_RERUN, (10, 150)),
-    Study("resonance", "bifurcation_resonance", None, {}, (0, 120)),
+    Study("period2", "chaos_period2", {**NO_RERUN, **LONG}, NO_RERUN, (8, 60)),
+    Study("period3", "sinusoid_period3", {**NO_RERUN, **LONG}, NO_RERUN, (8, 70)),
+    Study("chaotic", "sinusoid_chaotic", {**NO_RERUN, **LONG}, NO_RERUN, (8, 85)),
+    Study("resonance", "bifurcation_resonance", None, {}, (0, 140)),
     Study("pair_uncoupled", "side_by_side", {**NO_RERUN, "name": "pair_uncoupled", "coupling": None},
-          {**NO_RERUN, "name": "pair_uncoupled", "coupling": None}, (5, 5)),
-    Study("pair", "side_by_side", {}, {}, (8, 8)),
+          {**NO_RERUN, "name": "pair_uncoupled", "coupling": None}, (5, 8)),
+    Study("pair", "side_by_side", {}, {}, (6, 10)),
     Study("entrainment_map", "entrainment_map",
           {"vary.0.values": [1.0, 1.04, 1.10, 1.16, 1.20], "vary.1.values": [0.0, 0.25, 0.5, 1.0]},
-          {}, (40, 200)),
+          {}, (20, 80)),
 ]
 
 
@@ -252,18 +252,22 @@ def _pct(v):
 def _slopes(o: Outputs, drive: Outputs) -> Verdict:
     lo, hi, bad = _walkable_range(o.rows(), "terrain.grade")
     tried = sorted(_f(r["terrain.grade"]) for r in o.rows())
-    text = (f"u0 5.5, entered from flat ground: walkable from {_pct(lo)} to {_pct(hi)} "
-            f"(grades tried {_pct(tried[0])} to {_pct(tried[-1])}; falls at {', '.join(_pct(b) for b in bad) or 'none'})")
+    inside = [b for b in bad if lo is not None and hi is not None and lo < b < hi]
+    text = (f"u0 5.5, entered from flat ground: walkable from {_pct(lo)} to {_pct(hi)}, falls at every grade tried "
+            f"beyond ({_pct(tried[0])} to {_pct(tried[-1])} in {len(tried)} grades)"
+            + (f", and at {', '.join(_pct(b) for b in inside)} inside" if inside else ""))
     drv = drive.rows()
-    steep = sorted((_f(r["u0"]), _f(r["terrain.grade"])) for r in drv if r["status"] == "ok" and _f(r["terrain.grade"]) >= 0.06)
     by_u0 = {}
-    for u0, g in steep:
-        by_u0[u0] = max(g, by_u0.get(u0, g))
-    text += "; with more tonic drive (ramped before the slope) the steepest uphill walked: " + ", ".join(
-        f"u0 {u0:g}: {_pct(g)}" for u0, g in sorted(by_u0.items())) if by_u0 else ""
+    for r in drv:
+        if r["status"] == "ok" and _f(r["terrain.grade"]) >= 0:
+            u0, g = _f(r["u0"]), _f(r["terrain.grade"])
+            by_u0[u0] = max(g, by_u0.get(u0, g))
+    if by_u0:
+        text += "; with u0 ramped up before the slope, the steepest uphill walked: " + ", ".join(
+            f"u0 {u0:g}: {_pct(g)}" for u0, g in sorted(by_u0.items()))
     agrees = lo is not None and hi is not None and lo <= -0.15 and hi >= 0.10
     return Verdict(text, "agrees" if agrees else "partly",
-                   "the downhill and uphill limits are narrower at the published u0 = 5.5; the paper does not "
+                   "" if agrees else "the walkable range is narrower at the published u0 = 5.5; the paper does not "
                    "state u0 on slopes, and the uphill limit rises with it", [("slopes", "profile.png"),
                                                                               ("slope_drive", "map.png")])
 
@@ -274,20 +278,38 @@ def _uphill_downhill(o: Outputs) -> Verdict:
                    "agrees" if s["status"] == "ok" else "differs", "", [("uphill_downhill", "sticks.png")])
 
 
+def _spans(values, grid):
+    """Runs of consecutive grid values, as text: "1.25–1.6, 4"."""
+    grid = sorted(grid)
+    out, run = [], []
+    for v in grid:
+        if v in values:
+            run.append(v)
+        elif run:
+            out.append(run)
+            run = []
+    if run:
+        out.append(run)
+    return ", ".join(f"{r[0]:g}" if len(r) == 1 else f"{r[0]:g}–{r[-1]:g}" for r in out) or "none"
+
+
 def _sinusoid(o: Outputs) -> Verdict:
     rows = o.rows()
-    amp = sorted({_f(r["terrain.amplitude"]) for r in rows})[0]
-    at = [r for r in rows if _f(r["terrain.amplitude"]) == amp]
-    fell = sorted(_f(r["terrain.wavelength"]) for r in at if r["status"] != "ok")
-    ok = sorted(_f(r["terrain.wavelength"]) for r in at if r["status"] == "ok")
+    amps = sorted({_f(r["terrain.amplitude"]) for r in rows})
+    grid = sorted({_f(r["terrain.wavelength"]) for r in rows})
+    fell_at = {a: {_f(r["terrain.wavelength"]) for r in rows if _f(r["terrain.amplitude"]) == a and r["status"] != "ok"}
+               for a in amps}
+    judged = 0.01 if 0.01 in amps else amps[0]  # 1 cm: the lowest amplitude that makes a difference
+    fell = fell_at[judged]
     stride = 1.48
-    near = [w for w in fell if abs(w / stride - 1) <= 0.2]
-    long_ok = all(w in ok for w in (_f(r["terrain.wavelength"]) for r in at) if w >= 2 * stride)
-    text = (f"amplitude {100 * amp:g} cm: falls at wavelengths {', '.join(f'{w:g}' for w in fell) or 'none'} m, "
-            f"walks at {', '.join(f'{w:g}' for w in ok)} m (stride 1.48 m)")
+    near = {w for w in fell if abs(w / stride - 1) <= 0.2}
+    long_ok = all(w not in fell for w in grid if w >= 2 * stride)
+    text = "falls at wavelengths (m): " + "; ".join(f"{100 * a:g} cm: {_spans(fell_at[a], grid)}" for a in amps)
+    text += f" (stride 1.48 m; wavelengths tried {', '.join(f'{w:g}' for w in grid)})"
     equal_falls = stride in fell
     verdict = "agrees" if near and long_ok and not equal_falls else "partly" if near and long_ok else "differs"
-    reason = "it also falls when the wavelength equals the stride, where the paper says it walks" if equal_falls else ""
+    reason = (f"at {100 * judged:g} cm it falls around the stride as the paper says, but also when the wavelength "
+              "equals it, where the paper says it walks" if equal_falls else "")
     return Verdict(text, verdict, reason, [("sinusoid", "map.png")])
 
 
@@ -298,17 +320,27 @@ def _bumps(o: Outputs) -> Verdict:
         key = (_f(r["terrain.height"]), _f(r["terrain.width"]))
         surv.setdefault(key, []).append(r["status"] == "ok")
     parts, ordered, strict = [], True, False
-    for h in sorted({k[0] for k in surv}):
+    heights = sorted({k[0] for k in surv})
+    for h in heights:
         widths = sorted(w for (hh, w) in surv if hh == h)
-        frac = [sum(surv[(h, w)]) / len(surv[(h, w)]) for w in widths]
-        n = len(surv[(h, widths[0])])
-        parts.append(f"bumps up to {100 * h:g} cm: " + ", ".join(
-            f"{w:g} m wide {round(fr * n)}/{n} survive" for w, fr in zip(widths, frac)))
+        counts = [(w, sum(surv[(h, w)]), len(surv[(h, w)])) for w in widths]
+        frac = [k / n for _, k, n in counts]
         ordered &= all(a <= b for a, b in zip(frac, frac[1:]))
         strict |= frac[0] < frac[-1]
-    verdict = "agrees" if ordered and strict else "partly" if ordered else "differs"
-    return Verdict("; ".join(parts), verdict, "" if strict else "no difference between the widths tried",
-                   [("bumps", "map.png")])
+        if all(k == n for _, k, n in counts):
+            parts.append(f"{100 * h:g} cm: all survive")
+        elif not any(k for _, k, _ in counts):
+            parts.append(f"{100 * h:g} cm: none survive")
+        else:
+            parts.append(f"{100 * h:g} cm: " + ", ".join(f"{k}/{n} of the {w:g} m wide" for w, k, n in counts))
+    text = f"bumps of random height up to H, {len(next(iter(surv.values())))} seeds each; H = " + "; ".join(parts)
+    gap = max(max(sum(surv[(h, w)]) for w in (ww for (hh, ww) in surv if hh == h))
+              - min(sum(surv[(h, w)]) for w in (ww for (hh, ww) in surv if hh == h)) for h in heights)
+    verdict = "agrees" if ordered and strict and gap > 1 else "partly" if ordered else "differs"
+    if ordered and strict and gap <= 1:
+        return Verdict(text, verdict, "in the direction the paper says, but by one run at one height only: too few "
+                       "seeds to call it", [("bumps", "map.png")])
+    return Verdict(text, verdict, "" if strict else "no difference between the widths tried", [("bumps", "map.png")])
 
 
 def _u0_trend(o: Outputs) -> Verdict:
@@ -383,9 +415,12 @@ def _chaos(p2: Outputs, p3: Outputs, ch: Outputs, res: Outputs | None) -> Verdic
         periods = {}
         for r in res.rows():
             if r["status"] == "ok" and r.get("period"):
-                periods.setdefault(int(float(r["period"])), []).append(_f(r["terrain.wavelength"]))
-        parts.append("continued through the 3:1 lock (4 cm, 4.45 → 4.05 m): " + ", ".join(
-            f"period-{k} at {min(v):g}–{max(v):g} m" for k, v in sorted(periods.items())))
+                periods.setdefault(int(float(r["period"])), []).append(_f(r["wavelength"]))
+        grid = [_f(r["wavelength"]) for r in res.rows()]
+        parts.append("continued through the 3:1 lock (4 cm floor, wavelength 4.45 → 4.05 m, 1 cm steps), the "
+                     "recurrence period of each hold: " + "; ".join(
+                         f"period-{k} at {_spans(set(v), grid)} m" for k, v in sorted(periods.items()))
+                     + "; no period elsewhere")
         figs = [("resonance", "bifurcation_diagram.png")] + figs
     chaotic_checked = _dyn(ch).get("gait_class") is not None
     reason = ("" if chaotic_checked else
@@ -538,6 +573,8 @@ def run_studies(out: Path, quick: bool, log=print, workers: int | None = None) -
                 res = subprocess.run(cmd, stdout=logf, stderr=subprocess.STDOUT)
             if res.returncode != 0 or not _done(folder, data):
                 raise ReproduceError(f"study {st.name} failed (exit {res.returncode}): see {folder / 'run.log'}")
+            (folder / "ran.json").write_text(json.dumps({"revision": _revision(),
+                                                         "seconds": round(time.monotonic() - t1, 1)}) + "\n")
             log(f"    {st.name}: {time.monotonic() - t1:.0f} s (total {time.monotonic() - t0:.0f} s)")
         outputs[st.name] = Outputs(folder)
     return outputs
@@ -572,17 +609,21 @@ def _revision() -> str:
         return "unknown"
 
 
-def write_report(out: Path, results, quick: bool, seconds: float) -> Path:
+def write_report(out: Path, results, quick: bool) -> Path:
     """``out/report.md`` and the figures it shows in ``out/figures/``."""
     figs = out / "figures"
     figs.mkdir(exist_ok=True)
     counts = {}
     for _, v in results:
         counts[v.verdict] = counts.get(v.verdict, 0) + 1
+    ran = [json.loads((out / st.name / "ran.json").read_text()) for st in STUDIES if (out / st.name / "ran.json").exists()]
+    revisions = sorted({r["revision"] for r in ran})
     lines = ["# The paper reproduced", "",
-             f"`entrain reproduce{' --quick' if quick else ''}` on revision {_revision()}, "
-             f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {seconds / 60:.1f} min. "
-             "Every number below was measured by this run, from the shipped scenarios named in each section "
+             f"`entrain reproduce{' --quick' if quick else ''}`, report written on revision {_revision()}, "
+             f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}"
+             + (f"; the studies ran on revision {', '.join(revisions)} and took "
+                f"{sum(r['seconds'] for r in ran) / 60:.1f} min on this machine" if ran else "") + ". "
+             "Every number below was measured by these studies, from the shipped scenarios named in each section "
              "(their scenario files are in the study folders). "
              + ("A quick run: shorter grids, no Lyapunov exponents." if quick else ""), "",
              "Verdicts: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items())) + ". "
@@ -590,7 +631,7 @@ def write_report(out: Path, results, quick: bool, seconds: float) -> Path:
              "says which part); *differs*: it does not hold; *extends*: no figure in the paper to compare.", "",
              "| claim | the paper | entrain | verdict |", "|---|---|---|---|"]
     for c, v in results:
-        lines.append(f"| [{c.key}](#{c.key.replace('_', '-')}) ({c.section}) | {c.paper} | {v.entrain} | "
+        lines.append(f"| [{c.key}](#{c.key}) ({c.section}) | {c.paper} | {v.entrain} | "
                      f"**{v.verdict}**{': ' + v.reason if v.reason else ''} |")
     for c, v in results:
         lines += ["", f"## {c.key}", "", f"*{c.section}.* **The paper:** {c.paper}", "",
@@ -619,8 +660,8 @@ def reproduce(out: Path, quick: bool = False, log=print, workers: int | None = N
     t0 = time.monotonic()
     outputs = run_studies(Path(out), quick, log, workers)
     results = judge(outputs)
-    path = write_report(Path(out), results, quick, time.monotonic() - t0)
+    path = write_report(Path(out), results, quick)
     for c, v in results:
         log(f"  {c.key:16s} {v.verdict}")
-    log(f"report: {path}")
+    log(f"report: {path} ({time.monotonic() - t0:.0f} s)")
     return path

@@ -83,7 +83,7 @@ class WalkerSpec(Strict):
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_\-]+$")
     u0: float = Field(5.5, description="tonic input of every neuron")
     params: dict[str, float | str] = Field(default_factory=dict,
-                                           description="overrides of MODEL.md parameters by name")
+                                           description="overrides of the model's parameters by name (docs/model.md)")
     start: StartSpec = Field(default_factory=StartSpec)
 
     @model_validator(mode="after")

@@ -315,7 +315,7 @@ class RowsFile:
 
 TABLE_COLUMNS = ("direction", "status", "fall_time", "gait", "period", "gait_class", "lyapunov_per_s",
                  "leading_multiplier", "speed", "stride_length", "stride_period",
-                 "steps_to_recover", "recovery_time", "sync.locked", "sync.plv", "sync.relative_phase_deg",
+                 "steps_to_recover", "recovery_time", "sync.locked", "sync.in_step", "sync.plv", "sync.relative_phase_deg",
                  "sync.dx_max_late")
 
 

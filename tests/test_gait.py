@@ -1,4 +1,4 @@
-"""The standard walk against the figures of MODEL.md §9, and the gait metrics themselves."""
+"""The standard walk against the published figures (docs/model.md, What it gives), and the gait metrics themselves."""
 
 import json
 import subprocess

@@ -106,7 +106,7 @@ def test_mirror_symmetry_other_leg_in_front():
 
 
 def test_kernel_synapses_match_the_weight_matrix():
-    """The kernel's written-out synaptic sums equal W·y with W listed as in MODEL.md §6."""
+    """The kernel's written-out synaptic sums equal W·y with W listed as in docs/model.md."""
     rng = np.random.default_rng(3)
     params = WalkerParams().with_overrides(a1=0, a2=0, a3=0, a4=0, a5=0, a6=0, a7=0, a8=0,
                                            w_fe=-2.2, w_rl=-0.7, w_hka=-1.3)

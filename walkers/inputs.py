@@ -41,7 +41,7 @@ class Push:
 
 @dataclass(frozen=True)
 class ParamChange:
-    """From ``time`` on, parameters take the values in ``set`` (MODEL.md names, e.g.
+    """From ``time`` on, parameters take the values in ``set`` (names as in docs/model.md, e.g.
     {"u0": 6.0}); with ``ramp`` > 0 they move linearly from their previous values over
     ``ramp`` seconds instead of jumping."""
 

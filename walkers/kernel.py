@@ -45,14 +45,14 @@ P_KNEE = 29  # 0 = reading (b), 1 = (a), 2 = printed
 P_HIPV = 30  # 0 = angle-dependent, 1 = linear, 2 = off
 P_TAU = 31  # tau_1..tau_12
 P_TAUP = 43  # tau'_1..tau'_12
-P_W_FE, P_W_RL, P_W_HKA = 55, 56, 57  # the three weights of MODEL.md §6
+P_W_FE, P_W_RL, P_W_HKA = 55, 56, 57  # the three weights (docs/model.md, Neural rhythm generator)
 NPARAM = 58
 
 HALF_PI = 0.5 * math.pi
 
 
 def weight_matrix(p: WalkerParams) -> np.ndarray:
-    """w[i, j], the weight from neuron j to neuron i (0-based), as listed in MODEL.md §6.
+    """w[i, j], the weight from neuron j to neuron i (0-based), as listed in docs/model.md (Neural rhythm generator).
     (The kernel applies the same sparse structure written out; a test checks they agree.)"""
     n = p.neural
     w = np.zeros((12, 12))
@@ -90,7 +90,7 @@ def pack_params(p: WalkerParams) -> np.ndarray:
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _passive(t, s, td, sd, p):
-    """Hip viscosity and knee stop torques of one leg (MODEL.md §3)."""
+    """Hip viscosity and knee stop torques of one leg (docs/model.md, Passive joints)."""
     hv = p[P_HIPV]
     if hv == 0.0:
         hip = p[P_b1] * abs(t - HALF_PI) * td
@@ -218,7 +218,7 @@ def rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, dy, aux):
     l1, l2, kg, bg = p[P_l1], p[P_l2], p[P_kg], p[P_bg]
     ctR, stR, ctL, stL = math.cos(y[2]), math.sin(y[2]), math.cos(y[3]), math.sin(y[3])
     csR, ssR, csL, ssL = math.cos(y[4]), math.sin(y[4]), math.cos(y[5]), math.sin(y[5])
-    # ground reaction on each ankle (MODEL.md §4). Contact is a discrete mode: the force and
+    # ground reaction on each ankle (docs/model.md, Ground). Contact is a discrete mode: the force and
     # the CPG gates gR, gL follow the foot's flag, which changes only between steps (or at a
     # located event), never inside one. (Testing the gap at every RK stage instead made the
     # stage that ends a located lift-off sub-step feel the ground or not by rounding: the
@@ -246,14 +246,14 @@ def rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, dy, aux):
     for i in range(12):
         ui = y[12 + i]
         yo[i] = ui if ui > 0.0 else 0.0
-    # joint torques (MODEL.md §5)
+    # joint torques (docs/model.md, Joint torques)
     aux[4] = p[P_peh] * yo[1] - p[P_pfh] * yo[0]
     aux[5] = p[P_peh] * yo[3] - p[P_pfh] * yo[2]
     aux[6] = p[P_pek] * yo[5] - p[P_pfk] * yo[4]
     aux[7] = p[P_pek] * yo[7] - p[P_pfk] * yo[6]
     aux[8] = (p[P_pea] * yo[9] - p[P_pfa] * yo[8]) * gR
     aux[9] = (p[P_pea] * yo[11] - p[P_pfa] * yo[10]) * gL
-    # sensory feedback (MODEL.md §7), one value per flexor; the extensor gets its negative
+    # sensory feedback (docs/model.md, Sensory feedback), one value per flexor; the extensor gets its negative
     a1, a2, a3, a4, a5, a6, a7, a8 = (p[P_A], p[P_A + 1], p[P_A + 2], p[P_A + 3],
                                       p[P_A + 4], p[P_A + 5], p[P_A + 6], p[P_A + 7])
     dtR, dtL, dsR, dsL = y[2] - HALF_PI, y[3] - HALF_PI, y[4] - HALF_PI, y[5] - HALF_PI
@@ -263,7 +263,7 @@ def rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, dy, aux):
     feed6 = -a5 * dsR * gR
     feed8 = -a6 * dsR * gR - a7 * dsL * gL - a8 * y[10] * gR
     feed10 = -a6 * dsL * gL - a7 * dsR * gR - a8 * y[11] * gL
-    # synaptic input sum_j w_ij y_j with the weights of MODEL.md §6
+    # synaptic input sum_j w_ij y_j with the weights of docs/model.md (Neural rhythm generator)
     w_fe, w_rl, w_hka = p[P_W_FE], p[P_W_RL], p[P_W_HKA]
     hip_r = w_hka * (yo[0] + yo[1])  # right hip neurons -> right knee/ankle extensors
     hip_l = w_hka * (yo[2] + yo[3])

@@ -69,7 +69,7 @@ def accelerations(q, qd, qdd, body: Body):
 
 
 def constraint_residual(x, body: Body):
-    """The 8 joint-constraint residuals g(x) of MODEL.md §1 (m), last axis 8."""
+    """The 8 joint-constraint residuals g(x) of the paper's 14-coordinate form (docs/model.md, Body) (m), last axis 8."""
     x = np.asarray(x, dtype=float)
     c = [x[..., i] for i in range(14)]
     h1, h2 = body.l1 / 2, body.l2 / 2

@@ -1,6 +1,6 @@
 """Published parameters of the Taga (1991) walker, as frozen dataclasses.
 
-Every value is the one printed in the appendix (see MODEL.md). Names follow MODEL.md so
+Every value is the one printed in the appendix (see docs/model.md). Names follow docs/model.md so
 that a scenario can override any of them by name (``WalkerParams.with_overrides``).
 SI units throughout: kg, m, s, N, N·m.
 """
@@ -101,7 +101,7 @@ class Neural:
 
 @dataclass(frozen=True)
 class Feedback:
-    """Sensory feedback gains a1..a8 (per rad, per rad/s for a8; MODEL.md §7)."""
+    """Sensory feedback gains a1..a8 (per rad, per rad/s for a8; docs/model.md, Sensory feedback)."""
 
     a1: float = 1.5
     a2: float = 1.0
@@ -149,7 +149,7 @@ class WalkerParams:
         raise ParameterError(f"unknown parameter {name!r}; known: {', '.join(self.names())}")
 
     def with_overrides(self, overrides: dict | None = None, **kw) -> "WalkerParams":
-        """A copy with parameters replaced by their MODEL.md names, e.g. ``{"l1": 0.52}``."""
+        """A copy with parameters replaced by their names in docs/model.md, e.g. ``{"l1": 0.52}``."""
         changes = dict(overrides or {}, **kw)
         top = {}
         per_group: dict[str, dict] = {g: {} for g in _GROUPS}
@@ -176,7 +176,7 @@ class WalkerParams:
 def validate(p: WalkerParams, check_oscillation: bool = False) -> None:
     """Raise ParameterError naming the first invalid parameter.
 
-    ``check_oscillation`` also asks each oscillator pair to satisfy MODEL.md eq. 5,
+    ``check_oscillation`` also asks each oscillator pair to satisfy eq. 5 (docs/model.md, Neural rhythm generator),
     1 + τ/τ' < −w_fe < 1 + β, for the hip and for the knee/ankle time constants.
     """
     positive = {

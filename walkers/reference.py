@@ -25,7 +25,7 @@ _COM_ROWS = ((0, 1), (2, 3), (5, 6), (8, 9), (11, 12))
 
 
 def passive_torques(x, xd, params: WalkerParams):
-    """Hip viscosity and knee-stop torques (MODEL.md §3): (Hip_R, Hip_L, Knee_R, Knee_L)."""
+    """Hip viscosity and knee-stop torques (docs/model.md, Passive joints): (Hip_R, Hip_L, Knee_R, Knee_L)."""
     j = params.joints
 
     def hip(angle, rate):

@@ -1,4 +1,4 @@
-"""Start states (MODEL.md §8): at rest, legs spread, straight knees, lower ankle on the floor."""
+"""Start states (docs/model.md, Start state): at rest, legs spread, straight knees, lower ankle on the floor."""
 
 from __future__ import annotations
 

@@ -1,0 +1,238 @@
+"""MkDocs hook: the pages' reference tables, generated from the code at build time so they
+cannot drift from it. A page asks for one with a marker line, e.g. ``<!-- entrain:scenario -->``:
+
+- ``scenario`` / ``sweep``: every key of a scenario / sweep file, from the pydantic models'
+  JSON schema (type, default, limits, description);
+- ``observations`` / ``actions`` / ``rewards``: the environment's spaces, from its bounds,
+  weights and docstring;
+- ``parameters``: every walker parameter by name, with its group and published default;
+- ``examples``: the shipped scenarios with the first sentence of each one's comment;
+- ``cli``: the ``entrain`` command's help, from its argument parser.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+
+from mkdocs.plugins import event_priority
+
+MARKER = re.compile(r"^<!-- entrain:([a-z_]+) -->$", re.M)
+
+
+def _cell(text) -> str:
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def _resolve(node, defs):
+    while "$ref" in node:
+        node = defs[node["$ref"].rsplit("/", 1)[-1]]
+    return node
+
+
+def _type(node, defs) -> str:
+    node = _resolve(node, defs)
+    if "const" in node:
+        return f"`{json.dumps(node['const'])}`"
+    if "enum" in node:
+        return " / ".join(f"`{json.dumps(v)}`" for v in node["enum"])
+    for key in ("anyOf", "oneOf"):
+        if key in node:
+            parts = [_type(n, defs) for n in node[key]]
+            return " or ".join(dict.fromkeys(parts))
+    t = node.get("type", "any")
+    if t == "array":
+        items = node.get("items")
+        if "prefixItems" in node:
+            return "[" + ", ".join(_type(n, defs) for n in node["prefixItems"]) + "]"
+        return f"list of {_type(items, defs)}" if items else "list"
+    if t == "object" and "title" in node and "properties" in node:
+        return "mapping (below)"
+    return {"number": "number", "integer": "integer", "string": "text", "boolean": "true/false",
+            "object": "mapping", "null": "null"}.get(t, t)
+
+
+def _limits(node, defs) -> str:
+    node = _resolve(node, defs)
+    for key in ("anyOf", "oneOf"):
+        if key in node:
+            return "; ".join(x for x in (_limits(n, defs) for n in node[key]) if x)
+    out = []
+    for k, sym in (("exclusiveMinimum", ">"), ("minimum", "≥"), ("exclusiveMaximum", "<"), ("maximum", "≤")):
+        if k in node:
+            out.append(f"{sym} {node[k]}")
+    if "minItems" in node:
+        out.append(f"at least {node['minItems']} item(s)")
+    if "maxItems" in node and node.get("maxItems") != node.get("minItems"):
+        out.append(f"at most {node['maxItems']} items")
+    if "minLength" in node:
+        out.append(f"at least {node['minLength']} character(s)")
+    if "pattern" in node:
+        out.append(f"matches `{node['pattern']}`")
+    return ", ".join(out)
+
+
+def _objects(node, defs):
+    """The object models a field holds (itself, a list's items, a union's members)."""
+    node = _resolve(node, defs)
+    if "properties" in node:
+        return [node]
+    if node.get("type") == "array" and "items" in node:
+        return _objects(node["items"], defs)
+    out = []
+    for key in ("anyOf", "oneOf"):
+        for n in node.get(key, []):
+            out += _objects(n, defs)
+    return out
+
+
+def schema_tables(schema: dict, top: str) -> str:
+    """One table per object model, the top one first, each row a key with its type, default,
+    limits and description."""
+    defs = schema.get("$defs", {})
+    sections, seen = [], set()
+    queue = [(top, schema)]
+    while queue:
+        path, node = queue.pop(0)
+        node = _resolve(node, defs)
+        title = node.get("title", path)
+        if title in seen:
+            continue
+        seen.add(title)
+        required = set(node.get("required", []))
+        lines = [f"### `{path}`" + ("" if path == top else f" ({title})"), ""]
+        if node.get("description"):
+            lines += [node["description"], ""]
+        lines += ["| key | type | default | limits | meaning |", "|---|---|---|---|---|"]
+        for key, prop in node.get("properties", {}).items():
+            default = "required" if key in required else f"`{json.dumps(prop['default'])}`" if "default" in prop else ""
+            lines.append(f"| `{key}` | {_cell(_type(prop, defs))} | {_cell(default)} | "
+                         f"{_cell(_limits(prop, defs))} | {_cell(prop.get('description', ''))} |")
+            sub = _objects(prop, defs)
+            many = _resolve(prop, defs).get("type") == "array"
+            for obj in sub:
+                kind = obj.get("properties", {}).get("type", {}).get("const")
+                name = f"{path}.{key}" if path != top else key
+                name += "[]" if many else ""
+                queue.append((f"{name} (type: {kind})" if kind else name, obj))
+        sections.append("\n".join(lines))
+    return "\n\n".join(sections)
+
+
+def _scenario_models():
+    from entrain.scenarios.schema import Scenario
+    from entrain.scenarios.sweep import Sweep
+
+    return Scenario, Sweep
+
+
+def _observations() -> str:
+    from entrain.coupling import env
+
+    doc = env.__doc__
+    block = doc[doc.index("**Observations**"):doc.index("**State**")]
+    entries = re.findall(r"\[(\d+)(?::(\d+))?\] ([^\[]+?)(?=,? \[\d|\. The partner|$)", " ".join(block.split()))
+    lines = ["| index | observation (per agent) | low | high |", "|---|---|---|---|"]
+    for a, b, text in entries:
+        lo, hi = int(a), int(b) if b else int(a) + 1
+        span = f"{lo}" if hi == lo + 1 else f"{lo}–{hi - 1}"
+        lows = sorted({float(v) for v in env.OBS_LOW[lo:hi]})
+        highs = sorted({float(v) for v in env.OBS_HIGH[lo:hi]})
+        lines.append(f"| {span} | {_cell(text.strip().rstrip(','))} | {', '.join(f'{v:g}' for v in lows)} | "
+                     f"{', '.join(f'{v:g}' for v in highs)} |")
+    lines.append(f"\n{env.N_OBS} numbers per agent, float32, clipped to the bounds.")
+    return "\n".join(lines)
+
+
+def _actions() -> str:
+    from entrain.coupling import env
+
+    doc = " ".join(env.__doc__[env.__doc__.index("**Actions**"):env.__doc__.index("**Observations**")].split())
+    entries = re.findall(r"\[(\d)\] (.+?)(?=, \[\d\]|, each in|; \[\d\]|$)", doc)
+    lines = ["| index | action (per agent) | low | high |", "|---|---|---|---|"]
+    for i, text in entries:
+        i = int(i)
+        lines.append(f"| {i} | {_cell(text.strip().rstrip(',;'))} | {env.ACT_LOW[i]:g} | {env.ACT_HIGH[i]:g} |")
+    return "\n".join(lines)
+
+
+def _rewards() -> str:
+    from entrain.coupling import env
+
+    doc = " ".join(env.__doc__[env.__doc__.index("**Rewards**"):env.__doc__.index("**Ends**")].split())
+    meaning = {}
+    for name, text in re.findall(r"(\w+) \(((?:[^()]|\([^()]*\))*)\)", doc):
+        meaning[name] = text
+    lines = ["| term | default weight | what it rewards |", "|---|---|---|"]
+    for name, w in env.DEFAULT_REWARDS.items():
+        lines.append(f"| `{name}` | {w:g} | {_cell(meaning.get(name, ''))} |")
+    return "\n".join(lines)
+
+
+def _examples() -> str:
+    from entrain.scenarios import cli
+
+    lines = ["| name | what it shows |", "|---|---|"]
+    for path in sorted(cli._examples_dir().glob("*.yaml")):
+        lines.append(f"| `{path.stem}` | {_cell(cli._first_comment(path))} |")
+    return "\n".join(lines)
+
+
+def _cli() -> str:
+    from entrain.scenarios.cli import build_parser
+
+    ap = build_parser()
+    out = ["```text", ap.format_help().strip(), "```"]
+    sub = next(a for a in ap._actions if a.__class__.__name__ == "_SubParsersAction")
+    for name, p in sub.choices.items():
+        out += ["", f"#### `entrain {name}`", "", "```text", p.format_help().strip(), "```"]
+    return "\n".join(out)
+
+
+def _parameters() -> str:
+    from entrain.walkers import params as wp
+
+    p = wp.WalkerParams()
+    lines = ["| name | group | default | group's meaning |", "|---|---|---|---|",
+             f"| `u0` | — | {p.u0:g} | tonic input of every neuron |"]
+    for g in wp._GROUPS:
+        group = getattr(p, g)
+        about = (type(group).__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
+        for i, f in enumerate(group.__dataclass_fields__):
+            v = getattr(group, f)
+            shown = f"{v:.6g}" if isinstance(v, float) else f"`{v}`"
+            lines.append(f"| `{f}` | {g} | {shown} | {_cell(about) if i == 0 else ''} |")
+    return "\n".join(lines)
+
+
+def _generate(what: str) -> str:
+    if what in ("scenario", "sweep"):
+        scenario, sweep = _scenario_models()
+        model = scenario if what == "scenario" else sweep
+        return schema_tables(model.model_json_schema(), what)
+    return {"parameters": _parameters, "observations": _observations, "actions": _actions, "rewards": _rewards,
+            "examples": _examples, "cli": _cli}[what]()
+
+
+LAYERS = ("walkers", "recording", "analysis", "coupling", "scenarios")
+
+
+@event_priority(100)  # before mkdocstrings reads its search paths
+def on_config(config):
+    """mkdocstrings (griffe) reads sources statically and does not follow the package-dir
+    mapping of ``entrain.<layer>`` to the top-level ``<layer>/`` folders: lay the namespace out
+    as it is installed, with symlinks, under ``build/api/`` (the path mkdocs.yml gives it)."""
+    from pathlib import Path
+
+    root = Path(config["config_file_path"]).resolve().parent
+    pkg = root / "build" / "api" / "entrain"
+    pkg.mkdir(parents=True, exist_ok=True)
+    for name, target in [("__init__.py", root / "entrain" / "__init__.py")] + [(n, root / n) for n in LAYERS]:
+        link = pkg / name
+        if not link.is_symlink():
+            link.symlink_to(target)
+    return config
+
+
+def on_page_markdown(markdown, page, config, files):
+    return MARKER.sub(lambda m: _generate(m.group(1)), markdown)

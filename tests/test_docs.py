@@ -1,0 +1,81 @@
+"""The guide says what the code does: its Python and YAML examples run and validate, and the
+tables generated from the code cover every key, observation and reward term."""
+
+import importlib.util
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+PAGES = sorted(p for p in DOCS.rglob("*.md") if "reproduction" not in p.parts)
+
+
+def _hooks():
+    spec = importlib.util.spec_from_file_location("docs_hooks", DOCS / "hooks.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _blocks(lang):
+    for page in PAGES:
+        for i, code in enumerate(re.findall(rf"```{lang}\n(.*?)```", page.read_text(), re.S)):
+            yield pytest.param(code, id=f"{page.relative_to(DOCS)}#{i}")
+
+
+@pytest.mark.parametrize("code", list(_blocks("python")))
+def test_python_examples_run(code, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    exec(compile(code, "docs", "exec"), {"__name__": "docs_example"})
+
+
+@pytest.mark.parametrize("text", [b for b in _blocks("yaml") if "name:" in b.values[0]])
+def test_yaml_examples_validate(text):
+    from entrain.scenarios.schema import parse_scenario
+
+    parse_scenario(text, "docs")
+
+
+def test_scenario_reference_lists_every_key_of_every_model():
+    hooks = _hooks()
+    scenario, sweep = hooks._scenario_models()
+    for model, name in ((scenario, "scenario"), (sweep, "sweep")):
+        schema = model.model_json_schema()
+        text = hooks.schema_tables(schema, name)
+        for node in [schema, *schema.get("$defs", {}).values()]:
+            for key in node.get("properties", {}):
+                assert f"| `{key}` |" in text, (name, node.get("title"), key)
+
+
+def test_environment_tables_cover_every_index_and_term():
+    from entrain.coupling import env
+
+    hooks = _hooks()
+    obs = hooks._generate("observations")
+    covered = []
+    for span in re.findall(r"^\| (\d+(?:–\d+)?) \|", obs, re.M):
+        lo, _, hi = span.partition("–")
+        covered += range(int(lo), int(hi or lo) + 1)
+    assert covered == list(range(env.N_OBS))
+    acts = re.findall(r"^\| (\d) \|", hooks._generate("actions"), re.M)
+    assert acts == [str(i) for i in range(len(env.ACT_LOW))]
+    rewards = hooks._generate("rewards")
+    for term in env.DEFAULT_REWARDS:
+        row = next(l for l in rewards.splitlines() if l.startswith(f"| `{term}` |"))
+        assert row.split("|")[3].strip(), f"reward term {term} has no meaning in the env docstring"
+
+
+def test_parameter_table_lists_every_parameter():
+    from entrain.walkers import WalkerParams
+
+    text = _hooks()._generate("parameters")
+    for name in WalkerParams.names():
+        assert f"| `{name}` |" in text
+
+
+def test_no_page_points_outside_the_repository():
+    for page in [*DOCS.rglob("*.md"), ROOT / "README.md"]:
+        text = page.read_text()
+        assert "../shared" not in text and "MODEL.md" not in text, page
