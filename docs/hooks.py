@@ -120,10 +120,21 @@ def schema_tables(schema: dict, top: str) -> str:
 
 
 def _scenario_models():
-    from entrain.scenarios.schema import Scenario
-    from entrain.scenarios.sweep import Sweep
+    """The pydantic models of scenario and sweep files, wherever in ``entrain.scenarios`` they
+    live (found by name, so the reference follows the package when its modules move)."""
+    import importlib
+    import pkgutil
 
-    return Scenario, Sweep
+    import entrain.scenarios as pkg
+
+    found = {}
+    for info in sorted(pkgutil.iter_modules(pkg.__path__), key=lambda i: i.name):
+        mod = importlib.import_module(f"{pkg.__name__}.{info.name}")
+        for name in ("Scenario", "Sweep"):
+            obj = getattr(mod, name, None)
+            if hasattr(obj, "model_json_schema"):
+                found.setdefault(name, obj)
+    return found["Scenario"], found["Sweep"]
 
 
 def _observations() -> str:

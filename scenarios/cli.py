@@ -222,6 +222,13 @@ def _reproduce(args) -> int:
     except ReproduceError as e:
         print(f"entrain reproduce: {e}", file=sys.stderr)
         return 1
+    except OSError as e:
+        print(f"entrain reproduce: cannot write into {out}: {e.strerror or e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print(f"\nentrain reproduce: interrupted; finished studies are kept in {out}: run the same command "
+              "again to resume", file=sys.stderr)
+        return 130
     return 0
 
 
