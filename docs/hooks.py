@@ -228,14 +228,43 @@ def _generate(what: str) -> str:
 LAYERS = ("walkers", "recording", "analysis", "coupling", "scenarios")
 
 
+def _nav_files(nav):
+    for item in nav or []:
+        value = next(iter(item.values())) if isinstance(item, dict) else item
+        if isinstance(value, list):
+            yield from _nav_files(value)
+        else:
+            yield value
+
+
+def _add_unlisted_pages(config, docs: "Path"):
+    """Pages other parts of the project write (performance, trust, Rerun, ...) join the nav
+    under their own first heading, before the API reference, when they exist: the strict build
+    would otherwise fail on a page outside the nav, and a listed page that does not exist yet
+    would be a broken link."""
+    listed = set(_nav_files(config["nav"]))
+    extra = []
+    for page in sorted(docs.rglob("*.md")):
+        rel = page.relative_to(docs).as_posix()
+        if rel not in listed:
+            heading = re.search(r"^# (.+)$", page.read_text(), re.M)
+            extra.append({heading.group(1).strip() if heading else page.stem: rel})
+    if extra:
+        nav = config["nav"]
+        at = next((i for i, item in enumerate(nav) if isinstance(item, dict) and "API reference" in item), len(nav))
+        nav[at:at] = extra
+
+
 @event_priority(100)  # before mkdocstrings reads its search paths
 def on_config(config):
     """mkdocstrings (griffe) reads sources statically and does not follow the package-dir
     mapping of ``entrain.<layer>`` to the top-level ``<layer>/`` folders: lay the namespace out
-    as it is installed, with symlinks, under ``build/api/`` (the path mkdocs.yml gives it)."""
+    as it is installed, with symlinks, under ``build/api/`` (the path mkdocs.yml gives it).
+    Pages not in the nav are added to it (``_add_unlisted_pages``)."""
     from pathlib import Path
 
     root = Path(config["config_file_path"]).resolve().parent
+    _add_unlisted_pages(config, Path(config["docs_dir"]))
     pkg = root / "build" / "api" / "entrain"
     pkg.mkdir(parents=True, exist_ok=True)
     for name, target in [("__init__.py", root / "entrain" / "__init__.py")] + [(n, root / n) for n in LAYERS]:

@@ -626,6 +626,9 @@ def write_report(out: Path, results, quick: bool) -> Path:
              "Every number below was measured by these studies, from the shipped scenarios named in each section "
              "(their scenario files are in the study folders). "
              + ("A quick run: shorter grids, no Lyapunov exponents." if quick else ""), "",
+             "Run it yourself with `entrain reproduce --out DIR` (every study at full length, about ten minutes on "
+             "two cores, resumable) or `entrain reproduce --quick` (shorter grids and no Lyapunov exponents, about "
+             "two minutes; what CI runs).", "",
              "Verdicts: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items())) + ". "
              "*agrees*: what the paper shows holds by its own criterion; *partly*: it holds in part (the reason "
              "says which part); *differs*: it does not hold; *extends*: no figure in the paper to compare.", "",
