@@ -5,6 +5,7 @@ cannot drift from it. A page asks for one with a marker line, e.g. ``<!-- entrai
   JSON schema (type, default, limits, description);
 - ``observations`` / ``actions`` / ``rewards``: the environment's spaces, from its bounds,
   weights and docstring;
+- ``outputs``: the files a run writes, from the output classes;
 - ``parameters``: every walker parameter by name, with its group and published default;
 - ``examples``: the shipped scenarios with the first sentence of each one's comment;
 - ``cli``: the ``entrain`` command's help, from its argument parser.
@@ -201,18 +202,42 @@ def _cli() -> str:
 
 
 def _parameters() -> str:
+    from dataclasses import fields
+
     from entrain.walkers import params as wp
 
+    try:
+        from entrain.walkers.fields import rule_of
+    except ImportError:  # parameters declared without rules
+        rule_of = None
     p = wp.WalkerParams()
-    lines = ["| name | group | default | group's meaning |", "|---|---|---|---|",
-             f"| `u0` | — | {p.u0:g} | tonic input of every neuron |"]
+    lines = ["| name | group | default | meaning |", "|---|---|---|---|"]
+    top = {f.name: f for f in fields(p)}
+    if "u0" in top:
+        doc = rule_of(top["u0"]).doc if rule_of else ""
+        lines.append(f"| `u0` | — | {p.u0:g} | {_cell(doc or 'tonic input of every neuron')} |")
     for g in wp._GROUPS:
         group = getattr(p, g)
         about = (type(group).__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
-        for i, f in enumerate(group.__dataclass_fields__):
-            v = getattr(group, f)
+        for i, f in enumerate(fields(group)):
+            v = getattr(group, f.name)
             shown = f"{v:.6g}" if isinstance(v, float) else f"`{v}`"
-            lines.append(f"| `{f}` | {g} | {shown} | {_cell(about) if i == 0 else ''} |")
+            doc = (rule_of(f).doc if rule_of else "") or (about if i == 0 else "")
+            lines.append(f"| `{f.name}` | {g} | {shown} | {_cell(doc)} |")
+    return "\n".join(lines)
+
+
+def _outputs() -> str:
+    from entrain.scenarios import outputs
+
+    lines = ["| output | what it writes |", "|---|---|",
+             "| `summary.json` | per walker: `status` (\"ok\", \"fell\", \"diverged\"), `reason`, the gait figures; "
+             "with a push a `recovery` block; with `analysis.dynamics` a `dynamics` block; with several walkers "
+             "a `sync` block per pair; the files written |"]
+    for out in outputs.OUTPUTS:
+        doc = " ".join((type(out).__doc__ or "").split())
+        name, _, text = doc.partition(": ")
+        lines.append(f"| `{name}` | {_cell(text or doc)} |" if text else f"| {type(out).__name__} | {_cell(doc)} |")
     return "\n".join(lines)
 
 
@@ -221,7 +246,7 @@ def _generate(what: str) -> str:
         scenario, sweep = _scenario_models()
         model = scenario if what == "scenario" else sweep
         return schema_tables(model.model_json_schema(), what)
-    return {"parameters": _parameters, "observations": _observations, "actions": _actions, "rewards": _rewards,
+    return {"parameters": _parameters, "outputs": _outputs, "observations": _observations, "actions": _actions, "rewards": _rewards,
             "examples": _examples, "cli": _cli}[what]()
 
 

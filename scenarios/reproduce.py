@@ -4,8 +4,9 @@ row per claim of the paper, judged by the paper's own criterion.
 Each study is a shipped example with a few fields changed (shorter grids for ``--quick``);
 each claim reads the outputs of one or more studies and says what entrain measures and
 whether it agrees with what the paper shows. Studies run through ``entrain run`` into
-``OUT/<study>/`` and are skipped when their outputs are complete, so an interrupted run
-resumes where it stopped (a sweep resumes row by row). The report is ``OUT/report.md``, with
+``OUT/<study>/`` (the scenario in ``OUT/scenarios/<study>.yaml``, the log in ``OUT/logs/``)
+and are skipped when their folder's manifest says complete, so an interrupted run resumes
+where it stopped (a sweep resumes row by row). The report is ``OUT/report.md``, with
 the figures it shows copied to ``OUT/figures/``: the pair is self-contained.
 """
 
@@ -385,7 +386,7 @@ def _period(o: Outputs):
     signal of the classification; on a floor it also asks the floor phase to repeat)."""
     from entrain.analysis.chaos import recurrence_period
 
-    scn = yaml.safe_load((o.folder / "scenario.yaml").read_text())
+    scn = yaml.safe_load((o.folder.parent / "scenarios" / f"{o.folder.name}.yaml").read_text())
     L = [float(r["length"]) for r in o.strides(t_from=scn["analysis"]["start"])]
     return recurrence_period(L), len(L)
 
@@ -523,27 +524,26 @@ class ReproduceError(Exception):
     pass
 
 
-def _done(folder: Path, data: dict) -> bool:
-    """A study's outputs are complete: the summary of a simulation, or of a complete sweep."""
-    s = folder / "summary.json"
-    if not s.exists():
-        return False
-    if data.get("kind") == "sweep":
-        return bool(json.loads(s.read_text()).get("complete"))
-    return True
+def _done(folder: Path) -> bool:
+    """A study's outputs are complete: its folder's manifest (written by ``entrain run``) says so."""
+    from .folders import read_manifest
+
+    m = read_manifest(folder)
+    return bool(m) and m.get("status") == "complete"
 
 
-def _prepare(folder: Path, data: dict) -> Path:
-    """Write the study's scenario into its folder, or check that the one there is the same (a
-    folder holding another scenario's outputs is not overwritten)."""
-    folder.mkdir(parents=True, exist_ok=True)
-    path = folder / "scenario.yaml"
+def _prepare(out: Path, study: str, data: dict) -> Path:
+    """Write the study's scenario to ``out/scenarios/<study>.yaml``, or check that the one there
+    is the same (the outputs of another scenario are not mixed with this one's: ``entrain run``
+    refuses a folder holding a different run as well)."""
+    path = out / "scenarios" / f"{study}.yaml"
+    path.parent.mkdir(parents=True, exist_ok=True)
     text = yaml.safe_dump(data, sort_keys=False)
     if path.exists() and path.read_text() != text:
         raise ReproduceError(f"{path} holds a different scenario (a run of the other mode?): choose another --out "
                              "or remove that folder")
     if not path.exists():
-        tmp = path.with_name(".scenario.yaml.tmp")
+        tmp = path.with_name(f".{path.name}.tmp")
         tmp.write_text(text)
         tmp.replace(path)
     return path
@@ -554,14 +554,16 @@ def run_studies(out: Path, quick: bool, log=print, workers: int | None = None) -
     todo = [(st, st.scenario(quick)) for st in STUDIES]
     todo = [(st, d) for st, d in todo if d is not None]
     total = sum(st.estimate_s[0 if quick else 1] for st, _ in todo)
-    left = sum(st.estimate_s[0 if quick else 1] for st, d in todo if not _done(out / st.name, d))
+    left = sum(st.estimate_s[0 if quick else 1] for st, d in todo if not _done(out / st.name))
     log(f"entrain reproduce: {len(todo)} studies ({'quick' if quick else 'full'}), expected ~{_dur(left)} of "
         f"~{_dur(total)} on 2 cores (finished studies are kept: run again to resume)")
-    outputs, t0 = {}, time.monotonic()
+    outputs, t0, revision = {}, time.monotonic(), _revision()  # the code the studies start on
     for i, (st, data) in enumerate(todo, 1):
         folder = out / st.name
-        path = _prepare(folder, data)
-        if _done(folder, data):
+        path = _prepare(out, st.name, data)
+        logs = out / "logs"
+        logs.mkdir(exist_ok=True)
+        if _done(folder):
             log(f"[{i}/{len(todo)}] {st.name}: done before, kept")
         else:
             log(f"[{i}/{len(todo)}] {st.name} ({st.source}, ~{_dur(st.estimate_s[0 if quick else 1])}) ...")
@@ -569,11 +571,11 @@ def run_studies(out: Path, quick: bool, log=print, workers: int | None = None) -
             cmd = [sys.executable, "-m", "entrain", "run", str(path), "--out", str(folder)]
             if workers and data.get("kind") == "sweep":
                 cmd += ["--workers", str(workers)]
-            with open(folder / "run.log", "a") as logf:
+            with open(logs / f"{st.name}.log", "a") as logf:
                 res = subprocess.run(cmd, stdout=logf, stderr=subprocess.STDOUT)
-            if res.returncode != 0 or not _done(folder, data):
-                raise ReproduceError(f"study {st.name} failed (exit {res.returncode}): see {folder / 'run.log'}")
-            (folder / "ran.json").write_text(json.dumps({"revision": _revision(),
+            if res.returncode != 0 or not _done(folder):
+                raise ReproduceError(f"study {st.name} failed (exit {res.returncode}): see {logs / f'{st.name}.log'}")
+            (logs / f"{st.name}.json").write_text(json.dumps({"revision": revision,
                                                          "seconds": round(time.monotonic() - t1, 1)}) + "\n")
             log(f"    {st.name}: {time.monotonic() - t1:.0f} s (total {time.monotonic() - t0:.0f} s)")
         outputs[st.name] = Outputs(folder)
@@ -616,7 +618,8 @@ def write_report(out: Path, results, quick: bool) -> Path:
     counts = {}
     for _, v in results:
         counts[v.verdict] = counts.get(v.verdict, 0) + 1
-    ran = [json.loads((out / st.name / "ran.json").read_text()) for st in STUDIES if (out / st.name / "ran.json").exists()]
+    ran = [json.loads((out / "logs" / f"{st.name}.json").read_text()) for st in STUDIES
+           if (out / "logs" / f"{st.name}.json").exists()]
     revisions = sorted({r["revision"] for r in ran})
     lines = ["# The paper reproduced", "",
              f"`entrain reproduce{' --quick' if quick else ''}`, report written on revision {_revision()}, "
@@ -624,7 +627,7 @@ def write_report(out: Path, results, quick: bool) -> Path:
              + (f"; the studies ran on revision {', '.join(revisions)} and took "
                 f"{sum(r['seconds'] for r in ran) / 60:.1f} min on this machine" if ran else "") + ". "
              "Every number below was measured by these studies, from the shipped scenarios named in each section "
-             "(their scenario files are in the study folders). "
+             "(their scenario files are in `scenarios/` beside this report). "
              + ("A quick run: shorter grids, no Lyapunov exponents." if quick else ""), "",
              "Run it yourself with `entrain reproduce --out DIR` (every study at full length, about ten minutes on "
              "two cores, resumable) or `entrain reproduce --quick` (shorter grids and no Lyapunov exponents, about "

@@ -33,7 +33,7 @@ def test_python_examples_run(code, tmp_path, monkeypatch):
 
 @pytest.mark.parametrize("text", [b for b in _blocks("yaml") if "name:" in b.values[0]])
 def test_yaml_examples_validate(text):
-    from entrain.scenarios.schema import parse_scenario
+    from entrain.scenarios.load import parse_scenario
 
     parse_scenario(text, "docs")
 

@@ -30,7 +30,7 @@ def test_readme_python_tour_runs():
 
 
 def test_readme_scenario_is_valid():
-    from entrain.scenarios.schema import parse_scenario
+    from entrain.scenarios.load import parse_scenario
 
     (text,) = _blocks("yaml")
     scn = parse_scenario(text, "README.md")

@@ -9,7 +9,7 @@ from entrain.scenarios import reproduce as rp
 
 
 def test_studies_are_shipped_scenarios_with_valid_changes(tmp_path):
-    from entrain.scenarios.schema import parse_scenario
+    from entrain.scenarios.load import parse_scenario
     import yaml
 
     for st in rp.STUDIES:
@@ -23,10 +23,11 @@ def test_studies_are_shipped_scenarios_with_valid_changes(tmp_path):
 
 def test_a_folder_holding_another_scenario_is_not_overwritten(tmp_path):
     st = rp.STUDIES[0]
-    rp._prepare(tmp_path / st.name, st.scenario(True))
-    (tmp_path / st.name / "scenario.yaml").write_text("name: other\n")
+    path = rp._prepare(tmp_path, st.name, st.scenario(True))
+    path.write_text("name: other\n")
     with pytest.raises(rp.ReproduceError, match="different scenario"):
-        rp._prepare(tmp_path / st.name, st.scenario(True))
+        rp._prepare(tmp_path, st.name, st.scenario(True))
+    assert path.read_text() == "name: other\n"
 
 
 @pytest.mark.study
