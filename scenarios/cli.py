@@ -1,8 +1,9 @@
 """The ``entrain`` command line: one function per command, ``build_parser`` wires them.
 
-Exit codes: 0 done (a fall or a divergence is a result), 2 bad input (``FILE:LINE: key.path:
-message``) or an output folder that holds something else, 130 interrupted (Ctrl-C, or
-SIGTERM: the partial results are kept and marked).
+Exit codes: 0 done (a fall or a divergence is a result), 1 a run failed (a bug: one line, the
+traceback in its run.json), 2 bad input (``FILE:LINE: key.path: message``) or an output folder
+that holds something else, 130 interrupted (Ctrl-C, or SIGTERM: the partial results are kept
+and marked).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import signal
 import sys
 
 EXIT_BAD_INPUT = 2
+EXIT_FAILED = 1
 EXIT_INTERRUPTED = 130
 
 
@@ -198,6 +200,12 @@ def _run(args) -> int:
     except KeyboardInterrupt:
         raise _Interrupted(f"{scn.name}: interrupted; the partial run is kept beside {out} (marked interrupted "
                            "in its run.json)") from None
+    except _Interrupted:
+        raise
+    except Exception as e:  # a bug of ours: one line here, the traceback in the run's run.json
+        print(f"entrain run: {scn.name} failed: {type(e).__name__}: {e} (the partial run, with the traceback "
+              f"in run.json, is kept beside {out})", file=sys.stderr)
+        return EXIT_FAILED
     for name, s in summary["walkers"].items():
         figs = (f"speed {s['speed']:.3f} m/s, stride {s['stride_length']:.3f} m / {s['stride_period']:.3f} s, "
                 f"{s['gait']}" if s["n_strides"] else "no complete stride")
@@ -268,6 +276,16 @@ def _reproduce(args) -> int:
     return 0
 
 
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if not 1 <= n <= 4096:
+        raise argparse.ArgumentTypeError(f"must be between 1 and 4096, got {n}")
+    return n
+
+
 def build_parser() -> argparse.ArgumentParser:
     import entrain
     from entrain.walkers.params import Integration
@@ -286,7 +304,7 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="run a scenario file (or a shipped example by name) and write its outputs")
     r.add_argument("file", help="a scenario file, or the name of a shipped example (see `entrain examples`)")
     r.add_argument("--out", help="output folder (default runs/<name>/)")
-    r.add_argument("--workers", type=int, help="sweeps: local worker processes (default: all cores)")
+    r.add_argument("--workers", type=_positive_int, help="sweeps: local worker processes (default: all cores)")
     r.add_argument("--dask", action="store_true", help="sweeps: run on a local Dask cluster")
     r.add_argument("--address", help="sweeps: run on the Dask scheduler at this address (tcp://host:8786)")
     r.add_argument("--fresh", action="store_true",
@@ -300,7 +318,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("reproduce", help="run the paper's studies and write a report, one row per claim")
     p.add_argument("--quick", action="store_true", help="short versions (a few minutes; what CI runs)")
     p.add_argument("--out", help="output folder (default runs/reproduce/ or runs/reproduce_quick/)")
-    p.add_argument("--workers", type=int, help="sweeps: local worker processes (default: all cores)")
+    p.add_argument("--workers", type=_positive_int, help="sweeps: local worker processes (default: all cores)")
     p.set_defaults(func=_reproduce)
     s = sub.add_parser("schema", help="print the JSON schema of scenario files")
     s.set_defaults(func=_schema)

@@ -9,7 +9,11 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
-PAGES = sorted(p for p in DOCS.rglob("*.md") if "reproduction" not in p.parts)
+# the guide's own pages, whose examples are meant to run as they stand (other pages, e.g.
+# trust.md, show fragments and sessions)
+GUIDE = ("index.md", "getting-started.md", "concepts.md", "scenarios.md", "environment.md", "model.md",
+         "contributing.md", "api.md")
+PAGES = sorted([DOCS / name for name in GUIDE] + list((DOCS / "studies").glob("*.md")))
 
 
 def _hooks():
