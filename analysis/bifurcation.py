@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from .figures import _save, plt
+from .figures import _save, axis_label, plt
 
 
 def _f(x):
@@ -19,12 +19,14 @@ def _f(x):
 
 
 def _going(records, pname, direction) -> str:
-    """"going up" or "going down": which way the parameter moved on that pass (a grid can
-    run downward, as when continuing u0 down from the walk)."""
+    """"going up" or "going down": which way the parameter actually moved on that pass (the
+    second pass of u0 5.5 → 8.2 → 3.0 goes down; a grid can also start downward, as when
+    continuing a wavelength down from 4.45 m). A pass of one value keeps its pass name."""
     xs = [_f(r[pname]) for r in records if r["direction"] == direction]
     xs = [x for x in xs if x is not None]
-    flip = len(xs) > 1 and xs[-1] < xs[0]
-    return ("going down" if flip else "going up") if direction == "up" else ("going up" if flip else "going down")
+    if len(xs) > 1 and xs[-1] != xs[0]:
+        return "going down" if xs[-1] < xs[0] else "going up"
+    return "going up" if direction == "up" else "going down"
 
 
 def headline(records, pname: str) -> dict:
@@ -86,7 +88,7 @@ def hysteresis_plot(records, pname, path, title=""):
             ax.axvline(x, color="k", lw=0.6, ls=":")
     if axes[0].get_legend_handles_labels()[0]:
         axes[0].legend(fontsize=8)
-    axes[-1].set_xlabel(pname + ("  (dotted: fell)" if fell else ""))
+    axes[-1].set_xlabel(axis_label(pname) + ("  (dotted: fell)" if fell else ""))
     fig.suptitle(title or f"gait against {pname}")
     return _save(fig, path)
 
@@ -106,7 +108,7 @@ def bifurcation_diagram(records, pname, path, title=""):
             ys += vals
         if xs:
             ax.plot(xs, ys, "o", ms=3, ls="none", **style)
-    ax.set_xlabel(pname)
+    ax.set_xlabel(axis_label(pname))
     ax.set_ylabel("stride length (m)")
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8)

@@ -16,6 +16,18 @@ from entrain.walkers.kinematics import coordinates, joints  # noqa: E402
 
 RIGHT, LEFT = "#d23c28", "#285ad2"
 
+# units of the parameters sweeps vary, by the last part of their column name
+_UNITS = {"wavelength": "m", "amplitude": "m", "height": "m", "width": "m", "grade": "rise/run", "latency": "s",
+          "force_x": "N", "onset_phase": "fraction of a stride", "spread": "rad", "kg": "N/m", "bg": "N·s/m",
+          "tau_knee_ankle": "s", "tau_prime_knee_ankle": "s", "tau_hip": "s", "tau_prime_hip": "s",
+          "leg_scale_b": "× published leg lengths", "coupling_strength": "× pulse 1.5 and kx 6/m", "l1": "m", "l2": "m"}
+
+
+def axis_label(key: str) -> str:
+    """A sweep column as an axis label, with its unit where known: "terrain.wavelength (m)"."""
+    unit = _UNITS.get(key.rsplit(".", 1)[-1])
+    return f"{key} ({unit})" if unit else key
+
 
 def _save(fig, path):
     path = Path(path)
@@ -54,7 +66,7 @@ def stick_strip(runs, path, t_from, t_to, every=0.1, terrain=None, title=""):
         ax.set_aspect("equal")
         ax.set_ylabel(f"{name}\ny (m)")
         ax.set_title(f"{name}: {tr.status}" + (f" at {tr.fall_time:.2f} s" if tr.fall_time else ""), fontsize=9, loc="left")
-    axes[-1, 0].set_xlabel("x (m)")
+    axes[-1, 0].set_xlabel("x (m)    (red: right leg, blue: left leg, dots: hip)")
     if title:
         fig.suptitle(title)
     return _save(fig, path)
@@ -133,14 +145,23 @@ def _edges(v):
     return np.r_[v[0] - (mid[0] - v[0]), mid, v[-1] + (v[-1] - mid[-1])]
 
 
+_MARKS = {  # how a true mark column is drawn on a map, strongest first
+    "sync.in_step": (dict(marker="o", color="white", mec="k", ms=7, ls="none"), "in step (|φ| ≤ 30°, |Δx| ≤ 0.2 m)"),
+    "sync.locked": (dict(marker="o", mfc="none", mec="white", mew=1.5, ms=7, ls="none"),
+                    "1:1 locked, not in step (another phase, or apart)"),
+}
+
+
 def outcome_map(records, xkey, ykey, value_key, path, title="", label=None, vmin=None, vmax=None,
                 mark_key=None):
     """A two-parameter sweep as a map: colour = ``value_key``, a cross where a walker fell, a
-    dot where ``mark_key`` is true (e.g. sync.locked)."""
+    marker where a ``mark_key`` column is true. ``mark_key`` is one column or several, strongest
+    first (e.g. ``("sync.in_step", "sync.locked")``: each cell shows the first that holds)."""
+    marks = [] if mark_key is None else [mark_key] if isinstance(mark_key, str) else list(mark_key)
     xs = sorted({float(r[xkey]) for r in records})
     ys = sorted({float(r[ykey]) for r in records})
     grid = np.full((len(ys), len(xs)), np.nan)
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, ax = plt.subplots(figsize=(7.5, 5.5))
     if len(xs) > 1 and xs[0] > 0 and xs[-1] / xs[0] >= 8:
         edges_x = np.exp(_edges(np.log(xs)))
     else:
@@ -154,18 +175,28 @@ def outcome_map(records, xkey, ykey, value_key, path, title="", label=None, vmin
         grid[i, j] = float(r[value_key]) if r[value_key] not in ("", None) else np.nan
     im = ax.pcolormesh(edges_x, edges_y, grid, vmin=vmin, vmax=vmax, cmap="viridis")
     fig.colorbar(im, ax=ax, label=label or value_key)
+    shown = set()
     for r in records:
         x, y = float(r[xkey]), float(r[ykey])
         if any(r[k] != "ok" for k in r if k.endswith("status")):
-            ax.plot(x, y, "x", color="red", ms=8)
-        elif mark_key and r[mark_key] is True:
-            ax.plot(x, y, "o", color="white", ms=5, mec="k")
+            ax.plot(x, y, "x", color="red", ms=8, mew=2, label=None if "fell" in shown else "fell")
+            shown.add("fell")
+            continue
+        for k in marks:
+            if str(r.get(k)) == "True":
+                style, text = _MARKS.get(k, (dict(marker="o", color="white", mec="k", ms=5, ls="none"), k))
+                ax.plot(x, y, **style, label=None if k in shown else text)
+                shown.add(k)
+                break
     for vals, setter in ((xs, ax.set_xscale), (ys, ax.set_yscale)):
         if len(vals) > 1 and vals[0] > 0 and vals[-1] / vals[0] >= 8:  # wide positive range: log
             setter("log")
-    ax.set_xlabel(xkey)
-    ax.set_ylabel(ykey)
-    ax.set_title(title + ("  (o locked, x fell)" if mark_key else "  (x fell)"))
+    ax.set_xlabel(axis_label(xkey))
+    ax.set_ylabel(axis_label(ykey))
+    ax.set_title(title)
+    if shown:  # below the axes, where it hides no cell
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3,
+                  facecolor="0.55", framealpha=1.0)
     return _save(fig, path)
 
 
@@ -177,7 +208,7 @@ def survival_map(records, xkey, ykey, over, path, title=""):
         pooled.setdefault(key, []).append(all(r[k] == "ok" for k in r if k.endswith("status")))
     rows = [{xkey: x, ykey: y, "survived": float(np.mean(v)), "status": "ok"} for (x, y), v in pooled.items()]
     n = max(len(v) for v in pooled.values())
-    return outcome_map(rows, xkey, ykey, "survived", path, f"{title}: survival over {n} {over}",
+    return outcome_map(rows, xkey, ykey, "survived", path, f"{title}: fraction of {n} runs ({over}) that did not fall",
                        "fraction survived", 0.0, 1.0)
 
 
@@ -193,7 +224,7 @@ def sweep_profile(records, xkey, path, title=""):
         for xf in fell:
             ax.axvline(xf, color="red", lw=0.8, ls=":")
         ax.set_ylabel(lab)
-    axes[-1].set_xlabel(xkey + ("  (red dotted: fell)" if fell else ""))
+    axes[-1].set_xlabel(axis_label(xkey) + ("  (red dotted: fell)" if fell else ""))
     fig.suptitle(title)
     return _save(fig, path)
 
@@ -209,13 +240,18 @@ def sync_profile(records, xkey, path, title=""):
         style = dict(color="#285ad2", mfc="#285ad2" if locked else "white")
         ax.plot(x, float(r["sync.relative_phase_deg"]), "o", **style)
         ax2.plot(x, float(r["sync.dx_max_late"]), "o", ms=4, **style)
+    from .sync import ABREAST_DX, IN_STEP_PHASE
+
+    ax.axhspan(-IN_STEP_PHASE, IN_STEP_PHASE, color="0.9", zorder=0)
+    ax2.axhspan(0.0, ABREAST_DX, color="0.9", zorder=0)
     ax.axhline(0.0, color="0.5", lw=0.6)
     ax.set_ylim(-180, 180)
     ax.set_yticks(range(-180, 181, 60))
-    ax.set_ylabel("relative phase (deg)")
+    ax.set_ylabel("relative phase (deg, 0 = in step)")
     ax2.set_ylabel("late |Δx| max (m)")
-    ax2.set_xlabel(xkey)
-    ax.set_title(title + "  (filled: locked)")
+    ax2.set_xlabel(axis_label(xkey))
+    ax.set_title(title + f"  (filled: 1:1 locked; grey: in step, |φ| ≤ {IN_STEP_PHASE:g}°, |Δx| ≤ {ABREAST_DX:g} m)",
+                 fontsize=10)
     return _save(fig, path)
 
 
@@ -245,7 +281,7 @@ def dynamics_profile(records, xkey, path, title="", zero_band=0.05):
                 a.axvline(float(r[xkey]), color="k", lw=0.6, ls=":")
     ax.set_ylabel("Lyapunov exponent (1/s)")
     ax2.set_ylabel("stride length (m)")
-    ax2.set_xlabel(xkey)
+    ax2.set_xlabel(axis_label(xkey))
     if seen:
         ax.legend(fontsize=8)
     ax.set_title(title + f"  (grey: |exponent| < {zero_band}/s; numbers: period in strides)")

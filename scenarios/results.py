@@ -26,14 +26,14 @@ GAIT_KEYS = ("status", "fall_time", "speed", "stride_length", "stride_period", "
              "double_support", "flight", "n_strides", "gait")
 RECOVERY_KEYS = ("recovered", "steps_to_recover", "recovery_time", "max_step_deviation", "steps_after")
 DYNAMICS_KEYS = ("gait_class", "period", "lyapunov_per_s", "leading_multiplier")  # with analysis.dynamics
-SYNC_KEYS = ("locked", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
+SYNC_KEYS = ("locked", "in_step", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
 STEPS_KEPT = 15  # relative step lengths after a push kept per row (for the recovery plot)
 
 # The type of each result column (by its name after any "walker." / "sync." prefix); any
 # other column (the swept axes) is a number.
 TEXT = ("status", "gait", "gait_class", "direction", "error")
 COUNTS = ("n_strides", "steps_to_recover", "period", "index")
-FLAGS = ("recovered", "locked")
+FLAGS = ("recovered", "locked", "in_step")
 LISTS = {"steps_after": "{:.5f}", "stride_lengths": "{:.6f}"}  # written with these digits
 CHECK = "check"  # the last column of every row
 
@@ -251,7 +251,7 @@ def read_rows(path: Path) -> list[dict]:
 # --- the text table -------------------------------------------------------------------------------
 TABLE_COLUMNS = ("direction", "status", "fall_time", "gait", "period", "gait_class", "lyapunov_per_s",
                  "leading_multiplier", "speed", "stride_length", "stride_period",
-                 "steps_to_recover", "recovery_time", "sync.locked", "sync.plv", "sync.relative_phase_deg",
+                 "steps_to_recover", "recovery_time", "sync.locked", "sync.in_step", "sync.plv", "sync.relative_phase_deg",
                  "sync.dx_max_late")
 
 

@@ -135,6 +135,7 @@ def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: boo
                "n_failed": sum(1 for r in records if r.get("error"))}
     if "sync.locked" in header:
         summary["locked_fraction"] = float(np.mean([r["sync.locked"] is True for r in records])) if records else None
+        summary["in_step_fraction"] = float(np.mean([r["sync.in_step"] is True for r in records])) if records else None
     if summary["complete"] and records:
         summary["figure"] = sweep_figure(sw, columns, header, records, out_dir)
     atomic_write_json(out_dir / "summary.json", summary)
@@ -150,7 +151,7 @@ def sweep_figure(sw, columns, header, records, out_dir):
         return None
     if len(columns) == 2:
         if "sync.plv" in header:
-            key, label, lim, mark = "sync.plv", "phase-locking value", (0, 1), "sync.locked"
+            key, label, lim, mark = "sync.plv", "phase-locking value", (0, 1), ("sync.in_step", "sync.locked")
         elif "recovery_time" in header:
             key, label, lim, mark = "recovery_time", "recovery time (s)", (None, None), None
         else:
