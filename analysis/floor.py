@@ -1,0 +1,216 @@
+"""Synchrony of walkers with a moving floor, and the response of a lively bridge.
+
+Floor phase θ(t): for a prescribed sinusoid z = A sin θ, θ = 2π f t + φ; for any other floor
+signal (a table, a bridge deck) the phase of its analytic signal, shifted by 90° so that both
+conventions agree (0° = floor passing upward through its mean, 90° = at its top).
+
+n:m locking: n floor cycles per m gait events (steps or strides). The n:m relative phase at
+event k is ψ_k = m·θ(t_k) (mod 360°): constant when locked. One floor cycle per step is 1:1
+with steps (equivalently 2:1 with strides); one per stride is 1:1 with strides (1:2 with steps).
+
+Locked bouts ("phase plateaus"): maximal runs of consecutive events whose unwrapped ψ stays
+within a band of ``band_deg`` (default 40°, i.e. ±20°). The locked fraction is the share of
+events inside bouts of at least ``min_bout`` events (default 5), the locked-bout measure of
+human oscillating-treadmill studies; a slow drift of a few degrees per step breaks a bout
+after band/drift events, so a walker just outside a tongue scores short bouts.
+
+Crowd: the Kuramoto order parameter r(t) = |mean_i exp(iθ_i(t))| of the walkers' stride
+phases θ_i (2π per stride between right touchdowns), and of their step phases (2θ_i).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import gait
+from .sync import circular_stats
+
+BAND_DEG = 40.0
+MIN_BOUT = 5
+SUMMARY_KEYS = ("ratio", "events", "n_events", "relative_phase_deg", "phase_spread_deg", "plv",
+                "locked_fraction", "longest_locked_bout", "mean_bout", "locked")
+
+
+def wrap_deg(a):
+    """Angles in degrees wrapped to (−180, 180]."""
+    return 180.0 - (180.0 - np.asarray(a, dtype=float)) % 360.0
+
+
+def analytic_phase(t, z):
+    """Unwrapped phase (rad) of a floor signal z(t) from its analytic signal (FFT Hilbert
+    transform of z minus its mean), 0 where z rises through the mean, π/2 at its top."""
+    z = np.asarray(z, dtype=float) - np.mean(z)
+    n = len(z)
+    spec = np.fft.fft(z)
+    h = np.zeros(n)
+    h[0] = 1.0
+    if n % 2 == 0:
+        h[n // 2] = 1.0
+        h[1:n // 2] = 2.0
+    else:
+        h[1:(n + 1) // 2] = 2.0
+    a = np.fft.ifft(spec * h)
+    return np.unwrap(np.angle(a)) + 0.5 * math.pi
+
+
+def floor_phase_at(times, *, frequency=None, phase=0.0, t=None, z=None):
+    """Floor phase θ (rad, unwrapped) at the given times: from a sinusoid's frequency (Hz) and
+    phase (rad) if given, else from the recorded signal (t, z) by its analytic signal."""
+    times = np.asarray(times, dtype=float)
+    if frequency is not None:
+        return 2.0 * math.pi * frequency * times + phase
+    if t is None or z is None or len(t) < 8:
+        raise ValueError("floor phase needs a frequency or a recorded floor signal (t, z) of at least 8 samples")
+    return np.interp(times, t, analytic_phase(t, z))
+
+
+def nm_phase(theta_at_events, m: int = 1):
+    """n:m relative phase (degrees, wrapped) of events at floor phases θ: ψ_k = m θ_k."""
+    return wrap_deg(np.degrees(m * np.asarray(theta_at_events, dtype=float)))
+
+
+def plateau_bouts(psi_deg, band_deg: float = BAND_DEG):
+    """Lengths of the maximal runs of consecutive events whose unwrapped phase stays within a
+    band of ``band_deg`` degrees (greedy, left to right); every event is in exactly one run."""
+    psi = np.degrees(np.unwrap(np.radians(np.asarray(psi_deg, dtype=float))))
+    bouts = []
+    i = 0
+    while i < len(psi):
+        lo = hi = psi[i]
+        j = i + 1
+        while j < len(psi):
+            lo2, hi2 = min(lo, psi[j]), max(hi, psi[j])
+            if hi2 - lo2 > band_deg:
+                break
+            lo, hi = lo2, hi2
+            j += 1
+        bouts.append(j - i)
+        i = j
+    return bouts
+
+
+def locking(event_times, theta_at_events, n: int = 1, m: int = 1, band_deg: float = BAND_DEG,
+            min_bout: int = MIN_BOUT) -> dict:
+    """n:m synchrony of gait events with the floor: mean relative phase, spread, PLV, locked
+    fraction, longest and mean locked bout (in events). ``locked``: PLV >= 0.9 and locked
+    fraction >= 0.9 (a whole-window lock)."""
+    if n < 1 or m < 1:
+        raise ValueError(f"n:m locking needs positive integers, got {n}:{m}")
+    psi = nm_phase(theta_at_events, m) if len(theta_at_events) else np.zeros(0)
+    # n floor cycles per m events: m θ advances by 2π n per m events, a multiple of 2π
+    mean, std, plv = circular_stats(psi)
+    bouts = [b for b in plateau_bouts(psi, band_deg) if b >= min_bout] if len(psi) else []
+    frac = float(sum(bouts) / len(psi)) if len(psi) else math.nan
+    return {
+        "ratio": f"{n}:{m}",
+        "n_events": int(len(psi)),
+        "relative_phase_deg": mean,
+        "phase_spread_deg": std,
+        "plv": plv,
+        "locked_fraction": frac,
+        "longest_locked_bout": int(max(bouts)) if bouts else 0,
+        "mean_bout": float(np.mean(bouts)) if bouts else 0.0,
+        "locked": bool(len(psi) >= min_bout and plv >= 0.9 and frac >= 0.9),
+    }
+
+
+def step_times(tr):
+    """Touchdown times of every step (either foot), sorted."""
+    return gait.steps(tr)[:, 0]
+
+
+def stride_times(tr, foot: int = 0):
+    c = gait.contacts(tr, foot)
+    return c[np.isfinite(c[:, 0]), 0]
+
+
+def walker_floor_sync(tr, t_from: float, t_to: float, *, frequency=None, phase=0.0, floor_t=None,
+                      floor_z=None, events: str = "steps", n: int = 1, m: int = 1, **kw) -> dict:
+    """``locking`` of one walker's steps or strides in [t_from, t_to] with the floor."""
+    if events not in ("steps", "strides"):
+        raise ValueError(f"events must be 'steps' or 'strides', got {events!r}")
+    te = step_times(tr) if events == "steps" else stride_times(tr)
+    te = te[(te >= t_from) & (te <= t_to)]
+    theta = floor_phase_at(te, frequency=frequency, phase=phase, t=floor_t, z=floor_z) if len(te) else te
+    out = locking(te, theta, n, m, **kw)
+    out["events"] = events
+    return out
+
+
+def stride_phase(times, t_grid):
+    """Stride phase (rad, unwrapped, 2π per stride) at t_grid from touchdown times; NaN outside."""
+    times = np.asarray(times, dtype=float)
+    out = np.full(len(t_grid), np.nan)
+    if len(times) < 2:
+        return out
+    inside = (t_grid >= times[0]) & (t_grid <= times[-1])
+    k = np.clip(np.searchsorted(times, t_grid[inside], side="right") - 1, 0, len(times) - 2)
+    out[inside] = 2.0 * math.pi * (k + (t_grid[inside] - times[k]) / (times[k + 1] - times[k]))
+    return out
+
+
+def order_parameter(touchdown_lists, t_grid, harmonic: int = 1):
+    """Kuramoto r(t) = |mean_i exp(i·harmonic·θ_i(t))| of stride phases (harmonic 2: step
+    phases) on t_grid, over the walkers whose phase is defined there (NaN where none is)."""
+    phases = np.array([stride_phase(ts, t_grid) for ts in touchdown_lists])
+    z = np.exp(1j * harmonic * phases)
+    ok = np.isfinite(phases)
+    cnt = ok.sum(axis=0)
+    s = np.where(ok, z, 0.0).sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(cnt > 0, np.abs(s) / np.maximum(cnt, 1), np.nan)
+
+
+def crowd_order(trajectories, t_from: float, t_to: float, dt: float = 0.01) -> dict:
+    """Mean order parameter of the crowd's stride and step phases over [t_from, t_to]."""
+    grid = np.arange(t_from, t_to, dt)
+    tds = [stride_times(tr) for tr in trajectories]
+    r1 = order_parameter(tds, grid, 1)
+    r2 = order_parameter(tds, grid, 2)
+    return {"stride_order": float(np.nanmean(r1)) if np.isfinite(r1).any() else math.nan,
+            "step_order": float(np.nanmean(r2)) if np.isfinite(r2).any() else math.nan}
+
+
+def response(t, disp, acc, t_from: float | None = None, t_to: float | None = None) -> dict:
+    """RMS and peak of a floor point's displacement (m) and acceleration (m/s²) over a window
+    (default: all), the displacement about its mean (the static sag is reported apart)."""
+    t = np.asarray(t, dtype=float)
+    sel = np.ones(len(t), dtype=bool)
+    if t_from is not None:
+        sel &= t >= t_from
+    if t_to is not None:
+        sel &= t <= t_to
+    if not sel.any():
+        return {k: math.nan for k in ("mean_displacement", "rms_displacement", "peak_displacement",
+                                       "rms_acceleration", "peak_acceleration")}
+    d = np.asarray(disp, dtype=float)[sel]
+    a = np.asarray(acc, dtype=float)[sel]
+    dm = d.mean()
+    return {
+        "mean_displacement": float(dm),
+        "rms_displacement": float(np.sqrt(np.mean((d - dm) ** 2))),
+        "peak_displacement": float(np.abs(d - dm).max()),
+        "rms_acceleration": float(np.sqrt(np.mean(a ** 2))),
+        "peak_acceleration": float(np.abs(a).max()),
+    }
+
+
+def damping_from_ringdown(t, z) -> tuple[float, float]:
+    """(frequency Hz, damping ratio) of a free decay from the log decrement of its peaks."""
+    z = np.asarray(z, dtype=float)
+    t = np.asarray(t, dtype=float)
+    i = np.where((z[1:-1] > z[:-2]) & (z[1:-1] >= z[2:]) & (z[1:-1] > 0))[0] + 1
+    if len(i) < 3:
+        raise ValueError("a ringdown needs at least three positive peaks")
+    # parabolic peak refinement
+    y0, y1, y2 = z[i - 1], z[i], z[i + 1]
+    off = 0.5 * (y0 - y2) / (y0 - 2 * y1 + y2)
+    tp = t[i] + off * (t[1] - t[0])
+    zp = y1 - 0.25 * (y0 - y2) * off
+    period = float(np.mean(np.diff(tp)))
+    delta = float(np.polyfit(np.arange(len(zp)), np.log(zp), 1)[0]) * -1.0
+    zeta = delta / math.sqrt(4 * math.pi ** 2 + delta ** 2)
+    fd = 1.0 / period
+    return fd / math.sqrt(1.0 - zeta ** 2), zeta
