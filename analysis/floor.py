@@ -214,3 +214,45 @@ def damping_from_ringdown(t, z) -> tuple[float, float]:
     zeta = delta / math.sqrt(4 * math.pi ** 2 + delta ** 2)
     fd = 1.0 / period
     return fd / math.sqrt(1.0 - zeta ** 2), zeta
+
+
+def floor_point(floor) -> float | None:
+    """x of the floor point whose motion is reported: mid-span of a bridge, the middle of a
+    platform's stretch (None: a platform moving everywhere, where every point moves alike)."""
+    start = getattr(floor, "start", None)
+    if start is None:
+        return None
+    return float(start + 0.5 * floor.length)
+
+
+def point_motion(floor, floor_record, x: float | None):
+    """(t, displacement, acceleration) of the floor at x from a floor record (rows t, z_j, z_j',
+    z_j'' per degree of freedom); x None: the shape weight 1."""
+    nd = floor.n_dof
+    phi = np.ones(nd) if x is None else np.array([floor.shape(x, j) for j in range(nd)])
+    return floor_record[:, 0], floor_record[:, 1:1 + nd] @ phi, floor_record[:, 1 + 2 * nd:1 + 3 * nd] @ phi
+
+
+def floor_summary(floor, floor_record, runs, t_from: float, t_to: float) -> dict:
+    """The ``floor`` block of summary.json: the response of the floor's most moving point and
+    each walker's synchrony with it over [t_from, t_to] (1:1 with steps and with strides), and
+    the crowd's order parameters. runs: list of (walker name, Trajectory)."""
+    x = floor_point(floor)
+    t, d, a = point_motion(floor, floor_record, x)
+    motion = getattr(floor, "motion", None)
+    freq = motion.frequency_hint() if motion is not None else None
+    phase = motion.phase if freq is not None else 0.0
+    out = {"kind": type(floor).__name__.lower(), "point_x": x, "response": response(t, d, a, t_from, t_to),
+           "phase_from": "prescribed sine" if freq is not None else "analytic signal of the displacement",
+           "walkers": {}}
+    usable = freq is not None or (len(t) >= 8 and np.ptp(d) > 0)
+    for name, tr in runs:
+        if not usable or not len(tr.t):
+            out["walkers"][name] = None
+            continue
+        kw = dict(frequency=freq, phase=phase) if freq is not None else dict(floor_t=t, floor_z=d)
+        out["walkers"][name] = {ev: walker_floor_sync(tr, t_from, t_to, events=ev, **kw) for ev in ("steps", "strides")}
+    ok = [tr for _, tr in runs if tr.status == "ok"]
+    if len(ok) > 1:
+        out["crowd"] = crowd_order(ok, t_from, t_to)
+    return out

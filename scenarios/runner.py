@@ -9,7 +9,9 @@ from pathlib import Path
 import numpy as np
 
 from entrain.analysis import figures, gait, perturbation, sync
+from entrain.analysis import floor as floor_analysis
 from entrain.coupling import CoupledSystem, Coupling, Edge, PulseRule, TonicRule, chain, leader_follower, mutual
+from entrain.coupling.floor import FloorSystem
 from entrain.walkers import Bumps, Flat, ParamChange, Profile, Push, Sinusoid, Slope, Start, Walker
 
 from entrain.recording.files import atomic_write_csv, atomic_write_json
@@ -76,7 +78,10 @@ def simulate_scenario(scn: Scenario, progress=None, log=None):
     """Run a scenario without writing anything: (summary, runs, system), where runs is a list
     of (walker name, Trajectory) and system the CoupledSystem (its coupling signals)."""
     walkers = build_walkers(scn)
-    system = CoupledSystem(walkers, build_coupling(scn))
+    if scn.floor is not None:
+        system = FloorSystem(walkers, scn.floor.build(), build_coupling(scn))
+    else:
+        system = CoupledSystem(walkers, build_coupling(scn))
     system.run(scn.duration, progress)
     runs = [(w.name, w.trajectory) for w in walkers]
     t_end = scn.analysis.end
@@ -98,12 +103,40 @@ def simulate_scenario(scn: Scenario, progress=None, log=None):
                 if "observables" in dyn:  # time, stride length, period, hip height, thigh angle, rate
                     dyn["stride_observables"] = dyn.pop("observables").tolist()
                 summary["walkers"][w.name]["dynamics"] = dyn
+    if scn.floor is not None:
+        t_from = scn.analysis.start if scn.analysis.start is not None else 0.5 * scn.duration
+        summary["floor"] = floor_analysis.floor_summary(system.floor, system.floor_record, runs, t_from,
+                                                          t_end if t_end is not None else scn.duration)
     if len(runs) > 1:
         summary["sync"] = {}
         for i, (na, ta) in enumerate(runs):
             for nb, tb in runs[i + 1:]:
                 summary["sync"][f"{na}~{nb}"] = sync.pair_sync(ta, tb, scn.analysis.start, t_end)
     return _clean(summary), runs, system
+
+
+def _write_floor_recording(scn, out_dir, system, runs, summary):
+    """The moving floor's entities (deck, its displacement, each walker's phase to it) in
+    <name>_floor.rrd, which the viewer merges with <name>.rrd (same recording id)."""
+    from entrain.recording.floor_rerun import write_floor_recording
+
+    block = summary["floor"]
+    x = floor_analysis.floor_point(system.floor)
+    t, d, _ = floor_analysis.point_motion(system.floor, system.floor_record, x)
+    motion = getattr(system.floor, "motion", None)
+    freq = motion.frequency_hint() if motion is not None else None
+    phases = {}
+    for name, tr in runs:
+        if block["walkers"].get(name) is None:
+            continue
+        te = floor_analysis.step_times(tr)
+        theta = floor_analysis.floor_phase_at(te, frequency=freq, phase=motion.phase if freq else 0.0,
+                                              t=t, z=d) if len(te) else te
+        phases[name] = (te, floor_analysis.nm_phase(theta))
+    xs = np.concatenate([tr.q[:, 0] for _, tr in runs if len(tr.t)] or [np.zeros(1)])
+    write_floor_recording(out_dir / f"{scn.name}_floor.rrd", scn.name, system.floor, system.floor_record,
+                          system.walkers[0].terrain, float(xs.min()) - 2.0, float(xs.max()) + 3.0, phases)
+    summary["files"]["rerun_floor"] = f"{scn.name}_floor.rrd"
 
 
 def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict:
@@ -128,6 +161,8 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print) -> dict
         series = coupling_series(system.signals) if scn.coupling is not None else None
         write_recording(out_dir / f"{scn.name}.rrd", scn.name, runs, terrain, series)
         summary["files"]["rerun"] = f"{scn.name}.rrd"
+        if scn.floor is not None:
+            _write_floor_recording(scn, out_dir, system, runs, summary)
     if scn.output.figures:
         t_last = max(tr.t[-1] for _, tr in runs)
         figures.stick_strip(runs, out_dir / "sticks.png", max(0.0, t_last - 3.0), t_last, 0.1, terrain,

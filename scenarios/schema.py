@@ -14,6 +14,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from entrain.walkers import ParameterError, WalkerParams
+from entrain.walkers import floor as floor_classes
 from entrain.walkers.inputs import PUSH_TARGETS
 from entrain.walkers.walker import MAX_STABLE_DT
 
@@ -70,6 +71,89 @@ class BumpsTerrain(Strict):
 
 TerrainSpec = Annotated[Union[FlatTerrain, SlopeTerrain, SinusoidTerrain, ProfileTerrain, BumpsTerrain],
                         Field(discriminator="type")]
+
+
+# --- moving floor (walkers.floor validates the values; defaults live there) ----------------------
+class _FloorPart(Strict):
+    def given(self) -> dict:
+        """The keys given in the file (the rest take the domain class's defaults)."""
+        return {k: v for k, v in self.model_dump(exclude={"type"}).items() if v is not None}
+
+
+class SineMotionSpec(_FloorPart):
+    type: Literal["sine"]
+    amplitude: float = Field(description="m")
+    frequency: float = Field(description="Hz")
+    phase: float | None = Field(None, description="rad (default 0)")
+    onset: float | None = Field(None, description="s at which the motion starts (default 0)")
+    fade: float | None = Field(None, description="s over which the amplitude fades in (default 0)")
+
+    def build(self):
+        return floor_classes.SineMotion(**self.given())
+
+
+class TableMotionSpec(_FloorPart):
+    type: Literal["table"]
+    times: list[float] = Field(description="s, strictly increasing")
+    heights: list[float] = Field(description="m, one per time")
+    periodic: bool | None = Field(None, description="repeat the table (default false)")
+    onset: float | None = Field(None, description="s (default 0)")
+    fade: float | None = Field(None, description="s (default 0)")
+
+    def build(self):
+        g = self.given()
+        g["times"], g["heights"] = tuple(g["times"]), tuple(g["heights"])
+        return floor_classes.TableMotion(**g)
+
+
+class PlatformSpec(_FloorPart):
+    type: Literal["platform"]
+    motion: Annotated[Union[SineMotionSpec, TableMotionSpec], Field(discriminator="type")]
+    start: float | None = Field(None, description="x (m) where the moving stretch begins; none: the whole floor moves")
+    length: float | None = Field(None, description="m of moving floor (with start)")
+    ramp: float | None = Field(None, description="m of smooth ramp inside each edge (default 0.2)")
+
+    def build(self):
+        g = self.given()
+        g["motion"] = self.motion.build()
+        return floor_classes.Platform(**g)
+
+    @model_validator(mode="after")
+    def _valid(self):
+        try:
+            self.build()
+        except ValueError as e:
+            raise ValueError(str(e)) from None
+        return self
+
+
+class BridgeSpec(_FloorPart):
+    type: Literal["bridge"]
+    start: float = Field(description="x (m) of the span's first support")
+    length: float = Field(description="span (m)")
+    mass: float = Field(description="modal mass of the first mode (kg)")
+    frequency: float = Field(description="first vertical mode (Hz)")
+    damping_ratio: float | None = Field(None, description="of each mode (default 0.005)")
+    modes: int | None = Field(None, description="simply supported modes (default 1)")
+    shape_kind: Literal[floor_classes.BRIDGE_SHAPES] | None = Field(  # type: ignore[valid-type]
+        None, description="simply_supported (default) or rigid (a deck on springs)")
+    ramp: float | None = Field(None, description="m, ends of a rigid deck (default 0.2)")
+    displacement: float | None = Field(None, description="initial first-mode displacement (m, up)")
+    velocity: float | None = Field(None, description="initial first-mode velocity (m/s)")
+
+    def build(self):
+        return floor_classes.Bridge(**self.given())
+
+    @model_validator(mode="after")
+    def _valid(self):
+        try:
+            self.build()
+        except ValueError as e:
+            raise ValueError(str(e)) from None
+        return self
+
+
+FloorSpec = Annotated[Union[PlatformSpec, BridgeSpec], Field(discriminator="type")]
 
 
 # --- walkers and inputs -----------------------------------------------------------------------
@@ -197,6 +281,8 @@ class Scenario(Strict):
     dt: float = Field(2.5e-4, gt=0, description="RK step (s)")
     seed: int = Field(0, description="for anything random (bumpy terrain, randomized starts)")
     terrain: TerrainSpec = Field(default_factory=lambda: FlatTerrain(type="flat"))
+    floor: FloorSpec | None = Field(None, description="a moving floor over the terrain: an oscillating platform or a "
+                                                      "lively bridge (docs/moving_floor.md)")
     walkers: list[WalkerSpec] = Field(min_length=1)
     coupling: CouplingSpec | None = None
     perturbations: list[Perturbation] = Field(default_factory=list)
@@ -218,6 +304,9 @@ class Scenario(Strict):
         dup = {n for n in names if names.count(n) > 1}
         if dup:
             raise ValueError(f"walker names must be unique; repeated: {sorted(dup)}")
+        if self.floor is not None and (self.integration.locate_events or self.integration.method != "rk4"):
+            raise ValueError("a moving floor needs integration.method rk4 and locate_events false "
+                             "(contact changes are taken at step ends)")
         return self
 
 
@@ -324,7 +413,7 @@ def parse_scenario(text: str, filename: str = "<string>", model=None) -> Scenari
     return scn
 
 
-_UNION_TAGS = {"flat", "slope", "sinusoid", "profile", "bumps"}
+_UNION_TAGS = {"flat", "slope", "sinusoid", "profile", "bumps", "platform", "bridge", "sine", "table"}
 
 
 def load_scenario(path: str | Path) -> Scenario:

@@ -33,6 +33,7 @@ RECOVERY_KEYS = ("recovered", "steps_to_recover", "recovery_time", "max_step_dev
 DYNAMICS_KEYS = ("gait_class", "period", "lyapunov_per_s", "leading_multiplier")  # with analysis.dynamics
 STEPS_KEPT = 15  # relative step lengths after a push kept per row (for the recovery plot)
 SYNC_KEYS = ("locked", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
+FLOOR_KEYS = ("locked", "plv", "locked_fraction", "longest_locked_bout", "relative_phase_deg")  # 1:1 with steps
 
 
 class StridePhase(Strict):
@@ -225,20 +226,36 @@ def _walker_values(scn, summary, name):
 def result_columns(scn: Scenario) -> list[str]:
     names = [w.name for w in scn.walkers]
     if len(names) == 1:
-        return _keys(scn, names[0])
+        return _keys(scn, names[0]) + _floor_columns(scn)
     cols = [f"{n}.{k}" for n in names for k in _keys(scn, n)]
     cols += [f"sync.{k}" for k in SYNC_KEYS]
-    return cols
+    return cols + _floor_columns(scn)
 
 
 def result_row(scn: Scenario, summary: dict) -> dict:
     names = [w.name for w in scn.walkers]
     if len(names) == 1:
-        return _walker_values(scn, summary, names[0])
+        return {**_walker_values(scn, summary, names[0]), **_floor_values(scn, summary)}
     row = {f"{n}.{k}": v for n in names for k, v in _walker_values(scn, summary, n).items()}
     pair = summary["sync"][f"{names[0]}~{names[1]}"]
     row.update({f"sync.{k}": pair[k] for k in SYNC_KEYS})
-    return row
+    return {**row, **_floor_values(scn, summary)}
+
+
+def _floor_columns(scn: Scenario) -> list[str]:
+    """The first walker's 1:1 synchrony of steps with a moving floor, and the floor's RMS
+    acceleration (none without a floor)."""
+    return [] if scn.floor is None else [f"floor.{k}" for k in FLOOR_KEYS] + ["floor.rms_acceleration"]
+
+
+def _floor_values(scn: Scenario, summary: dict) -> dict:
+    if scn.floor is None:
+        return {}
+    block = summary["floor"]
+    steps = block["walkers"].get(scn.walkers[0].name) or {}
+    steps = steps.get("steps") or {}
+    return {**{f"floor.{k}": steps.get(k) for k in FLOOR_KEYS},
+            "floor.rms_acceleration": block["response"]["rms_acceleration"]}
 
 
 def reference_stride(scn: Scenario, phase: StridePhase) -> tuple[float, float]:
@@ -433,7 +450,9 @@ def _sweep_figure(sw, columns, header, records, out_dir):
     from entrain.analysis import figures
 
     if len(columns) == 2:
-        if "sync.plv" in header:
+        if "floor.plv" in header:
+            key, label, lim, mark = "floor.plv", "PLV of steps with the floor", (0, 1), "floor.locked"
+        elif "sync.plv" in header:
             key, label, lim, mark = "sync.plv", "phase-locking value", (0, 1), "sync.locked"
         elif "recovery_time" in header:
             key, label, lim, mark = "recovery_time", "recovery time (s)", (None, None), None

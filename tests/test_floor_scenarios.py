@@ -1,0 +1,99 @@
+"""Moving floors, part 3: the scenario ``floor`` block (validated with the file's line), the
+run's summary keys (each walker's synchrony with the floor, the bridge's response), and the
+floor's Rerun entities."""
+
+import numpy as np
+import pytest
+import yaml
+
+from entrain.analysis import floor as af
+from entrain.recording.floor_rerun import write_floor_recording
+from entrain.scenarios.runner import run_scenario
+from entrain.scenarios.schema import ScenarioError, parse_scenario
+from entrain.walkers.floor import Bridge, Platform, SineMotion
+
+PLATFORM = {
+    "name": "platform", "duration": 12.0,
+    "floor": {"type": "platform", "motion": {"type": "sine", "amplitude": 0.01, "frequency": 1.784,
+                                             "onset": 2.0, "fade": 2.0}},
+    "walkers": [{"name": "a"}],
+    "analysis": {"start": 6.0},
+    "output": {"log_rate": 50, "figures": False},
+}
+
+
+@pytest.mark.parametrize("change, where", [
+    ({"floor": {"type": "platform", "motion": {"type": "sine", "amplitude": -0.01, "frequency": 1.8}}},
+     "motion.amplitude must be >= 0"),
+    ({"floor": {"type": "platform", "motion": {"type": "sine", "amplitude": 0.01, "frequency": 1.8}, "length": 3}},
+     "platform.length needs a start"),
+    ({"floor": {"type": "platform", "motion": {"type": "wobble"}}}, "floor.motion"),
+    ({"floor": {"type": "bridge", "start": 0, "length": 10, "mass": 1e4, "frequency": 1.8, "modes": 9}},
+     "bridge.modes must be an integer from 1 to 4"),
+    ({"floor": {"type": "bridge", "start": 0, "length": 10, "mass": 1e4, "frequency": 1.8, "stiffness": 3}},
+     "floor.stiffness: unknown key"),
+    ({"integration": {"locate_events": True}}, "locate_events false"),
+])
+def test_bad_floor_blocks_are_named_with_their_line(change, where):
+    text = yaml.safe_dump({**PLATFORM, **change}, sort_keys=False)
+    with pytest.raises(ScenarioError) as e:
+        parse_scenario(text, "f.yaml")
+    msg = str(e.value)
+    assert where in msg and msg.startswith("f.yaml:")
+
+
+def test_floor_block_builds_the_domain_objects_with_their_defaults():
+    scn = parse_scenario(yaml.safe_dump(PLATFORM))
+    fl = scn.floor.build()
+    assert fl == Platform(SineMotion(0.01, 1.784, onset=2.0, fade=2.0))
+    b = parse_scenario(yaml.safe_dump({**PLATFORM, "floor": {"type": "bridge", "start": 1, "length": 30,
+                                                             "mass": 2e4, "frequency": 1.8}})).floor.build()
+    assert b == Bridge(1.0, 30.0, 2e4, 1.8)
+
+
+def test_platform_scenario_writes_floor_synchrony_and_response(tmp_path):
+    scn = parse_scenario(yaml.safe_dump(PLATFORM))
+    summary = run_scenario(scn, tmp_path, log=lambda m: None)
+    block = summary["floor"]
+    assert block["kind"] == "platform" and block["phase_from"] == "prescribed sine"
+    steps = block["walkers"]["a"]["steps"]
+    for key in af.SUMMARY_KEYS:
+        assert key in steps
+    assert steps["plv"] > 0.95 and steps["locked"]  # 1 cm at the free step frequency locks
+    r = block["response"]
+    assert r["peak_displacement"] == pytest.approx(0.01, rel=1e-2)
+    assert r["peak_acceleration"] == pytest.approx(0.01 * (2 * np.pi * 1.784) ** 2, rel=1e-2)
+    assert (tmp_path / "platform_floor.rrd").exists() and summary["files"]["rerun_floor"] == "platform_floor.rrd"
+
+
+def test_bridge_scenario_reports_the_deck_and_the_crowd(tmp_path):
+    text = yaml.safe_dump({**PLATFORM, "name": "bridge", "duration": 8.0,
+                           "floor": {"type": "bridge", "start": -2.0, "length": 30.0, "mass": 5000.0,
+                                     "frequency": 1.8, "damping_ratio": 0.01},
+                           "walkers": [{"name": "a"}, {"name": "b", "start": {"x": -0.6, "lead": "left"}}],
+                           "analysis": {"start": 4.0}, "output": {"rerun": False, "figures": False}})
+    summary = run_scenario(parse_scenario(text), tmp_path, log=lambda m: None)
+    block = summary["floor"]
+    assert block["kind"] == "bridge" and block["point_x"] == 13.0
+    assert block["response"]["rms_acceleration"] > 0.01
+    assert set(block["walkers"]) == {"a", "b"} and "stride_order" in block["crowd"]
+
+
+def test_floor_recording_holds_the_deck_and_the_phases(tmp_path):
+    import rerun.chunk as rc
+
+    fl = Bridge(0.0, 10.0, 5000.0, 2.0)
+    t = np.arange(0, 2, 0.01)
+    z = 0.01 * np.sin(2 * np.pi * 2 * t)
+    rec = np.c_[t, z, np.gradient(z, t), -((2 * np.pi * 2) ** 2) * z]
+    from entrain.walkers import Flat
+
+    write_floor_recording(tmp_path / "f.rrd", "f", fl, rec, Flat(), -1.0, 12.0,
+                          {"a": (np.array([0.5, 1.0]), np.array([10.0, 12.0]))})
+    rows = {}
+    for chunk in rc.RrdReader(str(tmp_path / "f.rrd")).store().stream():
+        rows[chunk.entity_path] = rows.get(chunk.entity_path, 0) + chunk.num_rows
+    assert rows["/signals/floor/displacement"] - 1 == len(t)
+    assert rows["/signals/floor/point"] - 1 == len(t)
+    assert rows["/world/floor/deck"] - 1 == len(t[::2])  # at most 50 Hz
+    assert rows["/signals/a/floor_phase"] - 1 == 2
