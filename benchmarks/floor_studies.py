@@ -1,7 +1,7 @@
 """Studies of walkers on a moving floor (docs/moving_floor.md quotes their numbers).
 
-    python benchmarks/floor_studies.py tongue [--out docs/figures]   # ~2-4 min
-    python benchmarks/floor_studies.py crowd  [--out docs/figures]   # ~10-20 min
+    python benchmarks/floor_studies.py tongue [--out docs/images]   # ~2-4 min
+    python benchmarks/floor_studies.py crowd  [--out docs/images]   # ~10-20 min
     python benchmarks/floor_studies.py speed                          # ~1 min
 
 tongue: one walker on a vertically oscillating treadmill (the whole floor moves), platform
@@ -206,12 +206,17 @@ def population(n: int, seed: int = 1):
     return walkers
 
 
-def crowd_run(n, zeta, coupled, f_deck, seed=1, duration=CROWD_T, t_from=CROWD_FROM):
+def crowd_run(n, zeta, coupled, f_deck, seed=1, duration=CROWD_T, t_from=CROWD_FROM, deck_mass=DECK_MASS):
+    """One crowd on a rigid deck (every walker at the antinode: the strongest coupling) that
+    starts at its static sag; deck_mass None: a still floor (the baseline)."""
     walkers = population(n, seed)
     weight = sum((w.params.body.M + 2 * (w.params.body.m1 + w.params.body.m2)) * w.params.body.g for w in walkers)
     om = 2 * math.pi * f_deck
-    bridge = Bridge(start=0.0, length=200.0, mass=DECK_MASS, frequency=f_deck, damping_ratio=zeta,
-                    shape_kind="rigid", ramp=0.5, displacement=-weight / (DECK_MASS * om * om))
+    if deck_mass is None:
+        bridge = Platform(SineMotion(0.0, 1.0))
+    else:
+        bridge = Bridge(start=0.0, length=200.0, mass=deck_mass, frequency=f_deck, damping_ratio=zeta,
+                        shape_kind="rigid", ramp=0.5, displacement=-weight / (deck_mass * om * om))
     coupling = Coupling(pulse=PulseRule(), tonic=None, edges=tuple(chain([w.name for w in walkers])), start=0.0) \
         if coupled and n > 1 else None
     system = FloorSystem(walkers, bridge, coupling)
@@ -221,9 +226,10 @@ def crowd_run(n, zeta, coupled, f_deck, seed=1, duration=CROWD_T, t_from=CROWD_F
     t, d, v, a = system.floor_motion_at(100.0)
     resp = af.response(t, d, a, t_from, duration)
     ok = [w for w in walkers if w.trajectory.status == "ok"]
-    fl_sync = [af.walker_floor_sync(w.trajectory, t_from, duration, floor_t=t, floor_z=d) for w in ok]
+    fl_sync = [af.walker_floor_sync(w.trajectory, t_from, duration, floor_t=t, floor_z=d) for w in ok] \
+        if deck_mass is not None else []
     order = af.crowd_order([w.trajectory for w in ok], t_from, duration) if ok else {}
-    return {"n": n, "zeta": zeta, "coupled": coupled, "seed": seed, "fell": n - len(ok),
+    return {"n": n, "zeta": zeta, "coupled": coupled, "seed": seed, "deck_mass": deck_mass, "fell": n - len(ok),
             **resp, **order,
             "floor_plv_mean": float(np.mean([s["plv"] for s in fl_sync])) if fl_sync else math.nan,
             "floor_locked_fraction_mean": float(np.mean([s["locked_fraction"] for s in fl_sync])) if fl_sync else math.nan,
@@ -247,6 +253,21 @@ def crowd(out: Path, ns=(1, 2, 3, 4, 6, 8, 10, 12, 14, 16), zetas=(0.005, 0.01, 
     _save_json(out / "floor_crowd.json", data)
     _crowd_figure(data, out / "floor_crowd.png")
     return data
+
+
+def crowd_extra(out: Path, ns=(1, 2, 4, 8, 16), seeds=(1, 2)):
+    """The baseline (the same crowds on a still floor) and a deck five times heavier."""
+    rows = []
+    for deck_mass, zeta, coupled_opts in ((None, 0.0, (False, True)), (5 * DECK_MASS, 0.005, (False,))):
+        for coupled in coupled_opts:
+            for n in ns:
+                for seed in seeds:
+                    r = crowd_run(n, zeta, coupled, 1.78, seed, deck_mass=deck_mass)
+                    rows.append(r)
+                    print(f"N={n:2d} deck={deck_mass} coupled={coupled}: rms a={r['rms_acceleration']:.3f} "
+                          f"r_step={r['step_order']:.2f} floor plv={r['floor_plv_mean']:.2f} fell={r['fell']}", flush=True)
+    _save_json(out / "floor_crowd_extra.json", {"rows": rows})
+    return rows
 
 
 def _crowd_figure(data, path):
@@ -301,12 +322,13 @@ def speed(repeats=3):
 
 def main(argv=None):
     ap = argparse.ArgumentParser()
-    ap.add_argument("study", choices=("tongue", "crowd", "speed"))
-    ap.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "docs" / "figures"))
+    ap.add_argument("study", choices=("tongue", "crowd", "crowd_extra", "speed"))
+    ap.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "docs" / "images"))
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    {"tongue": lambda: tongue(out), "crowd": lambda: crowd(out), "speed": speed}[args.study]()
+    {"tongue": lambda: tongue(out), "crowd": lambda: crowd(out), "crowd_extra": lambda: crowd_extra(out),
+     "speed": speed}[args.study]()
 
 
 if __name__ == "__main__":

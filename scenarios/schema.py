@@ -307,6 +307,9 @@ class Scenario(Strict):
         if self.floor is not None and (self.integration.locate_events or self.integration.method != "rk4"):
             raise ValueError("a moving floor needs integration.method rk4 and locate_events false "
                              "(contact changes are taken at step ends)")
+        if self.floor is not None and self.analysis.dynamics:
+            raise ValueError("analysis.dynamics continues each walker alone on the static terrain: "
+                             "not available with a moving floor")
         return self
 
 

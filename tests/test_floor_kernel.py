@@ -85,6 +85,22 @@ def test_walking_onto_and_off_a_moving_stretch():
     assert np.abs(td[on, 4]).max() > 0.005  # on it the anchors land on the moving floor
 
 
+def test_a_bridge_run_in_pieces_equals_one_run():
+    def make():
+        walkers = [Walker(name="a"), Walker(start=Start(x=-0.5, lead="left"), name="b")]
+        return walkers, FloorSystem(walkers, Bridge(start=0.5, length=15.0, mass=4000.0, frequency=1.8,
+                                                     damping_ratio=0.01, modes=2))
+    wa, one = make()
+    one.run(5.0)
+    wb, pieces = make()
+    pieces.run(1.7)
+    pieces.run(3.3)
+    assert np.array_equal(one.floor_record, pieces.floor_record)
+    for a, b in zip(wa, wb):
+        assert np.array_equal(a.trajectory.rows, b.trajectory.rows)
+        assert np.array_equal(a.trajectory.event_rows, b.trajectory.event_rows)
+
+
 def test_bad_system_settings_are_named():
     with pytest.raises(ValueError, match="event location"):
         FloorSystem([Walker(locate_events=True)], Platform(SineMotion(0.01, 1.0)))

@@ -33,6 +33,7 @@ PLATFORM = {
     ({"floor": {"type": "bridge", "start": 0, "length": 10, "mass": 1e4, "frequency": 1.8, "stiffness": 3}},
      "floor.stiffness: unknown key"),
     ({"integration": {"locate_events": True}}, "locate_events false"),
+    ({"analysis": {"dynamics": True}}, "not available with a moving floor"),
 ])
 def test_bad_floor_blocks_are_named_with_their_line(change, where):
     text = yaml.safe_dump({**PLATFORM, **change}, sort_keys=False)
