@@ -61,7 +61,7 @@ def _ramp(s):
     return 0.5 * (1.0 - math.cos(math.pi * s))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def floor_shape(x, shape, j):
     """phi_j(x): the weight of floor degree of freedom j at x (0 off the moving stretch)."""
     if shape[S_KIND] == WINDOW:
@@ -83,7 +83,7 @@ def floor_shape(x, shape, j):
     return math.sin((j + 1) * math.pi * s)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def prescribed_motion(t, code, mp, mt, mz, ms):
     """(z, z', z'') of a prescribed motion at time t. mp = (onset, fade, ...): at rest before
     ``onset`` (s), then faded in over ``fade`` s by a raised cosine. SINE: mp[2:5] =
