@@ -97,29 +97,29 @@ def test_periodic_table_repeats_and_from_function_samples():
 
 
 @pytest.mark.parametrize("make, field", [
-    (lambda: SineMotion(float("nan"), 1.0), "motion.amplitude"),
-    (lambda: SineMotion(-0.01, 1.0), "motion.amplitude"),
-    (lambda: SineMotion(2.0, 1.0), "motion.amplitude"),
-    (lambda: SineMotion(0.01, 0.0), "motion.frequency"),
-    (lambda: SineMotion(0.01, 1.0, onset=-1), "motion.onset"),
-    (lambda: SineMotion(0.01, "1.0"), "motion.frequency"),
-    (lambda: TableMotion((0.0, 1.0, 1.0), (0, 0, 0)), "motion.times"),
-    (lambda: TableMotion((0.0, 1.0), (0.0,)), "motion.heights"),
-    (lambda: TableMotion((0.0, 1.0), (0.0, 0.1), periodic=True), "motion.heights"),
-    (lambda: Platform(SineMotion(0.01, 1.0), start=0.0, length=1.0, ramp=0.6), "platform.ramp"),
-    (lambda: Platform(SineMotion(0.01, 1.0), start=0.0), "platform.length"),
-    (lambda: Platform(SineMotion(0.01, 1.0), length=3.0), "platform.length"),
-    (lambda: Platform(0.01), "platform.motion"),
-    (lambda: Bridge(0, 10, mass=0, frequency=2), "bridge.mass"),
-    (lambda: Bridge(0, 10, mass=1e4, frequency=math.inf), "bridge.frequency"),
-    (lambda: Bridge(0, 10, mass=1e4, frequency=2, damping_ratio=-0.1), "bridge.damping_ratio"),
-    (lambda: Bridge(0, 10, mass=1e4, frequency=2, modes=0), "bridge.modes"),
-    (lambda: Bridge(0, 10, mass=1e4, frequency=2, modes=2, shape_kind="rigid"), "bridge.modes"),
-    (lambda: Bridge(0, 10, mass=1e4, frequency=2, shape_kind="cable"), "bridge.shape_kind"),
-    (lambda: Bridge(0, -1, mass=1e4, frequency=2), "bridge.length"),
+    (lambda: SineMotion(float("nan"), 1.0), "motion amplitude"),
+    (lambda: SineMotion(-0.01, 1.0), "motion amplitude"),
+    (lambda: SineMotion(2.0, 1.0), "motion amplitude"),
+    (lambda: SineMotion(0.01, 0.0), "motion frequency"),
+    (lambda: SineMotion(0.01, 1.0, onset=-1), "motion onset"),
+    (lambda: SineMotion(0.01, "1.0"), "motion frequency"),
+    (lambda: TableMotion((0.0, 1.0, 1.0), (0, 0, 0)), "motion times"),
+    (lambda: TableMotion((0.0, 1.0), (0.0,)), "motion heights"),
+    (lambda: TableMotion((0.0, 1.0), (0.0, 0.1), periodic=True), "motion heights"),
+    (lambda: Platform(SineMotion(0.01, 1.0), start=0.0, length=1.0, ramp=0.6), "platform ramp"),
+    (lambda: Platform(SineMotion(0.01, 1.0), start=0.0), "platform length"),
+    (lambda: Platform(SineMotion(0.01, 1.0), length=3.0), "platform length"),
+    (lambda: Platform(0.01), "platform motion"),
+    (lambda: Bridge(0, 10, mass=0, frequency=2), "bridge mass"),
+    (lambda: Bridge(0, 10, mass=1e4, frequency=math.inf), "bridge frequency"),
+    (lambda: Bridge(0, 10, mass=1e4, frequency=2, damping_ratio=-0.1), "bridge damping_ratio"),
+    (lambda: Bridge(0, 10, mass=1e4, frequency=2, modes=0), "bridge modes"),
+    (lambda: Bridge(0, 10, mass=1e4, frequency=2, modes=2, shape_kind="rigid"), "bridge modes"),
+    (lambda: Bridge(0, 10, mass=1e4, frequency=2, shape_kind="cable"), "bridge shape_kind"),
+    (lambda: Bridge(0, -1, mass=1e4, frequency=2), "bridge length"),
 ])
 def test_bad_floor_values_are_named(make, field):
-    with pytest.raises(ValueError, match=field.replace(".", r"\.")):
+    with pytest.raises(ValueError, match=field):
         make()
 
 

@@ -8,9 +8,10 @@ import yaml
 
 from entrain.analysis import floor as af
 from entrain.recording.floor_rerun import write_floor_recording
-from entrain.scenarios.runner import run_scenario
-from entrain.scenarios.schema import ScenarioError, parse_scenario
-from entrain.walkers.floor import Bridge, Platform, SineMotion
+from entrain.scenarios.run import run_scenario
+from entrain.scenarios.load import ScenarioError, parse_scenario
+from entrain.scenarios.spec import build_floor
+from entrain.walkers.floor import Bridge, Platform, SineMotion, TableMotion
 
 PLATFORM = {
     "name": "platform", "duration": 12.0,
@@ -24,16 +25,18 @@ PLATFORM = {
 
 @pytest.mark.parametrize("change, where", [
     ({"floor": {"type": "platform", "motion": {"type": "sine", "amplitude": -0.01, "frequency": 1.8}}},
-     "motion.amplitude must be >= 0"),
+     "floor.motion.amplitude: must be >= 0"),
     ({"floor": {"type": "platform", "motion": {"type": "sine", "amplitude": 0.01, "frequency": 1.8}, "length": 3}},
-     "platform.length needs a start"),
+     "platform length needs a start"),
     ({"floor": {"type": "platform", "motion": {"type": "wobble"}}}, "floor.motion"),
+    ({"floor": {"type": "platform", "motion": {"type": "table", "times": [0, 1, 1], "heights": [0, 0, 0]}}},
+     "motion times must be strictly increasing"),
     ({"floor": {"type": "bridge", "start": 0, "length": 10, "mass": 1e4, "frequency": 1.8, "modes": 9}},
-     "bridge.modes must be an integer from 1 to 4"),
+     "floor.modes: must be <= 4"),
     ({"floor": {"type": "bridge", "start": 0, "length": 10, "mass": 1e4, "frequency": 1.8, "stiffness": 3}},
      "floor.stiffness: unknown key"),
-    ({"integration": {"locate_events": True}}, "locate_events false"),
-    ({"analysis": {"dynamics": True}}, "not available with a moving floor"),
+    ({"integration": {"locate_events": True}}, "integration.locate_events: must be false with a moving floor"),
+    ({"analysis": {"dynamics": True}}, "analysis.dynamics: continues each walker alone"),
 ])
 def test_bad_floor_blocks_are_named_with_their_line(change, where):
     text = yaml.safe_dump({**PLATFORM, **change}, sort_keys=False)
@@ -45,10 +48,14 @@ def test_bad_floor_blocks_are_named_with_their_line(change, where):
 
 def test_floor_block_builds_the_domain_objects_with_their_defaults():
     scn = parse_scenario(yaml.safe_dump(PLATFORM))
-    fl = scn.floor.build()
+    fl = build_floor(scn.floor)
     assert fl == Platform(SineMotion(0.01, 1.784, onset=2.0, fade=2.0))
-    b = parse_scenario(yaml.safe_dump({**PLATFORM, "floor": {"type": "bridge", "start": 1, "length": 30,
-                                                             "mass": 2e4, "frequency": 1.8}})).floor.build()
+    table = {"type": "platform", "start": 2.0, "length": 5.0, "ramp": 0.5,
+             "motion": {"type": "table", "times": [0, 1, 2], "heights": [0, 0.01, 0], "periodic": True}}
+    t = build_floor(parse_scenario(yaml.safe_dump({**PLATFORM, "floor": table})).floor)
+    assert t == Platform(TableMotion((0.0, 1.0, 2.0), (0.0, 0.01, 0.0), periodic=True), 2.0, 5.0, 0.5)
+    b = build_floor(parse_scenario(yaml.safe_dump({**PLATFORM, "floor": {"type": "bridge", "start": 1, "length": 30,
+                                                                         "mass": 2e4, "frequency": 1.8}})).floor)
     assert b == Bridge(1.0, 30.0, 2e4, 1.8)
 
 

@@ -7,7 +7,7 @@ one degree of freedom with a prescribed z(t) and a window phi(x) (1 on the movin
 off it, raised-cosine ramps at its edges so that a foot crossing an edge feels no jump); a
 bridge has one or more modes, each a modal coordinate integrated with the walkers.
 
-Each floor is a frozen dataclass that validates itself (``ValueError`` naming the field) and
+Each floor is a frozen dataclass that validates itself (``ParameterError`` naming the field) and
 packs itself into arrays for the compiled kernel; ``shape``/``motion`` evaluate the very same
 compiled functions the kernel uses, so Python and the kernel never disagree about the floor.
 """
@@ -21,6 +21,8 @@ from typing import Callable
 import numpy as np
 from numba import njit
 
+from .fields import ParameterError, check, param
+
 # motion codes
 SINE, TABLE = 0, 1
 # shape codes
@@ -33,18 +35,7 @@ NSHAPE = 5
 MAX_MODES = 4
 MAX_AMPLITUDE = 0.5  # m: a platform stroke beyond this is a typo, not an experiment
 MAX_FREQUENCY = 50.0  # Hz: far above gait frequencies; RK4 at dt = 2e-3 is stable to ~200 Hz
-
-
-def _number(owner: str, name: str, value, *, low=None, high=None, low_open=False, high_open=False):
-    """A finite float within [low, high] (or open ends), else ValueError naming owner.name."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"{owner}.{name} must be a finite number, got {value!r}")
-    v = float(value)
-    if low is not None and (v <= low if low_open else v < low):
-        raise ValueError(f"{owner}.{name} must be {'>' if low_open else '>='} {low}, got {value!r}")
-    if high is not None and (v >= high if high_open else v > high):
-        raise ValueError(f"{owner}.{name} must be {'<' if high_open else '<='} {high}, got {value!r}")
-    return v
+BRIDGE_SHAPES = ("simply_supported", "rigid")
 
 
 # ---------------------------------------------------------------------------------------
@@ -182,18 +173,14 @@ class SineMotion(Motion):
     """z(t) = amplitude·sin(2π·frequency·t + phase) (m, Hz, rad); at rest before ``onset`` (s),
     then faded in over ``fade`` s (so that the walker's start is not shaken)."""
 
-    amplitude: float
-    frequency: float
-    phase: float = 0.0
-    onset: float = 0.0
-    fade: float = 0.0
+    amplitude: float = param(ge=0, le=MAX_AMPLITUDE, hint="a platform stroke beyond this is not an experiment", doc="m")
+    frequency: float = param(gt=0, le=MAX_FREQUENCY, doc="Hz")
+    phase: float = param(0.0, doc="rad; z = amplitude·sin(2π·frequency·t + phase)")
+    onset: float = param(0.0, ge=0, doc="s at which the motion starts (at rest before)")
+    fade: float = param(0.0, ge=0, doc="s over which the amplitude fades in from the onset")
 
     def __post_init__(self):
-        _number("motion", "amplitude", self.amplitude, low=0.0, high=MAX_AMPLITUDE)
-        _number("motion", "frequency", self.frequency, low=0.0, low_open=True, high=MAX_FREQUENCY)
-        _number("motion", "phase", self.phase)
-        _number("motion", "onset", self.onset, low=0.0)
-        _number("motion", "fade", self.fade, low=0.0)
+        check(self, "motion")
 
     def _pack(self):
         return (SINE, np.array([self.onset, self.fade, self.amplitude, self.frequency, self.phase], dtype=float),
@@ -211,39 +198,38 @@ class TableMotion(Motion):
     first and last heights must agree): start and end a table at rest, or the floor's velocity
     jumps there."""
 
-    times: tuple
-    heights: tuple
-    periodic: bool = False
-    onset: float = 0.0
-    fade: float = 0.0
+    times: tuple[float, ...] = param(doc="s, strictly increasing")
+    heights: tuple[float, ...] = param(doc="m, one per time")
+    periodic: bool = param(False, doc="repeat the table (its first and last heights must agree)")
+    onset: float = param(0.0, ge=0, doc="s at which the motion starts (at rest, z = 0, before)")
+    fade: float = param(0.0, ge=0, doc="s over which the motion fades in from the onset")
 
     def __post_init__(self):
+        check(self, "motion")
         t = np.asarray(self.times, dtype=float)
         z = np.asarray(self.heights, dtype=float)
         if t.ndim != 1 or t.shape[0] < 2:
-            raise ValueError("motion.times must be a list of at least two times")
+            raise ParameterError("motion times must be a list of at least two times")
         if z.shape != t.shape:
-            raise ValueError(f"motion.heights must have one value per time ({t.shape[0]}), got {z.shape[0] if z.ndim else 0}")
+            raise ParameterError(f"motion heights must have one value per time ({t.shape[0]}), got {z.size}")
         if not (np.isfinite(t).all() and np.isfinite(z).all()):
-            raise ValueError("motion.times and motion.heights must be finite numbers")
+            raise ParameterError("motion times and heights must be finite numbers")
         if np.any(np.diff(t) <= 0):
-            raise ValueError("motion.times must be strictly increasing")
+            raise ParameterError("motion times must be strictly increasing")
         if np.abs(z).max() > MAX_AMPLITUDE:
-            raise ValueError(f"motion.heights must stay within ±{MAX_AMPLITUDE} m, got {np.abs(z).max():g}")
+            raise ParameterError(f"motion heights must stay within ±{MAX_AMPLITUDE} m, got {np.abs(z).max():g}")
         if self.periodic and abs(z[0] - z[-1]) > 1e-9:
-            raise ValueError("motion.heights must end where they start when periodic")
-        _number("motion", "onset", self.onset, low=0.0)
-        _number("motion", "fade", self.fade, low=0.0)
-        if not isinstance(self.periodic, bool):
-            raise ValueError(f"motion.periodic must be true or false, got {self.periodic!r}")
+            raise ParameterError("motion heights must end where they start when periodic")
         object.__setattr__(self, "times", tuple(t.tolist()))
         object.__setattr__(self, "heights", tuple(z.tolist()))
 
     @classmethod
     def from_function(cls, fn: Callable[[float], float], duration: float, step: float = 1e-3, **kw) -> "TableMotion":
         """Sample z = fn(t) over [0, duration] every ``step`` s (the kernel cannot call Python)."""
-        _number("motion", "duration", duration, low=0.0, low_open=True)
-        _number("motion", "step", step, low=0.0, low_open=True)
+        if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
+            raise ParameterError(f"motion duration must be a finite number > 0, got {duration!r}")
+        if not (isinstance(step, (int, float)) and math.isfinite(step) and 0 < step <= duration):
+            raise ParameterError(f"motion step must be a number in (0, duration], got {step!r}")
         t = np.linspace(0.0, duration, int(math.ceil(duration / step)) + 1)
         return cls(tuple(t), tuple(float(fn(x)) for x in t), **kw)
 
@@ -282,15 +268,15 @@ class Floor:
 
 
 def _stretch(owner, start, length, ramp):
+    """A moving stretch [start, start + length] with ramps inside its edges, or everywhere."""
     if start is None:
         if length is not None:
-            raise ValueError(f"{owner}.length needs a start (without start the whole floor moves)")
+            raise ParameterError(f"{owner} length needs a start (without start the whole floor moves)")
         return
-    _number(owner, "start", start)
-    _number(owner, "length", length if length is not None else float("nan"), low=0.0, low_open=True)
-    _number(owner, "ramp", ramp, low=0.0)
+    if length is None:
+        raise ParameterError(f"{owner} length must be given with a start")
     if 2.0 * ramp > length:
-        raise ValueError(f"{owner}.ramp must be at most half the length ({length / 2:g} m), got {ramp!r}")
+        raise ParameterError(f"{owner} ramp must be at most half the length ({length / 2:g} m), got {ramp!r}")
 
 
 @dataclass(frozen=True)
@@ -299,25 +285,23 @@ class Platform(Floor):
     raised-cosine ``ramp``s (m) inside each edge; with no start, the whole floor moves (a
     vertically oscillating treadmill)."""
 
-    motion: Motion
-    start: float | None = None
-    length: float | None = None
-    ramp: float = 0.2
+    motion: Motion = param(doc="the platform's motion: a sine or a table")
+    start: float | None = param(None, doc="x (m) where the moving stretch begins; none: the whole floor moves")
+    length: float | None = param(None, gt=0, doc="m of moving floor (with start)")
+    ramp: float = param(0.2, ge=0, doc="m of smooth ramp inside each edge of the stretch")
 
     kind = PRESCRIBED
     n_dof = 1
 
     def __post_init__(self):
         if not isinstance(self.motion, Motion):
-            raise ValueError(f"platform.motion must be a SineMotion or TableMotion, got {type(self.motion).__name__}")
+            raise ParameterError(f"platform motion must be a SineMotion or TableMotion, got {type(self.motion).__name__}")
+        check(self, "platform")
         _stretch("platform", self.start, self.length, self.ramp)
 
     def shape_packed(self):
         length = math.inf if self.start is None else self.length
         return np.array([WINDOW, self.start or 0.0, length, self.ramp, 1.0])
-
-
-BRIDGE_SHAPES = ("simply_supported", "rigid")
 
 
 @dataclass(frozen=True)
@@ -330,38 +314,29 @@ class Bridge(Floor):
     (shape 1 on the span, raised-cosine ``ramp``s at its ends, one mode). ``displacement`` and
     ``velocity`` set the first mode's initial state (m, m/s; positive up)."""
 
-    start: float
-    length: float
-    mass: float
-    frequency: float
-    damping_ratio: float = 0.005
-    modes: int = 1
-    shape_kind: str = "simply_supported"
-    ramp: float = 0.2
-    displacement: float = 0.0
-    velocity: float = 0.0
+    start: float = param(doc="x (m) of the span's first support")
+    length: float = param(gt=0, doc="span (m)")
+    mass: float = param(gt=0, doc="modal mass of the first mode (kg)")
+    frequency: float = param(gt=0, le=MAX_FREQUENCY, doc="first vertical mode (Hz)")
+    damping_ratio: float = param(0.005, ge=0, le=1, doc="of each mode")
+    modes: int = param(1, ge=1, le=MAX_MODES, doc="simply supported modes (frequencies n² times the first)")
+    shape_kind: str = param("simply_supported", choices=BRIDGE_SHAPES,
+                            doc="simply_supported (sine modes) or rigid (a deck on springs, one mode)")
+    ramp: float = param(0.2, ge=0, doc="m of smooth ramp at the ends of a rigid deck")
+    displacement: float = param(0.0, ge=-MAX_AMPLITUDE, le=MAX_AMPLITUDE, doc="initial first-mode displacement (m, up)")
+    velocity: float = param(0.0, doc="initial first-mode velocity (m/s)")
 
     kind = BRIDGE
 
     def __post_init__(self):
-        _number("bridge", "start", self.start)
-        _number("bridge", "length", self.length, low=0.0, low_open=True)
-        _number("bridge", "mass", self.mass, low=0.0, low_open=True)
-        _number("bridge", "frequency", self.frequency, low=0.0, low_open=True, high=MAX_FREQUENCY)
-        _number("bridge", "damping_ratio", self.damping_ratio, low=0.0, high=1.0)
-        if isinstance(self.modes, bool) or not isinstance(self.modes, int) or not 1 <= self.modes <= MAX_MODES:
-            raise ValueError(f"bridge.modes must be an integer from 1 to {MAX_MODES}, got {self.modes!r}")
-        if self.shape_kind not in BRIDGE_SHAPES:
-            raise ValueError(f"bridge.shape_kind must be one of {BRIDGE_SHAPES}, got {self.shape_kind!r}")
+        check(self, "bridge")
         if self.shape_kind == "rigid":
             if self.modes != 1:
-                raise ValueError(f"bridge.modes must be 1 for a rigid deck, got {self.modes}")
+                raise ParameterError(f"bridge modes must be 1 for a rigid deck, got {self.modes}")
             _stretch("bridge", self.start, self.length, self.ramp)
         if self.modes * self.modes * self.frequency > MAX_FREQUENCY:
-            raise ValueError(f"bridge.frequency: mode {self.modes} would be at "
-                             f"{self.modes ** 2 * self.frequency:g} Hz (max {MAX_FREQUENCY})")
-        _number("bridge", "displacement", self.displacement, low=-MAX_AMPLITUDE, high=MAX_AMPLITUDE)
-        _number("bridge", "velocity", self.velocity)
+            raise ParameterError(f"bridge frequency: mode {self.modes} would be at "
+                                 f"{self.modes ** 2 * self.frequency:g} Hz (max {MAX_FREQUENCY})")
 
     @property
     def n_dof(self) -> int:
