@@ -218,7 +218,7 @@ _STILL = np.zeros(4)  # anchor velocities of a static floor
 @njit(cache=True, error_model="numpy")
 def rhs(y, p, drive, ext, anc, active, tcode, tp, px, py, dy, aux):
     """dy/dt of one walker; also writes ground forces and torques into aux (NAUX)."""
-    _rhs(y, p, drive, ext, anc, _STILL, active, dy, aux)
+    _rhs(y, p, drive, ext, anc, _STILL, active, dy, aux, False)
 
 
 @njit(cache=True, error_model="numpy")
@@ -226,12 +226,13 @@ def rhs_moving(y, p, drive, ext, anc, anc_rate, active, dy, aux):
     """``rhs`` with contact anchors moving at anc_rate (4,: right x', y', left x', y'), as on a
     moving floor (``floor_kernel``): the ground damping acts on the ankle's velocity relative
     to its anchor, with the same one-sided rule."""
-    _rhs(y, p, drive, ext, anc, anc_rate, active, dy, aux)
+    _rhs(y, p, drive, ext, anc, anc_rate, active, dy, aux, True)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _rhs(y, p, drive, ext, anc, anc_rate, active, dy, aux):
-    """The right-hand side, written once for a still and a moving floor."""
+def _rhs(y, p, drive, ext, anc, anc_rate, active, dy, aux, moving):
+    """The right-hand side, written once for a still and a moving floor (``moving`` is a
+    constant at each call, so the still floor's code has no anchor-rate terms)."""
     l1, l2, kg, bg = p[P_l1], p[P_l2], p[P_kg], p[P_bg]
     ctR, stR, ctL, stL = math.cos(y[2]), math.sin(y[2]), math.cos(y[3]), math.sin(y[3])
     csR, ssR, csL, ssL = math.cos(y[4]), math.sin(y[4]), math.cos(y[5]), math.sin(y[5])
@@ -252,8 +253,9 @@ def _rhs(y, p, drive, ext, anc, anc_rate, active, dy, aux):
             ya = y[1] - l1 * st - l2 * ss
             vxa = y[6] - l1 * st * td - l2 * ss * sd
             vya = y[7] - l1 * ct * td - l2 * cs * sd
-            vxa -= anc_rate[2 * foot]
-            vya -= anc_rate[2 * foot + 1]
+            if moving:
+                vxa -= anc_rate[2 * foot]
+                vya -= anc_rate[2 * foot + 1]
             fx = -kg * (xa - anc[2 * foot]) - bg * vxa
             fy = -kg * (ya - anc[2 * foot + 1]) + (bg * -vya if vya < 0.0 else 0.0)
         aux[2 * foot] = fx
