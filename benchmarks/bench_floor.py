@@ -7,7 +7,8 @@ walkers on a moving one? Measured side by side in one process, medians.
    extracted to a temporary folder and imported under another name), one walker, interleaved
    runs; the ratio must stay within 3%.
 2. the same walk through ``FloorSystem`` on a still platform (the lockstep floor kernel).
-3. a 16-walker bridge: simulated seconds per wall second.
+3. a 16-walker bridge: simulated seconds per wall second, beside the same 16 walkers advanced
+   together on a static floor (``run_lockstep``).
 """
 
 from __future__ import annotations
@@ -71,8 +72,18 @@ def main(argv=None):
     rows = [(k, f"{dur / v:.0f} sim s/s  ({v / ref:.3f}x)") for k, v in med.items()]
 
     sys.path.insert(0, str(ROOT / "benchmarks"))
-    from floor_studies import speed
+    from floor_studies import population, speed
+
+    from entrain.walkers import run_lockstep
+    run_lockstep(population(16), 1.0)  # warm up
+    alone = []
+    for _ in range(3):
+        walkers = population(16)
+        t = time.perf_counter()
+        run_lockstep(walkers, 10.0)
+        alone.append(time.perf_counter() - t)
     rows.append(("16 walkers on a bridge", f"{speed():.1f} sim s/s"))
+    rows.append(("the same 16 on a static floor", f"{10.0 / statistics.median(alone):.1f} sim s/s"))
     print_table(f"one walker, {dur:g} s walks, median of {args.repeats} (ratio to {args.base})", rows, 28)
 
 

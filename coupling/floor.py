@@ -136,4 +136,25 @@ class FloorSystem(CoupledSystem):
         return done
 
     def run(self, duration: float, progress: Callable | None = None) -> None:
+        """Advance walkers and floor by ``duration`` s (the run ends early when every walker has
+        stopped: the floor is not advanced alone)."""
+        fallen = {w.name for w in self.walkers if w.trajectory.status == "fell"}
         super().run(duration, progress)
+        for w in self.walkers:
+            if w.trajectory.status == "fell" and w.name not in fallen:
+                self._fall_reason(w)
+
+    def _fall_reason(self, w: Walker) -> None:
+        """Say how high the hip was above the moving floor (the walker's own message measures
+        from the static terrain)."""
+        tr = w.trajectory
+        rec = self.floor_record
+        nd = self.floor.n_dof
+        x, y = w.state.y[0], w.state.y[1]
+        z = np.array([np.interp(tr.fall_time, rec[:, 0], rec[:, 1 + j]) for j in range(nd)]) if len(rec) else np.zeros(nd)
+        motion = getattr(self.floor, "motion", None)
+        if motion is not None:
+            z = np.array([motion.at(tr.fall_time)[0]])
+        floor_y = w.terrain.height(x) + sum(self.floor.shape(x, j) * z[j] for j in range(nd))
+        tr.reason = (f"hip {y - floor_y:.3f} m above the moving floor (limit {w.fall_height} m) "
+                     f"at t = {tr.fall_time:.4f} s")

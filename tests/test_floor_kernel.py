@@ -101,6 +101,19 @@ def test_a_bridge_run_in_pieces_equals_one_run():
         assert np.array_equal(a.trajectory.event_rows, b.trajectory.event_rows)
 
 
+def test_a_fall_is_measured_from_the_moving_floor():
+    # a 0.5 m stroke at 50 Hz throws the walker at once; the reason gives the hip's height
+    # above the moving floor, not above the static terrain
+    fl = Platform(SineMotion(0.5, 50.0))
+    w = Walker()
+    FloorSystem([w], fl).run(1.0)
+    tr = w.trajectory
+    assert tr.status == "fell" and "above the moving floor" in tr.reason
+    h = w.state.y[1] - fl.motion.at(tr.fall_time)[0]
+    assert h < w.fall_height < w.state.y[1]  # fell relative to the floor, still high above y = 0
+    assert f"hip {h:.3f} m" in tr.reason
+
+
 def test_bad_system_settings_are_named():
     with pytest.raises(ValueError, match="event location"):
         FloorSystem([Walker(locate_events=True)], Platform(SineMotion(0.01, 1.0)))

@@ -236,7 +236,8 @@ def floor_step_all(s, t, dt, step0, record_every, fall_height, Y, ANC, ACT, P, D
                 x0 = ANC[w, 2 * f]
                 ANC[w, 2 * f + 1] = _floor_height(x0, shape, zv, tcode, tp, px, py)
         T[w] = t1
-        st = kernel.check(Y[w], P[w], fall_height, tcode, tp, px, py)
+        # divergence from the walker's check; a fall is measured from the moving floor
+        st = kernel.check(Y[w], P[w], -np.inf, tcode, tp, px, py)
         if st == kernel.RUNNING and Y[w, 1] - _floor_height(Y[w, 0], shape, zv, tcode, tp, px, py) < fall_height:
             st = kernel.FELL
         status[w] = st
