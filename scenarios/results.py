@@ -27,12 +27,13 @@ GAIT_KEYS = ("status", "fall_time", "speed", "stride_length", "stride_period", "
 RECOVERY_KEYS = ("recovered", "steps_to_recover", "recovery_time", "max_step_deviation", "steps_after")
 DYNAMICS_KEYS = ("gait_class", "period", "lyapunov_per_s", "leading_multiplier")  # with analysis.dynamics
 SYNC_KEYS = ("locked", "in_step", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
+FLOOR_KEYS = ("locked", "plv", "locked_fraction", "longest_locked_bout", "relative_phase_deg")  # 1:1 with steps
 STEPS_KEPT = 15  # relative step lengths after a push kept per row (for the recovery plot)
 
 # The type of each result column (by its name after any "walker." / "sync." prefix); any
 # other column (the swept axes) is a number.
 TEXT = ("status", "gait", "gait_class", "direction", "error")
-COUNTS = ("n_strides", "steps_to_recover", "period", "index")
+COUNTS = ("n_strides", "steps_to_recover", "period", "index", "longest_locked_bout")
 FLAGS = ("recovered", "locked", "in_step")
 LISTS = {"steps_after": "{:.5f}", "stride_lengths": "{:.6f}"}  # written with these digits
 CHECK = "check"  # the last column of every row
@@ -119,20 +120,35 @@ def result_columns(scn: Scenario) -> list[str]:
     """The result columns of a sweep point's row (after the index and the axes)."""
     names = [w.name for w in scn.walkers]
     if len(names) == 1:
-        return _keys(scn, names[0]) + ["error"]
+        return _keys(scn, names[0]) + _floor_columns(scn) + ["error"]
     cols = [f"{n}.{k}" for n in names for k in _keys(scn, n)]
     cols += [f"sync.{k}" for k in SYNC_KEYS]
-    return cols + ["error"]
+    return cols + _floor_columns(scn) + ["error"]
 
 
 def result_row(scn: Scenario, summary: dict) -> dict:
     names = [w.name for w in scn.walkers]
     if len(names) == 1:
-        return _walker_values(scn, summary, names[0])
+        return {**_walker_values(scn, summary, names[0]), **_floor_values(scn, summary)}
     row = {f"{n}.{k}": v for n in names for k, v in _walker_values(scn, summary, n).items()}
     pair = summary["sync"][f"{names[0]}~{names[1]}"]
     row.update({f"sync.{k}": pair[k] for k in SYNC_KEYS})
-    return row
+    return {**row, **_floor_values(scn, summary)}
+
+
+def _floor_columns(scn: Scenario) -> list[str]:
+    """With a moving floor: the first walker's 1:1 synchrony of steps with it and the floor's
+    RMS acceleration."""
+    return [] if scn.floor is None else [f"floor.{k}" for k in FLOOR_KEYS] + ["floor.rms_acceleration"]
+
+
+def _floor_values(scn: Scenario, summary: dict) -> dict:
+    if scn.floor is None:
+        return {}
+    block = summary["floor"]
+    steps = (block["walkers"].get(scn.walkers[0].name) or {}).get("steps") or {}
+    return {**{f"floor.{k}": steps.get(k) for k in FLOOR_KEYS},
+            "floor.rms_acceleration": block["response"]["rms_acceleration"]}
 
 
 def error_row(columns: list[str], message: str) -> dict:
@@ -252,7 +268,7 @@ def read_rows(path: Path) -> list[dict]:
 TABLE_COLUMNS = ("direction", "status", "fall_time", "gait", "period", "gait_class", "lyapunov_per_s",
                  "leading_multiplier", "speed", "stride_length", "stride_period",
                  "steps_to_recover", "recovery_time", "sync.locked", "sync.in_step", "sync.plv", "sync.relative_phase_deg",
-                 "sync.dx_max_late")
+                 "sync.dx_max_late", "floor.locked", "floor.plv", "floor.locked_fraction", "floor.rms_acceleration")
 
 
 def rows_table(records: list[dict], axes: list[str], max_rows: int = 60, where: str = "rows.csv") -> str:

@@ -16,13 +16,15 @@ import traceback
 from pathlib import Path
 
 from entrain.analysis import chaos, gait, perturbation, sync
+from entrain.analysis import floor as floor_analysis
 from entrain.coupling import CoupledSystem
+from entrain.coupling.floor import FloorSystem
 from entrain.recording.files import atomic_write_json, move_aside
 
 from .build import build_coupling, build_walkers
 from .folders import claim, digest, write_manifest
 from .outputs import OUTPUTS, Run, open_recording
-from .spec import Scenario
+from .spec import Scenario, build_floor
 
 
 def _clean(obj):
@@ -45,7 +47,10 @@ def simulate_scenario(scn: Scenario, progress=None, log=None, recording=None):
     of (walker name, Trajectory) and system the CoupledSystem (its coupling signals).
     ``recording`` (``outputs.open_recording``) receives the samples as the run advances."""
     walkers = build_walkers(scn)
-    system = CoupledSystem(walkers, build_coupling(scn))
+    if scn.floor is not None:
+        system = FloorSystem(walkers, build_floor(scn.floor), build_coupling(scn))
+    else:
+        system = CoupledSystem(walkers, build_coupling(scn))
     if recording is not None:
         shown = progress
 
@@ -72,6 +77,10 @@ def simulate_scenario(scn: Scenario, progress=None, log=None, recording=None):
                 if "observables" in dyn:  # time, stride length, period, hip height, thigh angle, rate
                     dyn["stride_observables"] = dyn.pop("observables").tolist()
                 summary["walkers"][w.name]["dynamics"] = dyn
+    if scn.floor is not None:
+        t_from = scn.analysis.start if scn.analysis.start is not None else 0.5 * scn.duration
+        summary["floor"] = floor_analysis.floor_summary(system.floor, system.floor_record, runs, t_from,
+                                                          t_end if t_end is not None else scn.duration)
     if len(runs) > 1:
         summary["sync"] = {}
         for i, (na, ta) in enumerate(runs):
