@@ -139,10 +139,13 @@ class EntrainEnv(ParallelEnv):
         return {a: obs[i] for i, a in enumerate(self.agents)}, {a: {} for a in self.agents}
 
     def step(self, actions):
-        if not self.agents:
-            raise RuntimeError("step() called on a finished episode; call reset()")
+        prepared = self._prepare(actions)
+        self.system.run(self.control_period)
+        return self._outcome(*prepared)
+
+    def _apply_actions(self, actions):
+        """Write each agent's action into its walker's supraspinal input; returns |action|²."""
         walkers = self.system.walkers
-        x_before = np.array([w.state.y[0] for w in walkers])
         effort = np.zeros(self.n_walkers)
         for i, w in enumerate(walkers):
             a = actions.get(self.possible_agents[i])
@@ -164,8 +167,21 @@ class EntrainEnv(ParallelEnv):
                 s[3] -= turn
                 s[0] -= turn
             effort[i] = hip * hip + knee * knee + ankle * ankle + turn * turn
-        was_running = [w.running for w in walkers]
-        self.system.run(self.control_period)
+        return effort
+
+    def _prepare(self, actions):
+        """The part of ``step`` before the physics: the actions as supraspinal inputs. Returns
+        what ``_outcome`` needs (a vector environment runs many pairs' physics in between)."""
+        if not self.agents:
+            raise RuntimeError("step() called on a finished episode; call reset()")
+        walkers = self.system.walkers
+        x_before = np.array([w.state.y[0] for w in walkers])
+        effort = self._apply_actions(actions)
+        return x_before, effort, [w.running for w in walkers]
+
+    def _outcome(self, x_before, effort, was_running):
+        """The part of ``step`` after the physics: observations, rewards, ends."""
+        walkers = self.system.walkers
         self.cycles += 1
         phase_reward = self._touchdowns()
         obs = self._observe()

@@ -2,8 +2,8 @@
 partners' states at every step.
 
 The walkers are ordinary ``walkers.Walker`` instances: this layer only writes their tonic
-drive before each step (``simulate_coupled`` calls the walkers' own ``kernel.walker_step``)
-and reads their touchdown events after it.
+drive before each step (``simulate_coupled`` steps them with the batch engine's own
+``batch.step_block``, all N walkers as one batch) and reads their touchdown events after it.
 """
 
 from __future__ import annotations
@@ -14,8 +14,9 @@ from typing import Callable, Sequence
 import numpy as np
 from numba import njit
 
-from entrain.walkers import kernel, terrain
+from entrain.walkers import batch, kernel, terrain, trig
 from entrain.walkers.jitcache import drop_stale
+from entrain.walkers.layout import EV_FOOT, EV_KIND, EV_T, HIP_VX, HIP_X, IN_DRIVE, LANES, NNEURON, RUNNING, TOUCHDOWN
 from entrain.walkers.trajectory import joined
 from entrain.walkers.walker import Walker, run_lockstep
 
@@ -23,7 +24,7 @@ from . import rules
 from .graph import Edge, mutual
 from .rules import RECT, SHAPES, PulseRule, TonicRule, pulse_value, ramp_factor
 
-drop_stale(__file__, kernel.__file__, terrain.__file__, rules.__file__)
+drop_stale(__file__, batch.__file__, kernel.__file__, terrain.__file__, trig.__file__, rules.__file__)
 
 NCSIG = 3  # coupling signals recorded per walker: pulse input, u0 adjustment, smoothed speed
 
@@ -61,96 +62,117 @@ class Coupling:
 
 
 @njit(cache=True, error_model="numpy")
-def _coupling_inputs(t, Y, status, BASE, DRIVE, LAST_TD, VS, listener, source, pulse_gain,
-                     tonic_gain, offset, targets, cp, sig):
-    """Write every walker's drive for this step: base u0, tonic adjustment (clamped), pulses.
-    sig (N, NCSIG) receives the pulse input and the u0 adjustment."""
-    nw = Y.shape[0]
+def _coupling_inputs(dt, st, BASE, LAST_TD, VS, listener, source, pulse_gain, tonic_gain, offset,
+                     targets, cp, sig):
+    """Write every walker's drive for this step into its lane inputs: base u0, tonic adjustment
+    (clamped), pulses, at the walker's own time (coupled walkers share a clock; independent
+    groups in one batch need not). sig (N, NCSIG) receives the pulse input and the u0
+    adjustment. Walker w is lane w % LANES of block w // LANES."""
+    nw = BASE.shape[0]
     for w in range(nw):
-        for i in range(12):
-            DRIVE[w, i] = BASE[w, i]
+        b, l = w // LANES, w % LANES
+        for i in range(NNEURON):
+            st.x[b, (IN_DRIVE + i) * LANES + l] = BASE[w, i]
         sig[w, 0] = 0.0
         sig[w, 1] = 0.0
         sig[w, 2] = VS[w]
-    r = ramp_factor(t, cp[C_START], cp[C_RAMP])
-    if t < cp[C_START]:
-        return
     if cp[C_TONIC_ON] != 0.0:
         for e in range(listener.shape[0]):
             i, j = listener[e], source[e]
-            if status[j] != kernel.RUNNING:
+            if st.step[i // LANES, i % LANES] * dt < cp[C_START]:
+                continue
+            if st.status[j // LANES, j % LANES] != RUNNING:
                 continue  # a fallen partner sends nothing
-            sig[i, 1] += tonic_gain[e] * (cp[C_KX] * (Y[j, 0] - Y[i, 0] - offset[e]) + cp[C_KV] * (VS[j] - VS[i]))
-        n_target = 12 if cp[C_TARGET_ALL] != 0.0 else 4
+            xi = st.y[i // LANES, HIP_X * LANES + i % LANES]
+            xj = st.y[j // LANES, HIP_X * LANES + j % LANES]
+            sig[i, 1] += tonic_gain[e] * (cp[C_KX] * (xj - xi - offset[e]) + cp[C_KV] * (VS[j] - VS[i]))
+        n_target = NNEURON if cp[C_TARGET_ALL] != 0.0 else 4
         for w in range(nw):
+            b, l = w // LANES, w % LANES
+            t = st.step[b, l] * dt
+            if t < cp[C_START]:
+                continue
+            r = ramp_factor(t, cp[C_START], cp[C_RAMP])
             u_adj = 0.0
             for n in range(n_target):
                 u = BASE[w, n] + r * sig[w, 1]
                 u = min(max(u, cp[C_U0_MIN]), cp[C_U0_MAX])
-                DRIVE[w, n] = u
+                st.x[b, (IN_DRIVE + n) * LANES + l] = u
                 u_adj = u - BASE[w, n]
             sig[w, 1] = u_adj  # the adjustment actually applied (after ramp and clamp)
     if cp[C_PULSE_ON] != 0.0:
         shape = RECT if cp[C_SHAPE] == 0.0 else 1
         for e in range(listener.shape[0]):
             i, j = listener[e], source[e]
-            if status[j] != kernel.RUNNING:
+            b, l = i // LANES, i % LANES
+            t = st.step[b, l] * dt
+            if t < cp[C_START] or st.status[j // LANES, j % LANES] != RUNNING:
                 continue
             for foot in range(2):
                 v = pulse_value(t - LAST_TD[j, foot], cp[C_LAT], cp[C_DUR], shape)
                 if v != 0.0:
                     a = cp[C_AMP] * pulse_gain[e] * v
-                    DRIVE[i, targets[foot, 0]] += a
-                    DRIVE[i, targets[foot, 1]] += a
+                    st.x[b, (IN_DRIVE + targets[foot, 0]) * LANES + l] += a
+                    st.x[b, (IN_DRIVE + targets[foot, 1]) * LANES + l] += a
                     sig[i, 0] += a
 
 
 @njit(cache=True, error_model="numpy")
-def simulate_coupled(Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, dt, n_steps, step0,
-                     record_every, method, locate, fall_height, tcode, tp, px, py, EVENTS, REC, n_rec,
-                     listener, source, pulse_gain, tonic_gain, offset, targets, cp, LAST_TD, VS,
-                     CREC, n_crec):
-    """``kernel.simulate`` with coupling: before each step every walker's drive is computed
-    from the partners' states; after it, touchdowns update LAST_TD (N, 2) and the speed
-    estimates VS (N,). CREC (N, rows, 1 + NCSIG) records time and the coupling signals on the
-    walkers' record steps. DRIVE holds the base drive on entry and is restored on return."""
-    nw = Y.shape[0]
-    k = np.empty((4, kernel.NSTATE))
-    tmp = np.empty(kernel.NSTATE)
-    y1 = np.empty(kernel.NSTATE)
-    aux = np.empty(kernel.NAUX)
-    BASE = DRIVE.copy()
+def simulate_coupled(opts, st, fl, rec, work, nw, listener, source, pulse_gain, tonic_gain, offset,
+                     targets, cp, LAST_TD, VS, CREC, n_crec):
+    """``batch.simulate`` for nw walkers with coupling: before each step every walker's drive
+    is computed from the partners' states; after it, touchdowns update LAST_TD (N, 2) and the
+    speed estimates VS (N,). CREC (N, rows, 1 + NCSIG) records time and the coupling signals on
+    the walkers' record steps. The drive rows hold the base drive on entry and are restored on
+    return. Stops early (all walkers after the same step) when an event buffer is nearly full."""
+    BASE = np.empty((nw, NNEURON))
+    for w in range(nw):
+        b, l = w // LANES, w % LANES
+        for i in range(NNEURON):
+            BASE[w, i] = st.x[b, (IN_DRIVE + i) * LANES + l]
     sig = np.zeros((nw, NCSIG))
-    alpha = dt / cp[C_TAU_V] if cp[C_TAU_V] > 0.0 else 1.0
-    done = n_steps
-    for s in range(n_steps):
-        t = (step0 + s) * dt  # from the global step: the same whatever the chunking
-        _coupling_inputs(t, Y, status, BASE, DRIVE, LAST_TD, VS, listener, source, pulse_gain,
-                         tonic_gain, offset, targets, cp, sig)
-        full = False
+    before = np.zeros(nw, dtype=np.int64)  # each walker's step and event count before the step
+    before_ev = np.zeros(nw, dtype=np.int64)
+    alpha = opts.dt / cp[C_TAU_V] if cp[C_TAU_V] > 0.0 else 1.0
+    solo = batch.new_solo()
+    ev_cap = rec.events.shape[2] - batch.EVENT_MARGIN
+    while True:
+        live = False
         for w in range(nw):
-            if status[w] != kernel.RUNNING:
-                continue
-            if (step0 + s) % record_every == 0 and n_crec[w] < CREC.shape[1]:
-                CREC[w, n_crec[w], 0] = t
+            b, l = w // LANES, w % LANES
+            if st.status[b, l] == RUNNING and st.step[b, l] < st.end[b, l]:
+                live = True
+                if rec.n_events[b, l] >= ev_cap:
+                    live = False  # return; the caller empties the buffers and calls again
+                    break
+        if not live:
+            break
+        _coupling_inputs(opts.dt, st, BASE, LAST_TD, VS, listener, source, pulse_gain, tonic_gain, offset,
+                         targets, cp, sig)
+        for w in range(nw):
+            b, l = w // LANES, w % LANES
+            before[w] = st.step[b, l]
+            before_ev[w] = rec.n_events[b, l]
+            if (st.status[b, l] == RUNNING and st.step[b, l] < st.end[b, l] and st.step[b, l] % opts.record_every == 0
+                    and n_crec[w] < CREC.shape[1]):
+                CREC[w, n_crec[w], 0] = st.step[b, l] * opts.dt  # from the step count: the same whatever the chunking
                 for c in range(NCSIG):
                     CREC[w, n_crec[w], 1 + c] = sig[w, c]
                 n_crec[w] += 1
-            before = n_events[w]
-            full |= kernel.walker_step(w, s, t, dt, step0, record_every, method, locate, fall_height,
-                                       Y, ANC, ACT, P, DRIVE, EXT, status, n_events, T, tcode, tp, px, py,
-                                       EVENTS, REC, n_rec, k, tmp, y1, aux)
-            for e in range(before, n_events[w]):
-                if EVENTS[w, e, 2] == 1.0:  # touchdown
-                    LAST_TD[w, int(EVENTS[w, e, 1])] = EVENTS[w, e, 0]
-            VS[w] += alpha * (Y[w, 6] - VS[w])
-        if full:
-            done = s + 1
-            break
+        for b in range(st.y.shape[0]):
+            batch.step_block(b, opts, st, fl, rec, work, solo)
+        for w in range(nw):
+            b, l = w // LANES, w % LANES
+            if st.step[b, l] == before[w]:
+                continue  # not advanced (stopped, or at its end)
+            for e in range(before_ev[w], rec.n_events[b, l]):
+                if rec.events[b, l, e, EV_KIND] == TOUCHDOWN:
+                    LAST_TD[w, int(rec.events[b, l, e, EV_FOOT])] = rec.events[b, l, e, EV_T]
+            VS[w] += alpha * (st.y[b, HIP_VX * LANES + l] - VS[w])
     for w in range(nw):
-        for i in range(12):
-            DRIVE[w, i] = BASE[w, i]
-    return done
+        b, l = w // LANES, w % LANES
+        for i in range(NNEURON):
+            st.x[b, (IN_DRIVE + i) * LANES + l] = BASE[w, i]
 
 
 class CoupledSystem:
@@ -196,19 +218,41 @@ class CoupledSystem:
     def names(self):
         return [w.name for w in self.walkers]
 
-    def _stepper(self, Y, ANC, ACT, P, DRIVE, EXT, status, n_ev, T, dt, n_steps, step0,
-                 record_every, method, locate, fall_height, tcode, tp, px, py, EVENTS, REC, n_rec):
-        CREC = np.empty((len(self.walkers), n_steps // record_every + 2, 1 + NCSIG))
-        n_crec = np.zeros(len(self.walkers), dtype=np.int64)
-        done = simulate_coupled(Y, ANC, ACT, P, DRIVE, EXT, status, n_ev, T, dt, n_steps, step0,
-                                record_every, method, locate, fall_height, tcode, tp, px, py, EVENTS,
-                                REC, n_rec, self._listener, self._source, self._pulse_gain,
-                                self._tonic_gain, self._offset, self._targets, self._cp,
-                                self._last_td, self._vs, CREC, n_crec)
-        for i, n in enumerate(self.names):
-            if n_crec[i]:
-                self._signal_chunks[n].append(CREC[i, :n_crec[i]])
-        return done
-
     def run(self, duration: float, progress: Callable | None = None) -> None:
-        run_lockstep(self.walkers, duration, progress, stepper=self._stepper)
+        run_together([self], duration, progress)
+
+
+def run_together(systems: Sequence[CoupledSystem], duration: float, progress: Callable | None = None) -> None:
+    """Advance several coupled systems (each its own walkers, edges and coupling state, e.g. the
+    pairs of a vector environment) by ``duration`` as one batch: one kernel call per chunk for
+    all. Their couplings must have the same rules (edges and gains may differ); their walkers the
+    same dt, method, event location and sampling."""
+    walkers = [w for s in systems for w in s.walkers]
+    cp, targets = systems[0]._cp, systems[0]._targets
+    for s in systems[1:]:
+        if not (np.array_equal(s._cp, cp) and np.array_equal(s._targets, targets)):
+            raise ValueError("coupled systems run together must share their coupling rules")
+    first = np.cumsum([0] + [len(s.walkers) for s in systems])
+    listener = np.concatenate([s._listener + k for s, k in zip(systems, first)])
+    source = np.concatenate([s._source + k for s, k in zip(systems, first)])
+    pulse_gain = np.concatenate([s._pulse_gain for s in systems])
+    tonic_gain = np.concatenate([s._tonic_gain for s in systems])
+    offset = np.concatenate([s._offset for s in systems])
+    last_td = np.concatenate([s._last_td for s in systems])
+    vs = np.concatenate([s._vs for s in systems])
+    chunks = [c for s in systems for c in s._signal_chunks.values()]
+    nw = len(walkers)
+
+    def stepper(opts, st, fl, rec, work):
+        CREC = np.empty((nw, rec.rows.shape[2], 1 + NCSIG))
+        n_crec = np.zeros(nw, dtype=np.int64)
+        simulate_coupled(opts, st, fl, rec, work, nw, listener, source, pulse_gain, tonic_gain, offset,
+                         targets, cp, last_td, vs, CREC, n_crec)
+        for i in range(nw):
+            if n_crec[i]:
+                chunks[i].append(CREC[i, :n_crec[i]])
+
+    run_lockstep(walkers, duration, progress, stepper=stepper)
+    for s, k in zip(systems, first):
+        s._last_td[:] = last_td[k:k + len(s.walkers)]
+        s._vs[:] = vs[k:k + len(s.walkers)]

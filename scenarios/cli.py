@@ -9,9 +9,9 @@ import sys
 EXIT_BAD_INPUT = 2
 
 
-def _note_first_compile(module: str = "entrain.walkers", function: str = "kernel.simulate"):
+def _note_first_compile(module: str = "entrain.walkers", function: str = "batch.simulate"):
     """Say so when the compiled code a command uses is not cached yet (the first run on a
-    machine, or after the kernel changed): `walk` runs kernel.simulate, `run` the coupled
+    machine, or after the kernel changed): `walk` runs batch.simulate, `run` the coupled
     system's simulate_coupled."""
     import importlib.util
     from pathlib import Path

@@ -121,7 +121,7 @@ def test_kernel_synapses_match_the_weight_matrix():
         y[12:36] = rng.normal(0, 1, 24)
         drive = rng.uniform(4, 7, 12)
         dy, aux = np.empty(kernel.NSTATE), np.empty(kernel.NAUX)
-        kernel.rhs(y, p, drive, np.zeros(10), np.zeros(4), np.zeros(2, np.int64), *Flat().packed(), dy, aux)
+        kernel.rhs(y, p, drive, np.zeros(10), np.zeros(4), np.zeros(2, np.int64), dy, aux)
         u, v = y[12:24], y[24:36]
         expected = (-u + W @ np.maximum(u, 0) - params.neural.beta * v + drive) / tau
         np.testing.assert_allclose(dy[12:24], expected, rtol=1e-12, atol=1e-12)

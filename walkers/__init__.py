@@ -6,10 +6,10 @@ from .params import (Body, Feedback, Ground, Joints, Neural, ParameterError, Tor
 from .start import Start, WalkerState, initial
 from .terrain import Bumps, Flat, Profile, Sinusoid, Slope, Terrain
 from .trajectory import Trajectory
-from .walker import Walker, run_lockstep
+from .walker import Walker, run_batch, run_lockstep
 
 __all__ = [
     "BODIES", "Body", "Bumps", "Feedback", "Flat", "Ground", "Joints", "Neural", "ParamChange",
     "ParameterError", "Profile", "Push", "Sinusoid", "Slope", "Start", "Terrain", "TorqueGains",
-    "Trajectory", "Walker", "WalkerParams", "WalkerState", "initial", "run_lockstep", "validate",
+    "Trajectory", "Walker", "WalkerParams", "WalkerState", "initial", "run_batch", "run_lockstep", "validate",
 ]

@@ -157,7 +157,7 @@ def reference_rhs(z, params: WalkerParams, packed, drive, ext, anc, active, terr
     y = reduced_state(z)
     dy = np.empty(kernel.NSTATE)
     aux = np.empty(kernel.NAUX)
-    kernel.rhs(y, packed, drive, ext, anc, active, tcode, tp, px, py, dy, aux)
+    kernel.rhs(y, packed, drive, ext, anc, active, dy, aux)
     xdd, _ = newton_euler_accelerations(z[:14], z[14:28], aux[4:10], aux[:4], ext, params, alpha)
     return np.concatenate([z[14:28], xdd, dy[12:36]])
 
@@ -173,6 +173,7 @@ def simulate_reference(params: WalkerParams, terrain, start, duration: float, dt
                        alpha: float = 20.0):
     """Integrate the 14-coordinate formulation (eq. 3 with Baumgarte gain alpha, classical RK4)
     from a standard start; returns times (n,) and states (n, 52). Slow: for validation only."""
+    from .batch import update_contacts_one
     from .start import initial
 
     st = initial(params, terrain, start)
@@ -182,7 +183,6 @@ def simulate_reference(params: WalkerParams, terrain, start, duration: float, dt
     tpk = terrain.packed()
     z = full_state(st.y, params.body)
     anc, active = st.anchors.copy(), st.active.copy()
-    events = np.zeros((0, kernel.NEVCOL))
     n = int(round(duration / dt))
     out = np.empty((n + 1, z.size))
     out[0] = z
@@ -196,6 +196,6 @@ def simulate_reference(params: WalkerParams, terrain, start, duration: float, dt
         k3 = f(z + 0.5 * dt * k2)
         k4 = f(z + dt * k3)
         z = z + dt * (k1 + 2 * k2 + 2 * k3 + k4) / 6
-        kernel.update_contacts(reduced_state(z), (i + 1) * dt, anc, active, packed, *tpk, events, 0)
+        update_contacts_one(reduced_state(z), (i + 1) * dt, anc, active, packed, terrain)
         out[i + 1] = z
     return dt * np.arange(n + 1), out

@@ -17,31 +17,37 @@ SLOPE, SINUSOID, PROFILE = 0, 1, 2
 
 
 @njit(cache=True, inline="always")
+def floor_height(x, code, tp, t0, px, py, lo, hi):
+    """Floor height at x of a floor given by its code, its parameters tp[t0:] and its profile
+    points px[lo:hi], py[lo:hi] (the batch engine keeps all its floors in shared arrays)."""
+    if code == SLOPE:
+        d = x - tp[t0 + 1]
+        return 0.0 if (d < 0.0 and tp[t0 + 2] != 0.0) else tp[t0] * d
+    if code == SINUSOID:
+        d = x - tp[t0 + 2]
+        return 0.0 if (d < 0.0 and tp[t0 + 3] != 0.0) else tp[t0] * math.sin(2.0 * math.pi * d / tp[t0 + 1])
+    if x <= px[lo]:
+        return py[lo]
+    if x >= px[hi - 1]:
+        return py[hi - 1]
+    a, b = lo, hi - 1
+    while b - a > 1:
+        mid = (a + b) >> 1
+        if px[mid] <= x:
+            a = mid
+        else:
+            b = mid
+    w = (x - px[a]) / (px[b] - px[a])
+    return py[a] + w * (py[b] - py[a])
+
+
+@njit(cache=True, inline="always")
 def terrain_height(x, code, tp, px, py):
     """Floor height at x. code SLOPE: tp = (grade, start, flat_before); SINUSOID: tp =
     (amplitude, wavelength, start, flat_before); the shape is measured from x = start and, if
     flat_before is 1, the floor is flat (y = 0) before it. PROFILE: piecewise linear through
     (px, py), flat beyond the ends."""
-    if code == SLOPE:
-        d = x - tp[1]
-        return 0.0 if (d < 0.0 and tp[2] != 0.0) else tp[0] * d
-    if code == SINUSOID:
-        d = x - tp[2]
-        return 0.0 if (d < 0.0 and tp[3] != 0.0) else tp[0] * math.sin(2.0 * math.pi * d / tp[1])
-    n = px.shape[0]
-    if x <= px[0]:
-        return py[0]
-    if x >= px[n - 1]:
-        return py[n - 1]
-    lo, hi = 0, n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) >> 1
-        if px[mid] <= x:
-            lo = mid
-        else:
-            hi = mid
-    w = (x - px[lo]) / (px[hi] - px[lo])
-    return py[lo] + w * (py[hi] - py[lo])
+    return floor_height(x, code, tp, 0, px, py, 0, px.shape[0])
 
 
 @njit(cache=True)

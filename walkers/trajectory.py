@@ -6,12 +6,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import kernel
+from .layout import (AUX_FG, AUX_TORQUE, HIP_X, NNEURON, NQ, RATE, U, V, EV_FOOT, EV_KIND, EV_T, NAUX, NEVCOL, NRECCOL, NSTATE, REC_AUX, REC_DRIVE, REC_STATE,
+                     REC_T, TOUCHDOWN, LIFTOFF)
 from .kinematics import ankles, constraint_residual, coordinates, rates
 from .params import WalkerParams
 
-_S, _A = 1, 1 + kernel.NSTATE  # column offsets of state and aux in a record row
-_D = _A + kernel.NAUX
+_S, _A, _D = REC_STATE, REC_AUX, REC_DRIVE  # column offsets of state, aux and drive in a record row
 
 
 def joined(chunks: list, ncol: int) -> np.ndarray:
@@ -38,12 +38,12 @@ class Trajectory:
     @property
     def rows(self) -> np.ndarray:
         """(n, NRECCOL) samples: time, state, aux, drive (chunks joined on first use)."""
-        return self._joined("_row_chunks", kernel.NRECCOL)
+        return self._joined("_row_chunks", NRECCOL)
 
     @property
     def event_rows(self) -> np.ndarray:
         """(n, NEVCOL) events: time, foot, kind, anchor x, anchor y, state."""
-        return self._joined("_event_chunks", kernel.NEVCOL)
+        return self._joined("_event_chunks", NEVCOL)
 
     def _joined(self, name, ncol):
         return joined(getattr(self, name), ncol)
@@ -51,28 +51,28 @@ class Trajectory:
     # --- sampled signals -----------------------------------------------------------------
     @property
     def t(self):
-        return self.rows[:, 0]
+        return self.rows[:, REC_T]
 
     @property
     def state(self):
-        return self.rows[:, _S:_A]
+        return self.rows[:, _S:_S + NSTATE]
 
     @property
     def q(self):
         """hip x, hip y, x5, x8, x11, x14"""
-        return self.rows[:, _S:_S + 6]
+        return self.rows[:, _S + HIP_X:_S + NQ]
 
     @property
     def qd(self):
-        return self.rows[:, _S + 6:_S + 12]
+        return self.rows[:, _S + RATE:_S + RATE + NQ]
 
     @property
     def u(self):
-        return self.rows[:, _S + 12:_S + 24]
+        return self.rows[:, _S + U:_S + U + NNEURON]
 
     @property
     def v(self):
-        return self.rows[:, _S + 24:_S + 36]
+        return self.rows[:, _S + V:_S + V + NNEURON]
 
     @property
     def neural_output(self):
@@ -82,17 +82,17 @@ class Trajectory:
     @property
     def ground_forces(self):
         """Fg1..Fg4: right x, right y, left x, left y (N)"""
-        return self.rows[:, _A:_A + 4]
+        return self.rows[:, _A + AUX_FG.start:_A + AUX_FG.stop]
 
     @property
     def torques(self):
         """Tr1..Tr6 (N·m)"""
-        return self.rows[:, _A + 4:_A + 10]
+        return self.rows[:, _A + AUX_TORQUE.start:_A + AUX_TORQUE.stop]
 
     @property
     def drive(self):
         """tonic input actually applied to each of the 12 neurons"""
-        return self.rows[:, _D:_D + 12]
+        return self.rows[:, _D:_D + NNEURON]
 
     @property
     def contact(self):
@@ -122,13 +122,13 @@ class Trajectory:
         """Event rows filtered by kind ("touchdown"/"liftoff") and foot (0 right, 1 left)."""
         e = self.event_rows
         if kind is not None:
-            e = e[e[:, 2] == (1.0 if kind == "touchdown" else 0.0)]
+            e = e[e[:, EV_KIND] == (TOUCHDOWN if kind == "touchdown" else LIFTOFF)]
         if foot is not None:
-            e = e[e[:, 1] == foot]
+            e = e[e[:, EV_FOOT] == foot]
         return e
 
     def touchdown_times(self, foot: int):
-        return self.events("touchdown", foot)[:, 0]
+        return self.events("touchdown", foot)[:, EV_T]
 
     # --- building ----------------------------------------------------------------------------
     def append(self, rows, event_rows):

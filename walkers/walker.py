@@ -1,5 +1,6 @@
 """``Walker``: one body + CPG instance with its own parameters, state and contact anchors,
-advanced by the compiled kernel; ``run_lockstep`` advances several in one kernel call."""
+advanced by the batch engine; ``run_batch`` advances many independent walkers in one kernel
+call per chunk, ``run_lockstep`` walkers that share a clock (one walker is a batch of one)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,10 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from . import kernel
+from . import batch, kernel
+from .batch import Floors, Options, Recorder, State
+from .layout import (DIVERGED, GILL, IN_ACT, IN_ANC, IN_DRIVE, IN_EXT, IN_P, LANES, NAUX, NEVCOL, NIN,
+                     NPARAM, NRECCOL, NSTATE, RK4, RUNNING)
 from .inputs import ParamChange, Push, breakpoints, params_at, push_forces
 from .kinematics import ankles
 from .params import ParameterError, WalkerParams
@@ -15,7 +19,7 @@ from .start import Start, WalkerState, initial
 from .terrain import Flat, Terrain
 from .trajectory import Trajectory
 
-METHODS = {"rk4": kernel.RK4, "gill": kernel.GILL}
+METHODS = {"rk4": RK4, "gill": GILL}
 MAX_STABLE_DT = 2e-3  # s; the gait is irregular from ~1e-3 and the contact stiffness limits
 
 
@@ -59,7 +63,7 @@ class Walker:
         # drive of each of the 12 neurons
         self.supraspinal = np.zeros(12)
         self._swing_sides: dict[int, str] = {}
-        self.status = kernel.RUNNING
+        self.status = RUNNING
         self.trajectory = Trajectory(self.params, self.dt)
         self._packed = (None, None)  # (params, packed vector) last used
 
@@ -112,7 +116,7 @@ class Walker:
 
     @property
     def running(self) -> bool:
-        return self.status == kernel.RUNNING
+        return self.status == RUNNING
 
     def run(self, duration: float, progress: Callable | None = None) -> Trajectory:
         """Advance by ``duration`` seconds (or until a fall) and return the whole trajectory."""
@@ -128,89 +132,165 @@ def _same(walkers, attr):
     return value
 
 
-def run_lockstep(walkers: Sequence[Walker], duration: float, progress: Callable | None = None,
-                 chunk: float = 1.0, stepper: Callable | None = None) -> None:
-    """Advance walkers together on one clock (one kernel call per chunk).
+def run_batch(walkers: Sequence[Walker], duration: float, progress: Callable | None = None,
+              chunk: float = 1.0, threads: bool | None = None) -> None:
+    """Advance independent walkers by ``duration`` seconds each (or until each falls), as
+    batches: each walker keeps its own parameters, terrain, pushes, schedule, start and clock.
 
-    They share dt, method, event location, terrain and sampling. The kernel is called
-    between input changes (pushes, schedules) and at most every ``chunk`` seconds;
-    ``progress(t_sim, t_end)`` is called after each chunk. ``stepper`` replaces
-    ``kernel.simulate`` (same arguments and return value): the coupling layer passes one
-    that computes coupling inputs at every step. Walkers that have stopped stay in the
-    arrays with their status, so that indices are stable.
+    Walkers that share dt, method, event location and sampling form one batch (one kernel call
+    per chunk of ``chunk`` simulated seconds, or less where a walker's inputs change);
+    ``threads``: spread the batch over numba's threads (default: when it has more than one
+    block of LANES walkers; choose the count with ``numba.set_num_threads``). ``progress(t,
+    t_end)`` is called after each kernel call with the least advanced walker's time.
     """
+    groups: dict = {}
+    for w in walkers:
+        groups.setdefault((w.dt, w.method, w.locate_events, w.record_every), []).append(w)
+    for group in groups.values():
+        _run(group, duration, progress, chunk, threads, shared_cuts=False, stepper=None)
+
+
+def run_lockstep(walkers: Sequence[Walker], duration: float, progress: Callable | None = None,
+                 chunk: float = 1.0, stepper: Callable | None = None, threads: bool | None = None) -> None:
+    """Advance walkers together: one batch whose kernel calls end, for all, at every walker's
+    input changes (pushes, schedules; counted from each walker's own start) and at most every
+    ``chunk`` seconds.
+
+    They share dt, method, event location and sampling. ``stepper(opts, state, floors,
+    recorder, work)`` replaces ``batch.simulate``: the coupling layer passes one that computes
+    coupling inputs at every step (it must advance every lane to its end, as simulate does).
+    Walkers that have stopped stay in the arrays with their status, so that indices are stable.
+    """
+    for attr in ("dt", "method", "locate_events", "record_every"):
+        _same(walkers, attr)
+    _run(walkers, duration, progress, chunk, threads, shared_cuts=True, stepper=stepper)
+
+
+def _floors(walkers):
+    """The kernel's floors of the walkers' terrains (each distinct terrain packed once): each
+    walker's floor index, and per floor its code, parameters (4 each) and profile points."""
+    index, found = [], {}
+    for w in walkers:
+        index.append(found.setdefault(w.terrain, len(found)))
+    packed = [t.packed() for t in found]
+    offset = np.cumsum([0] + [len(px) for _, _, px, _ in packed])
+    tp = np.zeros(4 * len(packed))
+    for f, (_, p, _, _) in enumerate(packed):
+        tp[4 * f:4 * f + len(p)] = p
+    return (np.array(index, dtype=np.int64), np.array([c for c, _, _, _ in packed], dtype=np.int64), tp,
+            np.concatenate([px for _, _, px, _ in packed]), np.concatenate([py for _, _, _, py in packed]),
+            offset.astype(np.int64))
+
+
+def _cuts(w: Walker, start: int, end: int, per_chunk: int) -> list[int]:
+    """The steps in (start, end] at which a walker's kernel calls end: its input changes, every
+    per_chunk steps, and the end."""
+    dt = w.dt
+    cuts = {end, *range(start + per_chunk, end, per_chunk)}
+    cuts.update(int(round(t / dt)) for t in breakpoints(w.pushes, w.schedule))
+    return sorted(c for c in cuts if start < c <= end)
+
+
+def _run(walkers, duration, progress, chunk, threads, shared_cuts, stepper):
     if not duration >= 0:
         raise ParameterError(f"parameter duration must be >= 0, got {duration!r}")
-    stepper = stepper or kernel.simulate
-    dt = _same(walkers, "dt")
-    method = METHODS[_same(walkers, "method")]
-    locate = _same(walkers, "locate_events")
-    record_every = _same(walkers, "record_every")
-    fall_height = _same(walkers, "fall_height")
-    terrain = walkers[0].terrain
-    if any(w.terrain != terrain for w in walkers):
-        raise ValueError("walkers advanced together must share one terrain")
-    tcode, tp, px, py = terrain.packed()
-    step_now = int(round(walkers[0].state.t / dt))
-    step_end = step_now + int(round(duration / dt))
-    cuts = {step_end}
-    for w in walkers:
-        cuts.update(int(round(t / dt)) for t in breakpoints(w.pushes, w.schedule))
-    per_chunk = max(1, int(round(chunk / dt)))
-    cuts.update(range(step_now + per_chunk, step_end, per_chunk))
-    cuts = sorted(c for c in cuts if step_now < c <= step_end)
+    w0 = walkers[0]
+    dt, every = w0.dt, w0.record_every
+    opts = Options(dt, METHODS[w0.method], w0.locate_events, every)
     nw = len(walkers)
-    for cut in cuts:
-        if not any(w.running for w in walkers):
-            break
-        # inputs are read at the middle of the chunk's first step: an input that starts or ends
+    nb = -(-nw // LANES)
+    y = np.zeros((nb, NSTATE * LANES))
+    x = np.zeros((nb, NIN * LANES))
+    status = np.full((nb, LANES), batch.PADDING, dtype=np.int64)
+    step = np.zeros((nb, LANES), dtype=np.int64)
+    end = np.zeros((nb, LANES), dtype=np.int64)
+    fall = np.zeros((nb, LANES))
+    # the same arrays as (block, row, lane), for filling and reading lanes from Python
+    Y3, X3 = y.reshape(nb, NSTATE, LANES), x.reshape(nb, NIN, LANES)
+    index, code, tp, px, py, offset = _floors(walkers)
+    lane_floor = np.zeros((nb, LANES), dtype=np.int64)
+    lane_floor.ravel()[:nw] = index
+    floors = Floors(lane_floor, code, tp, px, py, offset)
+    work = batch.new_work(nb)
+    st = State(y, x, status, step, end, fall)
+    per_chunk = max(1, int(round(chunk / dt)))
+    start = [int(round(w.state.t / dt)) for w in walkers]
+    stop = [s + int(round(duration / dt)) for s in start]
+    if shared_cuts:  # every walker's cuts, counted from each one's own start (clocks may differ)
+        offsets = sorted(set().union(*({c - s for c in _cuts(w, s, e, per_chunk)}
+                                       for w, s, e in zip(walkers, start, stop))))
+        cuts = [[s + o for o in offsets] for s in start]
+    else:
+        cuts = [_cuts(w, s, e, per_chunk) for w, s, e in zip(walkers, start, stop)]
+    nxt = [0] * nw  # index of each walker's next cut
+    lanes = [divmod(i, LANES) for i in range(nw)]
+
+    def load(i, w):  # a walker's state and its inputs in force from its current step on
+        b, l = lanes[i]
+        Y3[b, :, l] = w.state.y
+        X3[b, IN_ANC:IN_ANC + 4, l] = w.state.anchors
+        X3[b, IN_ACT:IN_ACT + 2, l] = w.state.active
+        # inputs are read at the middle of the call's first step: an input that starts or ends
         # between grid points then acts on exactly the steps its rounded times (the cuts) bound
-        t_in = (step_now + 0.5) * dt
-        Y, ANC = np.empty((nw, kernel.NSTATE)), np.empty((nw, 4))
-        ACT = np.empty((nw, 2), dtype=np.int64)
-        P, DRIVE, EXT = np.empty((nw, kernel.NPARAM)), np.empty((nw, 12)), np.empty((nw, 10))
-        status, T = np.empty(nw, dtype=np.int64), np.empty(nw)
-        for i, w in enumerate(walkers):
-            Y[i], ANC[i], ACT[i], T[i], status[i] = w.state.y, w.state.anchors, w.state.active, w.state.t, w.status
-            P[i] = w.packed_params_at(t_in)
-            DRIVE[i] = w.drive_at(t_in)
-            EXT[i] = w.ext_at(t_in)
-        n_steps = cut - step_now
-        while n_steps > 0:
-            REC = np.empty((nw, n_steps // record_every + 2, kernel.NRECCOL))
-            EVENTS = np.empty((nw, int(64 * n_steps * dt) + 64, kernel.NEVCOL))
-            n_rec = np.zeros(nw, dtype=np.int64)
-            n_ev = np.zeros(nw, dtype=np.int64)
-            done = stepper(Y, ANC, ACT, P, DRIVE, EXT, status, n_ev, T, dt, n_steps,
-                           step_now, record_every, method, locate, fall_height, tcode, tp, px, py,
-                           EVENTS, REC, n_rec)
-            step_now += done
-            n_steps -= done
-            for i, w in enumerate(walkers):
-                if not w.running:
+        t_in = (step[b, l] + 0.5) * dt
+        X3[b, IN_P:IN_P + NPARAM, l] = w.packed_params_at(t_in)
+        X3[b, IN_DRIVE:IN_DRIVE + 12, l] = w.drive_at(t_in)
+        X3[b, IN_EXT:IN_EXT + 10, l] = w.ext_at(t_in)
+
+    todo = []
+    for i, w in enumerate(walkers):
+        b, l = lanes[i]
+        status[b, l], step[b, l], fall[b, l] = w.status, start[i], w.fall_height
+        if w.running and cuts[i]:
+            end[b, l] = cuts[i][0]
+            load(i, w)
+            todo.append(i)
+    simulate = stepper or (batch.simulate_threads if (threads if threads is not None else nb > 1)
+                           else batch.simulate)
+    while todo:
+        n_steps = max(end[lanes[i]] - step[lanes[i]] for i in todo)
+        rec = Recorder(np.empty((nb, LANES, int(64 * n_steps * dt) + 64, NEVCOL)), np.zeros((nb, LANES), dtype=np.int64),
+                       np.empty((nb, LANES, n_steps // every + 2, NRECCOL)), np.zeros((nb, LANES), dtype=np.int64))
+        simulate(opts, st, floors, rec, work)
+        still = []
+        for i in todo:
+            w, (b, l) = walkers[i], lanes[i]
+            w.trajectory.append(rec.rows[b, l, :rec.n_rows[b, l]].copy(), rec.events[b, l, :rec.n_events[b, l]].copy())
+            w.state = WalkerState(Y3[b, :, l].copy(), X3[b, IN_ANC:IN_ANC + 4, l].copy(),
+                                  X3[b, IN_ACT:IN_ACT + 2, l].astype(np.int64), float(step[b, l] * dt))
+            if status[b, l] != RUNNING:
+                _stop(w, int(status[b, l]), X3[b, :, l])
+                continue
+            if step[b, l] == end[b, l]:  # at a cut: the next stretch, with its inputs
+                nxt[i] += 1
+                if nxt[i] == len(cuts[i]):
                     continue
-                w.trajectory.append(REC[i, :n_rec[i]].copy(), EVENTS[i, :n_ev[i]].copy())
-                w.state = WalkerState(Y[i].copy(), ANC[i].copy(), ACT[i].copy(), float(T[i]))
-                if status[i] != kernel.RUNNING:
-                    _stop(w, int(status[i]), P[i], DRIVE[i], EXT[i], (tcode, tp, px, py))
-            if not any(w.running for w in walkers):
-                break
+                end[b, l] = cuts[i][nxt[i]]
+                load(i, w)
+            still.append(i)  # (or it paused with a full event buffer: continue as it is)
+        todo = still
         if progress is not None:
-            progress(step_now * dt, step_end * dt)
+            t_now = min((step[lanes[i]] for i in todo), default=max(stop)) * dt
+            progress(t_now, max(stop) * dt)
 
 
-def _stop(w: Walker, status: int, p, drive, ext, terrain_packed):
+def record_row(t, y, x_lane) -> np.ndarray:
+    """One trajectory row (time, state, ground forces and torques, drive) of a walker's state y
+    with the lane inputs x_lane (NIN)."""
+    dy, aux = np.empty(NSTATE), np.empty(NAUX)
+    kernel.rhs(y, x_lane[IN_P:IN_P + NPARAM], x_lane[IN_DRIVE:IN_DRIVE + 12], x_lane[IN_EXT:IN_EXT + 10],
+               x_lane[IN_ANC:IN_ANC + 4], x_lane[IN_ACT:IN_ACT + 2], dy, aux)
+    return np.concatenate([[t], y, aux, x_lane[IN_DRIVE:IN_DRIVE + 12]])
+
+
+def _stop(w: Walker, status: int, x_lane):
     """Mark a walker as fallen or diverged, with the time and the reason, keeping its last state."""
-    tcode, tp, px, py = terrain_packed
     w.status = status
     tr = w.trajectory
     t = w.state.t  # the kernel stops a walker right after the step that ended its run
-    row = np.empty((1, kernel.NRECCOL))
-    kernel.record_row(row[0], t, w.state.y, p, drive, ext, w.state.anchors, w.state.active,
-                      tcode, tp, px, py, np.empty(kernel.NSTATE), np.empty(kernel.NAUX))
-    tr.append(row, np.zeros((0, kernel.NEVCOL)))
+    tr.append(record_row(t, w.state.y, x_lane)[None, :], np.zeros((0, NEVCOL)))
     tr.fall_time = t
-    if status == kernel.DIVERGED:
+    if status == DIVERGED:
         tr.status, tr.reason = "diverged", f"state became non-finite at t = {t:.4f} s"
     else:
         h = w.state.y[1] - w.terrain.height(w.state.y[0])

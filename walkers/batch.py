@@ -1,0 +1,398 @@
+"""The batch engine: B walkers (lanes) advanced in lockstep by one compiled step, vectorised
+across lanes and threaded across blocks of lanes.
+
+Lanes are independent walkers, each with its own parameters, terrain, inputs, start, clock
+and end: a fall or divergence ends a lane, not the batch. Data is laid out as structure of
+arrays in blocks of ``LANES`` lanes (``layout``): row r of lane l of block b is
+``A[b, r * LANES + l]``, so the loop over a block's lanes is one vectorised loop (AVX-512 here:
+the right-hand side costs ~60 ns per lane in a block against ~160 ns alone). A step is:
+
+1. the four Runge–Kutta stages over all lanes of the block (no branches on a lane's values:
+   selects; sin/cos from ``trig``);
+2. per lane, scalar: record a sample when due, find contact changes. The few lanes with a
+   change take the located path: that lane alone is copied into a one-lane block and split at
+   the contact by the Illinois method, with the very same stage code (so its numbers are those
+   the lane would have had alone), then copied back;
+3. per lane: the fall and divergence checks.
+
+The step is a pure function of the arrays it is given (state, lane inputs, floors, recorder,
+work rows): another backend (e.g. a GPU) could take the same layout. ``simulate`` runs the
+blocks one after the other; ``simulate_threads`` runs them on numba's thread pool
+(``prange`` over blocks; the number of threads is ``numba.set_num_threads(n)`` or the
+environment variable ``NUMBA_NUM_THREADS``, see docs/performance.md). Blocks share nothing
+while they run, so threads meet only when the call returns.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import namedtuple
+
+import numpy as np
+from numba import njit, prange
+
+from . import kernel, terrain, trig
+from .jitcache import drop_stale
+from .layout import (DIVERGED, EV_FOOT, EV_KIND, EV_STATE, EV_T, EV_X, EV_Y, FELL, HIP_X, HIP_Y, IN_ACT, NEVCOL,
+                     IN_ANC, IN_DRIVE, LANES, LIFTOFF, NAUX, NIN, NNEURON, NSTATE, REC_AUX, REC_DRIVE,
+                     REC_STATE, REC_T, RK4, RUNNING, TOUCHDOWN)
+from .terrain import floor_height
+
+drop_stale(__file__, kernel.__file__, terrain.__file__, trig.__file__)
+
+W = LANES
+PADDING = -1  # status of the unused lanes of the last block
+MAX_SPLITS = 8  # sub-steps per step at most; past that the step finishes unsplit
+EVENT_MARGIN = 4  # a lane pauses when its event buffer has fewer free rows than this
+
+# The arrays of a batch, grouped (numba takes named tuples of arrays as one argument).
+# state: y (blocks, NSTATE*W), x lane inputs (blocks, NIN*W), status, step (the lane's clock in
+#   steps of dt), end (step to stop at), fall (fall height): (blocks, W) each.
+State = namedtuple("State", ["y", "x", "status", "step", "end", "fall"])
+# floors: per lane (blocks, W) the index of its floor; per floor f its terrain code, its
+#   parameters tp[4f:4f + 4] and its profile px, py[offset[f]:offset[f + 1]].
+Floors = namedtuple("Floors", ["index", "code", "tp", "px", "py", "offset"])
+# recorder: events (blocks, W, rows, NEVCOL) and samples (blocks, W, rows, NRECCOL), with counts.
+Recorder = namedtuple("Recorder", ["events", "n_events", "rows", "n_rows"])
+# work: scratch rows per block: k (blocks, 4, (NSTATE + NAUX) * W) the stages' derivatives and
+#   aux, tmp a stage's input state, y1 the step's result (blocks, NSTATE * W).
+Work = namedtuple("Work", ["k", "tmp", "y1"])
+# options shared by all lanes: step, method (RK4/GILL), event location, steps between samples.
+Options = namedtuple("Options", ["dt", "method", "locate", "record_every"])
+
+_GILL_R = 1.0 / math.sqrt(2.0)
+
+
+# ---------------------------------------------------------------------------------------
+# Runge–Kutta stages over the first n lanes of a block
+
+
+@njit(cache=True, error_model="numpy")
+def rk_step(n, h, method, y, x, k, tmp, y1, s0):
+    """One Runge–Kutta step of size h of lanes 0..n-1 from y into y1. k (4, (NSTATE + NAUX) * W):
+    each stage's derivative rows, then its aux rows (stage 0's are the ground forces and
+    torques at y); tmp: a stage's input state. s0 = 1: stage 0 is already in k (same y and
+    contacts). The stage loop around the lane loop also lets the compiler vectorise the
+    latter (alone in a function it did not)."""
+    # the stage inputs and the result, element by element: as one flat loop over all lanes of
+    # the block (vectorised), or over the slots of one lane when only one runs (the flat loop
+    # would do 16 lanes' work; NSTATE short loops of one lane cost ~0.4 µs per step)
+    m, stride = (NSTATE * W, 1) if n > 1 else (NSTATE, W)
+    for s in range(s0, 4):
+        src = y
+        if s > 0:
+            if method == RK4 or s == 1:
+                c = (1.0 if s == 3 else 0.5) * h
+                kp = k[s - 1]
+                for i in range(m):
+                    j = i * stride
+                    tmp[j] = y[j] + c * kp[j]
+            elif s == 2:  # Runge–Kutta–Gill
+                a, b = _GILL_R - 0.5, 1.0 - _GILL_R
+                k0, k1 = k[0], k[1]
+                for i in range(m):
+                    j = i * stride
+                    tmp[j] = y[j] + h * (a * k0[j] + b * k1[j])
+            else:
+                a, b = -_GILL_R, 1.0 + _GILL_R
+                k1, k2 = k[1], k[2]
+                for i in range(m):
+                    j = i * stride
+                    tmp[j] = y[j] + h * (a * k1[j] + b * k2[j])
+            src = tmp
+        d = k[s]
+        for l in range(n):
+            kernel.rhs_lane(src, x, d, l)
+    k0, k1, k2, k3 = k[0], k[1], k[2], k[3]
+    if method == RK4:
+        for i in range(m):
+            j = i * stride
+            y1[j] = y[j] + h * (k0[j] + 2.0 * (k1[j] + k2[j]) + k3[j]) / 6.0
+    else:
+        b1, b2 = 2.0 * (1.0 - _GILL_R), 2.0 * (1.0 + _GILL_R)
+        for i in range(m):
+            j = i * stride
+            y1[j] = y[j] + h * (k0[j] + b1 * k1[j] + b2 * k2[j] + k3[j]) / 6.0
+
+
+# ---------------------------------------------------------------------------------------
+# per lane: floor, contacts, events, checks
+
+
+@njit(cache=True, error_model="numpy")
+def floor_at(xa, f, fl):
+    """Height of floor f at x. (The per-lane code below takes the floors as a tuple of
+    arrays, unpacked once per step: reading a named tuple's field in a loop costs numba a
+    reference-count update per array, ~0.3 µs a step per lane.)"""
+    code, tp, px, py, offset = fl
+    return floor_height(xa, code[f], tp, 4 * f, px, py, offset[f], offset[f + 1])
+
+
+@njit(cache=True, error_model="numpy")
+def _gap(S, l, foot, x, f, fl):
+    """Ankle height above floor f (negative: below) of lane l of the state S."""
+    xa, ya, _, _ = kernel.ankle_lane(S, l, foot, x)
+    return ya - floor_at(xa, f, fl)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _changed(g, on):
+    return (on == 0.0 and g < 0.0) or (on != 0.0 and g > 0.0)
+
+
+@njit(cache=True, error_model="numpy")
+def _first_contact_change(y, y1, l, x, f, fl):
+    """The foot whose contact changes first between y and y1 (-1 if none) and the fraction of
+    the step at which it does (linear interpolation of the gap; 0 if already due)."""
+    best = -1
+    best_frac = 2.0
+    for foot in range(2):
+        g1 = _gap(y1, l, foot, x, f, fl)
+        if _changed(g1, x[(IN_ACT + foot) * W + l]):
+            g0 = _gap(y, l, foot, x, f, fl)
+            frac = g0 / (g0 - g1) if g0 * g1 < 0.0 else 0.0
+            if frac < best_frac:
+                best_frac = frac
+                best = foot
+    return best, best_frac
+
+
+@njit(cache=True, error_model="numpy")
+def _toggle(y, l, foot, t, x, f, fl, events, n_ev):
+    """Set or clear a foot's anchor and log the event (if there is room). Returns the new
+    event count."""
+    xa, ya, _, _ = kernel.ankle_lane(y, l, foot, x)
+    a = (IN_ANC + 2 * foot) * W + l
+    flag = (IN_ACT + foot) * W + l
+    if x[flag] == 0.0:
+        x[flag] = 1.0
+        x[a] = xa
+        x[a + W] = floor_at(xa, f, fl)
+        kind = TOUCHDOWN
+    else:
+        x[flag] = 0.0
+        kind = LIFTOFF
+    if n_ev < events.shape[0]:
+        row = events[n_ev]
+        row[EV_T] = t
+        row[EV_FOOT] = foot
+        row[EV_KIND] = kind
+        row[EV_X] = x[a] if kind == TOUCHDOWN else xa
+        row[EV_Y] = x[a + W] if kind == TOUCHDOWN else ya
+        for i in range(NSTATE):
+            row[EV_STATE + i] = y[i * W + l]
+    return n_ev + 1
+
+
+@njit(cache=True, error_model="numpy")
+def update_contacts(y, l, t, x, f, fl, events, n_ev):
+    """At a step boundary: set the anchor of every foot that went below the floor, clear it for
+    every foot that rose above. Returns the new event count."""
+    for foot in range(2):
+        if _changed(_gap(y, l, foot, x, f, fl), x[(IN_ACT + foot) * W + l]):
+            n_ev = _toggle(y, l, foot, t, x, f, fl, events, n_ev)
+    return n_ev
+
+
+@njit(cache=True, error_model="numpy")
+def _copy_lane(dst, src, l):
+    for i in range(NSTATE):
+        dst[i * W + l] = src[i * W + l]
+
+
+@njit(cache=True, error_model="numpy")
+def _located(y, x, k, tmp, y1, t, dt, method, f, fl, events, n_ev):
+    """Advance lane 0 of a one-lane block by dt, y1 already holding its unsplit step,
+    splitting the step where an ankle crosses the floor; returns the event count.
+
+    The split point is found by the Illinois (regula falsi) method on the sub-step length, so
+    that RK4 never steps across a contact change and event times are exact to ~1e-12 s. Inside
+    a step the contact mode is fixed (see kernel.rhs_lanes), so the stride map is smooth: a
+    period-1 walk at dt = 2.5e-4 repeats its stride period to 7e-7 s (5e-8 s at 1e-4); without
+    location, to 5e-4 s (events snap to the grid).
+    """
+    remaining = dt
+    tt = t
+    fresh = True  # y1 holds the step of length `remaining` from y
+    s0 = 0  # 1: stage 0 at y (with the current contacts) is in k
+    for _ in range(MAX_SPLITS):
+        if not fresh:
+            rk_step(1, remaining, method, y, x, k, tmp, y1, s0)
+            s0 = 1
+        fresh = False
+        which, frac = _first_contact_change(y, y1, 0, x, f, fl)
+        if which < 0:
+            _copy_lane(y, y1, 0)
+            return n_ev
+        if frac == 0.0:
+            h = 0.0  # already across at the start (a contact due now)
+        else:
+            g_a = _gap(y, 0, which, x, f, fl)
+            g_b = _gap(y1, 0, which, x, f, fl)
+            far = 1.0 if g_b > 0.0 else -1.0  # sign of the function past the surface
+            ha, hb = 0.0, remaining
+            for _it in range(60):
+                h = hb - g_b * (hb - ha) / (g_b - g_a) if g_b != g_a else 0.5 * (ha + hb)
+                if not (min(ha, hb) < h < max(ha, hb)):
+                    h = 0.5 * (ha + hb)
+                rk_step(1, h, method, y, x, k, tmp, y1, s0)
+                s0 = 1
+                g_h = _gap(y1, 0, which, x, f, fl)
+                if g_h * g_b < 0.0:
+                    ha, g_a = hb, g_b
+                else:
+                    g_a *= 0.5  # Illinois: the end kept twice has its value halved
+                hb, g_b = h, g_h
+                if abs(hb - ha) < 1e-12 or (abs(g_b) < 1e-12 and g_b * far >= 0.0):
+                    break
+            h = hb if g_b * far >= 0.0 else ha  # the bracket end past the surface
+            rk_step(1, h, method, y, x, k, tmp, y1, s0)
+            _copy_lane(y, y1, 0)
+        tt += h
+        remaining -= h
+        n_ev = _toggle(y, 0, which, tt, x, f, fl, events, n_ev)
+        s0 = 0  # a new state or new contacts
+        if remaining <= 1e-9 * dt:
+            return n_ev
+    rk_step(1, remaining, method, y, x, k, tmp, y1, s0)
+    _copy_lane(y, y1, 0)
+    return update_contacts(y, 0, tt + remaining, x, f, fl, events, n_ev)
+
+
+@njit(cache=True, error_model="numpy")
+def check(y, l, fall_height, f, fl):
+    """RUNNING, FELL (hip lower than fall_height above the floor) or DIVERGED (non-finite)."""
+    s = 0.0
+    for i in range(NSTATE):
+        s += y[i * W + l]
+    if not math.isfinite(s):
+        return DIVERGED
+    if y[HIP_Y * W + l] - floor_at(y[HIP_X * W + l], f, fl) < fall_height:
+        return FELL
+    return RUNNING
+
+
+@njit(cache=True, error_model="numpy")
+def _swap_lane(y, x, y1, l, solo, to_solo):
+    """Copy lane l's state, inputs and unsplit step to lane 0 of the one-lane block ``solo``,
+    or back (the state and the inputs: contacts may have changed)."""
+    ys, xs, _, _, y1s = solo
+    if to_solo:
+        for i in range(NSTATE):
+            ys[i * W] = y[i * W + l]
+            y1s[i * W] = y1[i * W + l]
+        for i in range(NIN):
+            xs[i * W] = x[i * W + l]
+    else:
+        for i in range(NSTATE):
+            y[i * W + l] = ys[i * W]
+        for i in range(NIN):
+            x[i * W + l] = xs[i * W]
+
+
+# ---------------------------------------------------------------------------------------
+# the step
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def step_block(b, opts, st, fl, rec, work, solo):
+    """One step of every live lane of block b (running, before its end, with room for events).
+    Returns 1 + the last live lane (0: none was live). ``solo`` is a one-lane block (y, x, k, tmp, y1)
+    for the located path."""
+    # every array used per lane is taken out of its tuple once (see floor_at)
+    y, x = st.y[b], st.x[b]
+    status, step, end, fall = st.status[b], st.step[b], st.end[b], st.fall[b]
+    k, tmp, y1 = work.k[b], work.tmp[b], work.y1[b]
+    n_events, n_rows = rec.n_events[b], rec.n_rows[b]
+    events, rows = rec.events[b], rec.rows[b]
+    floors = (fl.code, fl.tp, fl.px, fl.py, fl.offset)
+    floor = fl.index[b]
+    ev_cap = events.shape[1] - EVENT_MARGIN
+    n = 0
+    for l in range(W):
+        if status[l] == RUNNING and step[l] < end[l] and n_events[l] < ev_cap:  # live
+            n = l + 1
+    if n == 0:
+        return 0
+    dt, method, every = opts.dt, opts.method, opts.record_every
+    rk_step(n, dt, method, y, x, k, tmp, y1, 0)
+    aux = k[0]
+    for l in range(n):
+        if not (status[l] == RUNNING and step[l] < end[l] and n_events[l] < ev_cap):
+            continue
+        r = n_rows[l]
+        if step[l] % every == 0 and r < rows.shape[1]:  # a sample of the state before the step
+            row = rows[l, r]
+            row[REC_T] = step[l] * dt
+            for i in range(NSTATE):
+                row[REC_STATE + i] = y[i * W + l]
+            for i in range(NAUX):
+                row[REC_AUX + i] = aux[(NSTATE + i) * W + l]
+            for i in range(NNEURON):
+                row[REC_DRIVE + i] = x[(IN_DRIVE + i) * W + l]
+            n_rows[l] = r + 1
+        t = step[l] * dt  # from the lane's step count: the same whatever the chunking
+        f = floor[l]
+        if opts.locate:
+            if _first_contact_change(y, y1, l, x, f, floors)[0] < 0:
+                _copy_lane(y, y1, l)
+            else:
+                _swap_lane(y, x, y1, l, solo, True)
+                n_events[l] = _located(solo[0], solo[1], solo[2], solo[3], solo[4], t, dt, method,
+                                       f, floors, events[l], n_events[l])
+                _swap_lane(y, x, y1, l, solo, False)
+        else:
+            _copy_lane(y, y1, l)
+            n_events[l] = update_contacts(y, l, t + dt, x, f, floors, events[l], n_events[l])
+        step[l] += 1
+        status[l] = check(y, l, fall[l], f, floors)
+    return n
+
+
+@njit(cache=True, error_model="numpy")
+def new_solo():
+    """A one-lane block (y, x, k, tmp, y1) for the located path."""
+    return (np.zeros(NSTATE * W), np.zeros(NIN * W), np.zeros((4, (NSTATE + NAUX) * W)),
+            np.zeros(NSTATE * W), np.zeros(NSTATE * W))
+
+
+@njit(cache=True, error_model="numpy")
+def run_block(b, opts, st, fl, rec, work):
+    """Step block b until none of its lanes is live."""
+    solo = new_solo()
+    while step_block(b, opts, st, fl, rec, work, solo):
+        pass
+
+
+@njit(cache=True, error_model="numpy")
+def simulate(opts, st, fl, rec, work):
+    """Advance every lane to its end (or its fall, divergence or full event buffer), block
+    after block on this thread."""
+    for b in range(st.y.shape[0]):
+        run_block(b, opts, st, fl, rec, work)
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def simulate_threads(opts, st, fl, rec, work):
+    """``simulate`` with the blocks spread over numba's threads (``numba.set_num_threads``)."""
+    for b in prange(st.y.shape[0]):
+        run_block(b, opts, st, fl, rec, work)
+
+
+def new_work(n_blocks: int) -> Work:
+    """Scratch rows for n_blocks blocks."""
+    return Work(np.zeros((n_blocks, 4, (NSTATE + NAUX) * W)), np.zeros((n_blocks, NSTATE * W)),
+                np.zeros((n_blocks, NSTATE * W)))
+
+
+def update_contacts_one(y, t, anchors, active, p, terrain) -> None:
+    """``update_contacts`` for one walker given as vectors: y (NSTATE), anchors (4) and active
+    (2, updated in place), packed parameters p, on a Terrain (the reference formulation's step)."""
+    code, tp, px, py = terrain.packed()
+    tp4 = np.zeros(4)
+    tp4[:len(tp)] = tp
+    floors = (np.array([code], dtype=np.int64), tp4, px, py, np.array([0, len(px)], dtype=np.int64))
+    x = kernel.lane_inputs(p, np.zeros(NNEURON), np.zeros(10), anchors, active)
+    update_contacts(kernel.lane_state(y), 0, t, x, 0, floors, np.zeros((0, NEVCOL)), 0)
+    anchors[:] = x[IN_ANC * W:(IN_ANC + 4) * W:W]
+    active[:] = x[IN_ACT * W:(IN_ACT + 2) * W:W]

@@ -1,0 +1,87 @@
+"""The kernel's data, named: every flat array the compiled code reads or writes has its
+layout here, and every package reads those arrays by these names (never by raw index).
+
+State of one walker (``NSTATE`` = 36 float64):
+  q = hip x, hip y, right thigh x5, left thigh x8, right shank x11, left shank x14 (angles
+  from the +x axis, clockwise positive: π/2 is vertical), then q' (their rates), then the
+  neural states u1..u12 and v1..v12.
+In a batch the lane (walker) is the last axis, ``Y[slot, lane]`` (structure of arrays: the
+compiler vectorises the loop over lanes); one walker's arrays are the same rows with one lane.
+"""
+
+from __future__ import annotations
+
+# --- state slots --------------------------------------------------------------------------
+HIP_X, HIP_Y, THIGH_R, THIGH_L, SHANK_R, SHANK_L = range(6)
+NQ = 6
+RATE = NQ  # q'[i] is at RATE + i
+HIP_VX, HIP_VY, THIGH_R_RATE, THIGH_L_RATE, SHANK_R_RATE, SHANK_L_RATE = range(RATE, RATE + NQ)
+U = 12  # u1..u12 at U..U+11
+V = 24  # v1..v12 at V..V+11
+NNEURON = 12
+NSTATE = 36
+Q_SLOTS = slice(0, NQ)
+QD_SLOTS = slice(RATE, RATE + NQ)
+ANGLE_SLOTS = slice(THIGH_R, SHANK_L + 1)  # x5, x8, x11, x14
+ANGLE_RATE_SLOTS = slice(THIGH_R_RATE, SHANK_L_RATE + 1)
+HIP_SLOTS = slice(HIP_X, HIP_Y + 1)
+HIP_RATE_SLOTS = slice(HIP_VX, HIP_VY + 1)
+U_SLOTS = slice(U, U + NNEURON)
+V_SLOTS = slice(V, V + NNEURON)
+
+# --- contact anchors and flags (per walker: right, left) ------------------------------------
+RIGHT, LEFT = 0, 1
+NANCHOR = 4  # right (x, y), left (x, y): anchor of foot f at 2f, 2f + 1
+
+# --- aux: what the right-hand side computes besides dy/dt ------------------------------------
+NAUX = 10
+AUX_FG = slice(0, 4)  # ground forces Fg1..Fg4: right x, right y, left x, left y (N)
+AUX_TORQUE = slice(4, 10)  # joint torques Tr1..Tr6 (N·m)
+AUX_TR = 4  # Tr1 at AUX_TR
+
+# --- external forces: (fx, fy) on each body's centre of mass, in inputs.BODIES order ---------
+NEXT = 10
+
+# --- packed parameters (pack_params) ----------------------------------------------------------
+(P_M, P_m1, P_l1, P_I1, P_m2, P_l2, P_I2, P_g, P_b1, P_b2, P_bk, P_kk, P_kg, P_bg,
+ P_pfh, P_peh, P_pfk, P_pek, P_pfa, P_pea, P_beta) = range(21)
+P_A = 21  # feedback gains a1..a8 at 21..28
+P_KNEE = 29  # knee-stop reading: index into params.KNEE_STOP_READINGS (0 = (b), 1 = (a), 2 = printed)
+P_HIPV = 30  # hip viscosity: index into params.HIP_VISCOSITY_FORMS (0 = angle, 1 = linear, 2 = off)
+P_TAU = 31  # tau_1..tau_12
+P_TAUP = 43  # tau'_1..tau'_12
+P_W_FE, P_W_RL, P_W_HKA = 55, 56, 57  # the three synaptic weights
+NPARAM = 58
+
+# --- record rows (a trajectory sample) --------------------------------------------------------
+REC_T = 0
+REC_STATE = 1  # state at REC_STATE..REC_STATE+NSTATE-1
+REC_AUX = REC_STATE + NSTATE
+REC_DRIVE = REC_AUX + NAUX  # tonic drive applied to each neuron
+NRECCOL = REC_DRIVE + NNEURON
+
+# --- event rows (a contact change) --------------------------------------------------------------
+EV_T, EV_FOOT, EV_KIND, EV_X, EV_Y = range(5)  # time, foot (RIGHT/LEFT), kind, anchor (or ankle) x, y
+EV_STATE = 5  # state at the event at EV_STATE..EV_STATE+NSTATE-1
+NEVCOL = EV_STATE + NSTATE
+TOUCHDOWN, LIFTOFF = 1.0, 0.0  # values of EV_KIND
+
+# --- a block of lanes (batch engine) ---------------------------------------------------------
+# Lanes are kept in blocks of LANES (a compile-time constant): every per-lane quantity is a row
+# of LANES values, and a block's rows are stored one after the other in a flat array, so that
+# row r of lane l is at r * LANES + l. The constant row stride lets the compiler prove that rows
+# never overlap, which it must before it vectorises the loop over lanes (with the stride read
+# from the array's shape it needs a run-time overlap check per pair of rows, and gives up).
+LANES = 16
+# lane inputs X: what the right-hand side reads besides the state (written between steps)
+IN_P = 0  # packed parameters
+IN_DRIVE = IN_P + NPARAM  # tonic drive of each neuron
+IN_EXT = IN_DRIVE + NNEURON  # external forces
+IN_ANC = IN_EXT + NEXT  # contact anchors
+IN_ACT = IN_ANC + NANCHOR  # contact flags (1.0: foot on the floor)
+NIN = IN_ACT + 2
+
+# --- enums ------------------------------------------------------------------------------------------
+RUNNING, FELL, DIVERGED = 0, 1, 2  # lane status
+STATUS_NAMES = ("ok", "fell", "diverged")
+RK4, GILL = 0, 1  # integration method
