@@ -68,6 +68,7 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--cold-repeats", type=int, default=1)
     ap.add_argument("--only", default="", help="run only the rows whose name contains this")
+    ap.add_argument("--no-cold", action="store_true", help="leave out the cold-compile rows (minutes each)")
     args = ap.parse_args(argv)
     pythons = {"this": sys.executable, "other": args.other}
     for py in pythons.values():  # warm both caches
@@ -78,6 +79,8 @@ def main(argv=None):
         if args.only not in name:
             continue
         cold = name.startswith("cold")
+        if cold and args.no_cold:
+            continue
         res = {k: [] for k in pythons}
         for _ in range(args.cold_repeats if cold else args.repeats):
             for k, py in pythons.items():

@@ -45,6 +45,8 @@ from pettingzoo.utils import wrappers
 from pettingzoo.utils.conversions import parallel_to_aec
 
 from entrain.walkers import Start, Walker, WalkerParams
+from entrain.walkers.layout import (ANGLE_RATE_SLOTS, ANGLE_SLOTS, HIP_RATE_SLOTS, HIP_SLOTS, HIP_X, HIP_Y,
+                                    U_SLOTS)
 
 from .system import CoupledSystem, Coupling
 
@@ -175,7 +177,7 @@ class EntrainEnv(ParallelEnv):
         if not self.agents:
             raise RuntimeError("step() called on a finished episode; call reset()")
         walkers = self.system.walkers
-        x_before = np.array([w.state.y[0] for w in walkers])
+        x_before = np.array([w.state.y[HIP_X] for w in walkers])
         effort = self._apply_actions(actions)
         return x_before, effort, [w.running for w in walkers]
 
@@ -244,14 +246,14 @@ class EntrainEnv(ParallelEnv):
             y, yp = w.state.y, p.state.y
             t = w.state.t
             o = out[i]
-            o[0:4] = y[2:6] - math.pi / 2
-            o[4:8] = y[8:12]
+            o[0:4] = y[ANGLE_SLOTS] - math.pi / 2
+            o[4:8] = y[ANGLE_RATE_SLOTS]
             o[8:10] = w.state.active
-            o[10:22] = np.maximum(y[12:24], 0.0)
-            o[22] = y[1] - w.terrain.height(y[0])
-            o[23:25] = y[6:8]
-            o[25:27] = yp[0:2] - y[0:2]
-            o[27:29] = yp[6:8] - y[6:8]
+            o[10:22] = np.maximum(y[U_SLOTS], 0.0)
+            o[22] = y[HIP_Y] - w.terrain.height(y[HIP_X])
+            o[23:25] = y[HIP_RATE_SLOTS]
+            o[25:27] = yp[HIP_SLOTS] - y[HIP_SLOTS]
+            o[27:29] = yp[HIP_RATE_SLOTS] - y[HIP_RATE_SLOTS]
             o[29:31] = p.state.active
             o[31:33] = np.minimum(t - self._ep.last_td[(i + 1) % self.n_walkers], 5.0)
         if not np.isfinite(out).all():  # a diverged walker: report zeros, not NaN
