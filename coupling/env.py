@@ -56,6 +56,8 @@ import sys
 from pathlib import Path
 
 from entrain.walkers import Start, Walker, WalkerParams
+from entrain.walkers.layout import (ANGLE_RATE_SLOTS, ANGLE_SLOTS, HIP_RATE_SLOTS, HIP_SLOTS, HIP_X, HIP_Y,
+                                    U_SLOTS)
 
 from .system import CoupledSystem, Coupling
 
@@ -200,15 +202,13 @@ class EntrainEnv(ParallelEnv):
         return {a: obs[i] for i, a in enumerate(self.agents)}, {a: {} for a in self.agents}
 
     def step(self, actions):
-        if not self.agents:
-            raise RuntimeError("step() called on a finished episode; call reset()")
-        if not isinstance(actions, dict):
-            raise ValueError(f"actions must be a dict agent -> action, got {type(actions).__name__}")
-        unknown = [a for a in actions if a not in self.possible_agents]
-        if unknown:
-            raise ValueError(f"actions: unknown agent {unknown[0]!r}; agents are {self.possible_agents}")
+        prepared = self._prepare(actions)
+        self.system.run(self.control_period)
+        return self._outcome(*prepared)
+
+    def _apply_actions(self, actions):
+        """Write each agent's action into its walker's supraspinal input; returns |action|²."""
         walkers = self.system.walkers
-        x_before = np.array([w.state.y[0] for w in walkers])
         effort = np.zeros(self.n_walkers)
         for i, w in enumerate(walkers):
             a = actions.get(self.possible_agents[i])
@@ -236,8 +236,26 @@ class EntrainEnv(ParallelEnv):
                 s[3] -= turn
                 s[0] -= turn
             effort[i] = hip * hip + knee * knee + ankle * ankle + turn * turn
-        was_running = [w.running for w in walkers]
-        self.system.run(self.control_period)
+        return effort
+
+    def _prepare(self, actions):
+        """The part of ``step`` before the physics: the actions as supraspinal inputs. Returns
+        what ``_outcome`` needs (a vector environment runs many pairs' physics in between)."""
+        if not self.agents:
+            raise RuntimeError("step() called on a finished episode; call reset()")
+        if not isinstance(actions, dict):
+            raise ValueError(f"actions must be a dict agent -> action, got {type(actions).__name__}")
+        unknown = [a for a in actions if a not in self.possible_agents]
+        if unknown:
+            raise ValueError(f"actions: unknown agent {unknown[0]!r}; agents are {self.possible_agents}")
+        walkers = self.system.walkers
+        x_before = np.array([w.state.y[HIP_X] for w in walkers])
+        effort = self._apply_actions(actions)
+        return x_before, effort, [w.running for w in walkers]
+
+    def _outcome(self, x_before, effort, was_running):
+        """The part of ``step`` after the physics: observations, rewards, ends."""
+        walkers = self.system.walkers
         self.cycles += 1
         phase_reward = self._touchdowns()
         obs = self._observe()
@@ -300,14 +318,14 @@ class EntrainEnv(ParallelEnv):
             y, yp = w.state.y, p.state.y
             t = w.state.t
             o = out[i]
-            o[0:4] = y[2:6] - math.pi / 2
-            o[4:8] = y[8:12]
+            o[0:4] = y[ANGLE_SLOTS] - math.pi / 2
+            o[4:8] = y[ANGLE_RATE_SLOTS]
             o[8:10] = w.state.active
-            o[10:22] = np.maximum(y[12:24], 0.0)
-            o[22] = y[1] - w.terrain.height(y[0])
-            o[23:25] = y[6:8]
-            o[25:27] = yp[0:2] - y[0:2]
-            o[27:29] = yp[6:8] - y[6:8]
+            o[10:22] = np.maximum(y[U_SLOTS], 0.0)
+            o[22] = y[HIP_Y] - w.terrain.height(y[HIP_X])
+            o[23:25] = y[HIP_RATE_SLOTS]
+            o[25:27] = yp[HIP_SLOTS] - y[HIP_SLOTS]
+            o[27:29] = yp[HIP_RATE_SLOTS] - y[HIP_RATE_SLOTS]
             o[29:31] = p.state.active
             o[31:33] = np.minimum(t - self._ep.last_td[(i + 1) % self.n_walkers], 5.0)
         if not np.isfinite(out).all():  # a diverged walker: report zeros, not NaN

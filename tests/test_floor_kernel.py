@@ -36,7 +36,8 @@ def test_ground_damping_acts_on_the_velocity_relative_to_the_anchor():
     y[7] = -0.3  # hip (and the straight stance leg's ankle) moving down at 0.3 m/s
     drive, ext, act = np.full(12, 5.5), np.zeros(10), w.state.active.copy()
     foot = int(np.argmax(act))
-    _, ya, _, vya = kernel.ankle(y, foot, p)
+    X = kernel.lane_inputs(p, drive, ext, np.zeros(4), act)
+    _, ya, _, vya = kernel.ankle_lane(kernel.lane_state(y), 0, foot, X)
     anc = w.state.anchors.copy()
     anc[2 * foot + 1] = ya + 0.001  # 1 mm into the floor
     out = {}
@@ -254,19 +255,22 @@ def test_a_bridge_without_walkers_on_it_rings_down_at_its_damping_ratio():
     assert np.abs(rec[:, 2]).max() < 1e-12 and np.abs(rec[:, 4]).max() < 1e-12  # mode 2 never excited
 
 
-def test_static_deflection_under_standing_walkers():
-    # two walkers standing on straight, vertical legs (an equilibrium) on a heavily damped deck
+@pytest.mark.parametrize("xs, mass", [((3.0, 6.0), 4000.0),
+                                      # 18 walkers: two blocks of lanes push the same deck
+                                      (tuple(np.linspace(1.0, 11.0, 18)), 36000.0)])
+def test_static_deflection_under_standing_walkers(xs, mass):
+    # walkers standing on straight, vertical legs (an equilibrium) on a heavily damped deck
     stand = WalkerParams().with_overrides(pfh=0, peh=0, pfk=0, pek=0, pfa=0, pea=0)
     walkers = [Walker(stand, start=Start(x=x, spread=0.0), name=f"w{i}", fall_height=0.3)
-               for i, x in enumerate((3.0, 6.0))]
-    bridge = Bridge(start=0.0, length=12.0, mass=4000.0, frequency=2.5, damping_ratio=0.7)
+               for i, x in enumerate(xs)]
+    bridge = Bridge(start=0.0, length=12.0, mass=mass, frequency=2.5, damping_ratio=0.7)
     system = FloorSystem(walkers, bridge)
     system.run(3.0)
     assert all(w.running for w in walkers)
     rec = system.floor_record
     weight = walkers[0].params.body.M + 2 * (walkers[0].params.body.m1 + walkers[0].params.body.m2)
     weight *= walkers[0].params.body.g
-    expect = sum(bridge.static_deflection(weight, x) for x in (3.0, 6.0))
+    expect = sum(bridge.static_deflection(weight, x) for x in xs)
     assert -rec[-1, 1] == pytest.approx(expect, rel=2e-3)
 
 

@@ -1,13 +1,14 @@
 """The compiled lockstep of walkers on a moving floor: one Runge–Kutta step advances every
-walker and the floor's degrees of freedom together.
+walker (the lanes of the batch engine's blocks) and the floor's degrees of freedom together.
 
 Floor height ``H(x, t) = y_g(x) + sum_j phi_j(x) z_j``. A foot's contact anchor keeps its x
 and rides with the floor under it: its height is ``y_g(x0) + sum_j phi_j(x0) z_j`` and its rate
-``sum_j phi_j(x0) z_j'``, evaluated at every Runge–Kutta stage, so the ground spring follows the
-floor and the ground damping acts on the ankle's velocity relative to the floor
-(``kernel.rhs_moving``). A platform's z_j(t) is prescribed (evaluated at the stage time); a
-bridge's modal coordinates are integrated by the same stages, driven by the ground forces
-of every foot on the span: ``M_j (q_j'' + 2 ζ_j ω_j q_j' + ω_j² q_j) = sum_feet phi_j(x0)·(−Fy)``.
+``sum_j phi_j(x0) z_j'``, written into the lane's anchor and anchor-rate rows at every
+Runge–Kutta stage, so the ground spring follows the floor and the ground damping acts on the
+ankle's velocity relative to the floor (``kernel.rhs_lane_moving``). A platform's z_j(t) is
+prescribed (evaluated at the stage time); a bridge's modal coordinates are integrated by the
+same stages, driven by the ground forces of every foot on the span (summed over the lanes):
+``M_j (q_j'' + 2 ζ_j ω_j q_j' + ω_j² q_j) = sum_feet phi_j(x0)·(−Fy)``.
 
 Contact changes are taken at step ends (no event location on a moving floor): touchdown
 when the ankle is below H(x_ankle, t), lift-off when above it.
@@ -15,17 +16,29 @@ when the ankle is below H(x_ankle, t), lift-off when above it.
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
 from numba import njit
 
-from . import floor, kernel, terrain
+from . import batch, floor, kernel, terrain, trig
 from .floor import BRIDGE, floor_shape, prescribed_motion
 from .jitcache import drop_stale
-from .terrain import terrain_height
+from .layout import (EV_Y, FELL, HIP_X, HIP_Y, IN_ACT, IN_ANC, IN_ANC_RATE, IN_DRIVE, LANES, NAUX, NNEURON,
+                     NSTATE, REC_AUX, REC_DRIVE, REC_STATE, REC_T, RUNNING, TOUCHDOWN)
 
-drop_stale(__file__, kernel.__file__, terrain.__file__, floor.__file__)
+drop_stale(__file__, kernel.__file__, batch.__file__, terrain.__file__, trig.__file__, floor.__file__)
 
+W = LANES
 NFLOORREC = 3  # per degree of freedom: z, z', z''
+
+# The floor's arrays (one tuple argument): its kind, shape (floor.shape_packed), modal table
+# (ndof, 3: mass, ω, ζ), prescribed motion (code, mp, mt, mz, ms), its state FS (2, ndof: z, z'),
+# its record FREC (rows, 1 + 3 ndof) with count n_frec (1,), and scratch: BASE (lanes, 2) and
+# WT (lanes, 2, ndof) the static height and mode weights under each anchor, KF (4, 2, ndof) the
+# stages' derivatives, FSS (2, ndof) a stage's state, zv (3, ndof) z, z', z'' at a stage.
+FloorArgs = namedtuple("FloorArgs", ["kind", "shape", "modal", "mcode", "mp", "mt", "mz", "ms", "FS", "FREC",
+                                     "n_frec", "BASE", "WT", "KF", "FSS", "zv"])
 
 
 @njit(cache=True, error_model="numpy")
@@ -41,70 +54,73 @@ def floor_values(t, kind, FS, mcode, mp, mt, mz, ms, zv):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _floor_height(x, shape, zv, tcode, tp, px, py):
-    h = terrain_height(x, tcode, tp, px, py)
+def _moving_height(x, f, fl, shape, zv):
+    """H(x) of the static floor f plus the moving floor with its degrees of freedom at zv[0]."""
+    h = batch.floor_at(x, f, fl)
     for j in range(zv.shape[1]):
         h += floor_shape(x, shape, j) * zv[0, j]
     return h
 
 
-@njit(cache=True, error_model="numpy")
-def floor_height(x, shape, zv, tcode, tp, px, py):
-    """H(x) with the floor's degrees of freedom at zv[0]."""
-    return _floor_height(x, shape, zv, tcode, tp, px, py)
-
-
-@njit(cache=True, error_model="numpy")
-def anchor_weights(ANC, ACT, shape, tcode, tp, px, py, BASE, WT):
-    """Static height BASE (N, 2) and floor weights WT (N, 2, ndof) under each anchored foot."""
-    for w in range(ANC.shape[0]):
-        for f in range(2):
-            if ACT[w, f]:
-                x0 = ANC[w, 2 * f]
-                BASE[w, f] = terrain_height(x0, tcode, tp, px, py)
-                for j in range(WT.shape[2]):
-                    WT[w, f, j] = floor_shape(x0, shape, j)
-            else:
-                BASE[w, f] = 0.0
-                for j in range(WT.shape[2]):
-                    WT[w, f, j] = 0.0
-
-
 @njit(cache=True, error_model="numpy", inline="always")
-def _walker_rhs(w, y, P, DRIVE, EXT, ANC, ACT, BASE, WT, zv, anc, ancv, dy, aux):
-    """dy/dt of walker w with its anchors riding the floor at zv; anc, ancv, aux scratch."""
-    for f in range(2):
-        anc[2 * f] = ANC[w, 2 * f]
-        ancv[2 * f] = 0.0
-        h = BASE[w, f]
-        v = 0.0
-        for j in range(zv.shape[1]):
-            h += WT[w, f, j] * zv[0, j]
-            v += WT[w, f, j] * zv[1, j]
-        anc[2 * f + 1] = h
-        ancv[2 * f + 1] = v
-    kernel.rhs_moving(y, P[w], DRIVE[w], EXT[w], anc, ancv, ACT[w], dy, aux)
+def _live(st, b, l, ev_cap, n_events):
+    return st.status[b, l] == RUNNING and st.step[b, l] < st.end[b, l] and n_events[b, l] < ev_cap
 
 
 @njit(cache=True, error_model="numpy")
-def _stage(t, YS, FSS, kind, Y, status, P, DRIVE, EXT, ANC, ACT, BASE, WT, modal, mcode, mp, mt, mz, ms,
-           K, KF, s, zv, anc, ancv, aux):
-    """Derivatives of every running walker (into K[w, s]) and of the bridge (KF[s]) at stage
-    time t, walker states YS (N, NSTATE), bridge state FSS (2, ndof)."""
-    floor_values(t, kind, FSS, mcode, mp, mt, mz, ms, zv)
-    nd = zv.shape[1]
+def _stage(s, h, t, st, fl, work, nlive, live, fa):
+    """Runge–Kutta stage s of every live lane and of the floor at the stage time t + c h: the
+    stage input states, the anchors and their rates from the floor there, the lanes'
+    derivatives (work.k[b, s]) and the bridge's (fa.KF[s])."""
+    c = 0.0 if s == 0 else (0.5 if s < 3 else 1.0)
+    FS, FSS, KF, zv, BASE, WT = fa.FS, fa.FSS, fa.KF, fa.zv, fa.BASE, fa.WT
+    nd = FS.shape[1]
+    for a in range(2):
+        for j in range(nd):
+            FSS[a, j] = FS[a, j] + (c * h * KF[s - 1, a, j] if s > 0 else 0.0)
+    floor_values(t + c * h, fa.kind, FSS, fa.mcode, fa.mp, fa.mt, fa.mz, fa.ms, zv)
     for j in range(nd):
         KF[s, 0, j] = 0.0  # the modal forces, accumulated
-    for w in range(Y.shape[0]):
-        if status[w] != kernel.RUNNING:
+    for b in range(st.y.shape[0]):
+        n = nlive[b]
+        if n == 0:
             continue
-        _walker_rhs(w, YS[w], P, DRIVE, EXT, ANC, ACT, BASE, WT, zv, anc, ancv, K[w, s], aux)
-        if kind == BRIDGE:
+        y, x, k, tmp = st.y[b], st.x[b], work.k[b], work.tmp[b]
+        src = y
+        if s > 0:
+            ch = c * h
+            kp = k[s - 1]
+            for i in range(NSTATE * W):
+                tmp[i] = y[i] + ch * kp[i]
+            src = tmp
+        for l in range(n):
+            if not live[b, l]:
+                continue
+            w = b * W + l
             for f in range(2):
-                if ACT[w, f]:
-                    for j in range(nd):
-                        KF[s, 0, j] -= WT[w, f, j] * aux[2 * f + 1]
-    if kind == BRIDGE:
+                if x[(IN_ACT + f) * W + l] == 0.0:
+                    continue
+                hgt = BASE[w, f]
+                v = 0.0
+                for j in range(nd):
+                    hgt += WT[w, f, j] * zv[0, j]
+                    v += WT[w, f, j] * zv[1, j]
+                x[(IN_ANC + 2 * f + 1) * W + l] = hgt
+                x[(IN_ANC_RATE + 2 * f + 1) * W + l] = v
+        d = k[s]
+        for l in range(n):
+            kernel.rhs_lane_moving(src, x, d, l)
+        if fa.kind == BRIDGE:
+            for l in range(n):
+                if live[b, l]:
+                    w = b * W + l
+                    for f in range(2):
+                        if x[(IN_ACT + f) * W + l] != 0.0:
+                            fy = d[(NSTATE + 2 * f + 1) * W + l]
+                            for j in range(nd):
+                                KF[s, 0, j] -= WT[w, f, j] * fy
+    if fa.kind == BRIDGE:
+        modal = fa.modal
         for j in range(nd):
             m, om, ze = modal[j, 0], modal[j, 1], modal[j, 2]
             acc = KF[s, 0, j] / m - 2.0 * ze * om * FSS[1, j] - om * om * FSS[0, j]
@@ -114,139 +130,116 @@ def _stage(t, YS, FSS, kind, Y, status, P, DRIVE, EXT, ANC, ACT, BASE, WT, modal
 
 
 @njit(cache=True, error_model="numpy")
-def floor_rk4(Y, FS, t, h, kind, status, P, DRIVE, EXT, ANC, ACT, BASE, WT, modal, mcode, mp, mt, mz, ms,
-              K, KF, YS, FSS, zv, anc, ancv, aux):
-    """One classical RK4 step of size h of every running walker and the bridge, in place."""
-    nw = Y.shape[0]
-    nd = FS.shape[1]
-    ns = Y.shape[1]
-    for stage in range(4):
-        c = 0.0 if stage == 0 else (0.5 if stage < 3 else 1.0)
-        if stage == 0:
-            for w in range(nw):
-                for i in range(ns):
-                    YS[w, i] = Y[w, i]
-            for a in range(2):
-                for j in range(nd):
-                    FSS[a, j] = FS[a, j]
-        else:
-            for w in range(nw):
-                if status[w] != kernel.RUNNING:
-                    continue
-                for i in range(ns):
-                    YS[w, i] = Y[w, i] + c * h * K[w, stage - 1, i]
-            for a in range(2):
-                for j in range(nd):
-                    FSS[a, j] = FS[a, j] + c * h * KF[stage - 1, a, j]
-        _stage(t + c * h, YS, FSS, kind, Y, status, P, DRIVE, EXT, ANC, ACT, BASE, WT, modal,
-               mcode, mp, mt, mz, ms, K, KF, stage, zv, anc, ancv, aux)
-    for w in range(nw):
-        if status[w] != kernel.RUNNING:
-            continue
-        for i in range(ns):
-            Y[w, i] += h * (K[w, 0, i] + 2.0 * (K[w, 1, i] + K[w, 2, i]) + K[w, 3, i]) / 6.0
-    if kind == BRIDGE:
-        for a in range(2):
-            for j in range(nd):
-                FS[a, j] += h * (KF[0, a, j] + 2.0 * (KF[1, a, j] + KF[2, a, j]) + KF[3, a, j]) / 6.0
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _record_row(row, t, y, drive, aux):
-    """One trajectory row (the layout of ``kernel.record_row``): time, state, aux, drive."""
-    row[0] = t
-    for i in range(kernel.NSTATE):
-        row[1 + i] = y[i]
-    for i in range(kernel.NAUX):
-        row[1 + kernel.NSTATE + i] = aux[i]
-    for i in range(12):
-        row[1 + kernel.NSTATE + kernel.NAUX + i] = drive[i]
-
-
-@njit(cache=True, error_model="numpy")
-def _contacts(w, y, t, ANC, ACT, p, shape, zv, tcode, tp, px, py, EVENTS, n_ev):
-    """Set or clear walker w's anchors against the moving floor H(x, t) at zv; log events."""
+def _contacts(y, l, t, x, f, fl, shape, zv, events, n_ev):
+    """Set or clear lane l's anchors against the moving floor at zv (``batch._toggle``, the
+    anchor then put on the moving floor's height); keep every anchor on the floor's height now."""
     for foot in range(2):
-        xa, ya, _, _ = kernel.ankle(y, foot, p)
-        hf = _floor_height(xa, shape, zv, tcode, tp, px, py)
-        g = ya - hf
-        if (ACT[w, foot] == 0 and g < 0.0) or (ACT[w, foot] == 1 and g > 0.0):
-            if ACT[w, foot] == 0:
-                ACT[w, foot] = 1
-                ANC[w, 2 * foot] = xa
-                ANC[w, 2 * foot + 1] = hf
-                kind = 1.0
-            else:
-                ACT[w, foot] = 0
-                kind = 0.0
-            if n_ev < EVENTS.shape[1]:
-                row = EVENTS[w, n_ev]
-                row[0] = t
-                row[1] = foot
-                row[2] = kind
-                row[3] = ANC[w, 2 * foot] if kind == 1.0 else xa
-                row[4] = ANC[w, 2 * foot + 1] if kind == 1.0 else ya
-                for i in range(kernel.NSTATE):
-                    row[5 + i] = y[i]
-            n_ev += 1
+        xa, ya, _, _ = kernel.ankle_lane(y, l, foot, x)
+        hf = _moving_height(xa, f, fl, shape, zv)
+        a = (IN_ANC + 2 * foot) * W + l
+        if batch._changed(ya - hf, x[(IN_ACT + foot) * W + l]):
+            n_ev = batch._toggle(y, l, foot, t, x, f, fl, events, n_ev)
+            if x[(IN_ACT + foot) * W + l] != 0.0 and n_ev <= events.shape[0]:
+                events[n_ev - 1, EV_Y] = hf  # a touchdown lands on the moving floor
+        if x[(IN_ACT + foot) * W + l] != 0.0:
+            x[a + W] = _moving_height(x[a], f, fl, shape, zv)
     return n_ev
 
 
 @njit(cache=True, error_model="numpy")
-def floor_step_all(s, t, dt, step0, record_every, fall_height, Y, ANC, ACT, P, DRIVE, EXT, status,
-                   n_events, T, tcode, tp, px, py, EVENTS, REC, n_rec, kind, shape, modal,
-                   mcode, mp, mt, mz, ms, FS, FREC, n_frec, BASE, WT, K, KF, YS, FSS, zv, anc, ancv, aux):
-    """One step of every walker and the floor: record if due, RK4, contacts, fall check.
-    Returns True when an event buffer is nearly full (the caller must return and empty it)."""
-    nw = Y.shape[0]
-    nd = FS.shape[1]
-    anchor_weights(ANC, ACT, shape, tcode, tp, px, py, BASE, WT)
-    due = (step0 + s) % record_every == 0
-    if due:
-        floor_values(t, kind, FS, mcode, mp, mt, mz, ms, zv)
-        for w in range(nw):
-            if status[w] == kernel.RUNNING and n_rec[w] < REC.shape[1]:
-                # the walker's rhs at the record time (ground forces relative to the floor)
-                _walker_rhs(w, Y[w], P, DRIVE, EXT, ANC, ACT, BASE, WT, zv, anc, ancv, YS[w], aux)
-                _record_row(REC[w, n_rec[w]], t, Y[w], DRIVE[w], aux)
-                n_rec[w] += 1
-    frow = n_frec[0] if due and n_frec[0] < FREC.shape[0] else -1
-    if frow >= 0:
-        FREC[frow, 0] = t
-        for j in range(nd):
-            FREC[frow, 1 + j] = zv[0, j]
-            FREC[frow, 1 + nd + j] = zv[1, j]
-            FREC[frow, 1 + 2 * nd + j] = zv[2, j]
-        n_frec[0] += 1
-    floor_rk4(Y, FS, t, dt, kind, status, P, DRIVE, EXT, ANC, ACT, BASE, WT, modal, mcode, mp, mt, mz, ms,
-              K, KF, YS, FSS, zv, anc, ancv, aux)
-    if frow >= 0 and kind == BRIDGE:
-        for j in range(nd):  # stage 1 of the step is the bridge at t: its acceleration
-            FREC[frow, 1 + 2 * nd + j] = KF[0, 1, j]
+def floor_step(opts, st, fl, rec, work, fa):
+    """One RK4 step of every live lane (running, before its end, with room for events) and of
+    the floor, from the clock of the first live lane (the walkers on a floor share one): record
+    what is due, the four stages, contacts against the moving floor, the checks. Returns the
+    number of live lanes."""
+    floors = (fl.code, fl.tp, fl.px, fl.py, fl.offset)
+    nb = st.y.shape[0]
+    ev_cap = rec.events.shape[2] - batch.EVENT_MARGIN
+    n_events, n_rows = rec.n_events, rec.n_rows
+    live = np.zeros((nb, W), dtype=np.bool_)
+    nlive = np.zeros(nb, dtype=np.int64)
+    count = 0
+    step0 = -1
+    for b in range(nb):
+        for l in range(W):
+            if _live(st, b, l, ev_cap, n_events):
+                live[b, l] = True
+                nlive[b] = l + 1
+                count += 1
+                if step0 < 0:
+                    step0 = st.step[b, l]
+    if count == 0:
+        return 0
+    dt, every = opts.dt, opts.record_every
+    t = step0 * dt
+    shape, zv, BASE, WT, nd = fa.shape, fa.zv, fa.BASE, fa.WT, fa.FS.shape[1]
+    for b in range(nb):  # the static height and the mode weights under each anchor
+        x = st.x[b]
+        for l in range(nlive[b]):
+            w = b * W + l
+            for f in range(2):
+                on = live[b, l] and x[(IN_ACT + f) * W + l] != 0.0
+                x0 = x[(IN_ANC + 2 * f) * W + l]
+                BASE[w, f] = batch.floor_at(x0, fl.index[b, l], floors) if on else 0.0
+                for j in range(nd):
+                    WT[w, f, j] = floor_shape(x0, shape, j) if on else 0.0
+    for s in range(4):
+        _stage(s, dt, t, st, fl, work, nlive, live, fa)
+        if s == 0 and step0 % every == 0 and fa.n_frec[0] < fa.FREC.shape[0]:
+            row = fa.FREC[fa.n_frec[0]]  # the floor at t (z'' from stage 0: the forces at t)
+            row[0] = t
+            for j in range(nd):
+                row[1 + j], row[1 + nd + j], row[1 + 2 * nd + j] = zv[0, j], zv[1, j], zv[2, j]
+            fa.n_frec[0] += 1
+    KF, FS = fa.KF, fa.FS
+    if fa.kind == BRIDGE:
+        for a in range(2):
+            for j in range(nd):
+                FS[a, j] += dt * (KF[0, a, j] + 2.0 * (KF[1, a, j] + KF[2, a, j]) + KF[3, a, j]) / 6.0
     t1 = t + dt
-    floor_values(t1, kind, FS, mcode, mp, mt, mz, ms, zv)
-    full = False
-    for w in range(nw):
-        if status[w] != kernel.RUNNING:
-            continue
-        n_events[w] = _contacts(w, Y[w], t1, ANC, ACT, P[w], shape, zv, tcode, tp, px, py, EVENTS, n_events[w])
-        # keep the stored anchor heights those of the floor now
-        for f in range(2):
-            if ACT[w, f]:
-                x0 = ANC[w, 2 * f]
-                ANC[w, 2 * f + 1] = _floor_height(x0, shape, zv, tcode, tp, px, py)
-        T[w] = t1
-        # divergence from the walker's check; a fall is measured from the moving floor
-        st = kernel.check(Y[w], P[w], -np.inf, tcode, tp, px, py)
-        if st == kernel.RUNNING and Y[w, 1] - _floor_height(Y[w, 0], shape, zv, tcode, tp, px, py) < fall_height:
-            st = kernel.FELL
-        status[w] = st
-        full |= n_events[w] >= EVENTS.shape[1] - 4
-    return full
+    floor_values(t1, fa.kind, FS, fa.mcode, fa.mp, fa.mt, fa.mz, fa.ms, zv)
+    for b in range(nb):
+        y, x, k, y1 = st.y[b], st.x[b], work.k[b], work.y1[b]
+        k0, k1, k2, k3 = k[0], k[1], k[2], k[3]
+        events, rows = rec.events[b], rec.rows[b]
+        for l in range(nlive[b]):
+            if not live[b, l]:
+                continue
+            r = n_rows[b, l]
+            if st.step[b, l] % every == 0 and r < rows.shape[1]:  # the state before the step
+                row = rows[l, r]
+                row[REC_T] = t
+                for i in range(NSTATE):
+                    row[REC_STATE + i] = y[i * W + l]
+                for i in range(NAUX):
+                    row[REC_AUX + i] = k0[(NSTATE + i) * W + l]
+                for i in range(NNEURON):
+                    row[REC_DRIVE + i] = x[(IN_DRIVE + i) * W + l]
+                n_rows[b, l] = r + 1
+            for i in range(NSTATE):
+                j = i * W + l
+                y[j] = y[j] + dt * (k0[j] + 2.0 * (k1[j] + k2[j]) + k3[j]) / 6.0
+            f = fl.index[b, l]
+            n_events[b, l] = _contacts(y, l, t1, x, f, floors, shape, zv, events[l], n_events[b, l])
+            st.step[b, l] += 1
+            # divergence from the lane's check; a fall is measured from the moving floor
+            status = batch.check(y, l, -np.inf, f, floors)
+            if status == RUNNING and y[HIP_Y * W + l] - _moving_height(y[HIP_X * W + l], f, floors, shape,
+                                                                        zv) < st.fall[b, l]:
+                status = FELL
+            st.status[b, l] = status
+    return count
 
 
-def work_arrays(nw: int, nd: int):
-    """Scratch for floor_step_all: BASE, WT, K, KF, YS, FSS, zv, anc, ancv, aux."""
-    return (np.zeros((nw, 2)), np.zeros((nw, 2, nd)), np.zeros((nw, 4, kernel.NSTATE)),
-            np.zeros((4, 2, nd)), np.zeros((nw, kernel.NSTATE)), np.zeros((2, nd)), np.zeros((3, nd)),
-            np.zeros(4), np.zeros(4), np.zeros(kernel.NAUX))
+def floor_args(floor_, state: np.ndarray, n_lanes: int, rows: int) -> FloorArgs:
+    """The FloorArgs of a Platform or Bridge with state (2, ndof; updated in place) for n_lanes
+    lanes and a floor record of ``rows`` rows."""
+    nd = floor_.n_dof
+    if floor_.kind == BRIDGE:
+        modal, motion = floor_.modal_packed(), floor.SineMotion(0.0, 1.0).packed()
+    else:
+        modal, motion = np.zeros((1, 3)), floor_.motion.packed()
+    return FloorArgs(floor_.kind, floor_.shape_packed(), modal, *motion, state,
+                     np.empty((rows, 1 + NFLOORREC * nd)), np.zeros(1, dtype=np.int64),
+                     np.zeros((n_lanes, 2)), np.zeros((n_lanes, 2, nd)), np.zeros((4, 2, nd)),
+                     np.zeros((2, nd)), np.zeros((3, nd)))
