@@ -75,44 +75,49 @@ def rk_step(n, h, method, y, x, k, tmp, y1, s0):
     contacts). The stage loop around the lane loop also lets the compiler vectorise the
     latter (alone in a function it did not)."""
     # the stage inputs and the result, element by element: as one flat loop over all lanes of
-    # the block (vectorised), or over the slots of one lane when only one runs (the flat loop
-    # would do 16 lanes' work; NSTATE short loops of one lane cost ~0.4 µs per step)
-    m, stride = (NSTATE * W, 1) if n > 1 else (NSTATE, W)
+    # the block when most of them run, else slot by slot over the lanes that run (the flat loop
+    # would do 16 lanes' work for one or two; NSTATE short loops per lane cost ~0.4 µs a step)
+    nl, m, stride = (1, NSTATE * W, 1) if n > W // 2 else (n, NSTATE, W)
     for s in range(s0, 4):
         src = y
         if s > 0:
             if method == RK4 or s == 1:
                 c = (1.0 if s == 3 else 0.5) * h
                 kp = k[s - 1]
-                for i in range(m):
-                    j = i * stride
-                    tmp[j] = y[j] + c * kp[j]
+                for l in range(nl):
+                    for i in range(m):
+                        j = i * stride + l
+                        tmp[j] = y[j] + c * kp[j]
             elif s == 2:  # Runge–Kutta–Gill
                 a, b = _GILL_R - 0.5, 1.0 - _GILL_R
                 k0, k1 = k[0], k[1]
-                for i in range(m):
-                    j = i * stride
-                    tmp[j] = y[j] + h * (a * k0[j] + b * k1[j])
+                for l in range(nl):
+                    for i in range(m):
+                        j = i * stride + l
+                        tmp[j] = y[j] + h * (a * k0[j] + b * k1[j])
             else:
                 a, b = -_GILL_R, 1.0 + _GILL_R
                 k1, k2 = k[1], k[2]
-                for i in range(m):
-                    j = i * stride
-                    tmp[j] = y[j] + h * (a * k1[j] + b * k2[j])
+                for l in range(nl):
+                    for i in range(m):
+                        j = i * stride + l
+                        tmp[j] = y[j] + h * (a * k1[j] + b * k2[j])
             src = tmp
         d = k[s]
         for l in range(n):
             kernel.rhs_lane(src, x, d, l)
     k0, k1, k2, k3 = k[0], k[1], k[2], k[3]
     if method == RK4:
-        for i in range(m):
-            j = i * stride
-            y1[j] = y[j] + h * (k0[j] + 2.0 * (k1[j] + k2[j]) + k3[j]) / 6.0
+        for l in range(nl):
+            for i in range(m):
+                j = i * stride + l
+                y1[j] = y[j] + h * (k0[j] + 2.0 * (k1[j] + k2[j]) + k3[j]) / 6.0
     else:
         b1, b2 = 2.0 * (1.0 - _GILL_R), 2.0 * (1.0 + _GILL_R)
-        for i in range(m):
-            j = i * stride
-            y1[j] = y[j] + h * (k0[j] + b1 * k1[j] + b2 * k2[j] + k3[j]) / 6.0
+        for l in range(nl):
+            for i in range(m):
+                j = i * stride + l
+                y1[j] = y[j] + h * (k0[j] + b1 * k1[j] + b2 * k2[j] + k3[j]) / 6.0
 
 
 # ---------------------------------------------------------------------------------------
