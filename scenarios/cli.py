@@ -180,20 +180,40 @@ def _validate(args) -> int:
 def _run(args) -> int:
     from pathlib import Path
 
-    from .folders import FolderInUse
-    from .progress import Progress
-    from .run import run_scenario
-
     scn, err = _load(args.file)
     if err:
         return err
     out = Path(args.out) if args.out else Path("runs") / scn.name
+    live = None
+    if (args.view or args.connect or args.web is not None) and scn.kind != "sweep":
+        from entrain.recording.rerun import LiveViewers
+
+        try:
+            live = LiveViewers(view=args.view, connect=args.connect, web_port=args.web)
+        except (ValueError, RuntimeError) as e:
+            print(f"entrain run: {e}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        for note in live.notes:
+            print(note, file=sys.stderr)
+    try:
+        return _run_one(scn, out, args, live)
+    finally:
+        if live is not None:
+            live.close()  # the servers this run started end with it
+
+
+def _run_one(scn, out, args, live) -> int:
+    from .folders import FolderInUse
+    from .progress import Progress
+    from .run import run_scenario
+
     _note_first_compile("entrain.coupling", "system.simulate_coupled")
     try:
         if scn.kind == "sweep":
             return _run_sweep(scn, out, args)
         summary = run_scenario(scn, out, progress=Progress(scn.name, min_total=2.0),
-                               log=lambda m: print(m, file=sys.stderr), fresh=args.fresh)
+                               log=lambda m: print(m, file=sys.stderr), fresh=args.fresh,
+                               sinks=live.sinks if live else ())
     except FolderInUse as e:
         print(f"entrain run: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -211,6 +231,9 @@ def _run(args) -> int:
                 f"{s['gait']}" if s["n_strides"] else "no complete stride")
         print(f"{name}: {s['status']}" + (f" ({s['reason']})" if s["reason"] else "") + f" — {figs}")
     print(f"outputs in {out}/: " + ", ".join(summary["files"].values()) + ", summary.json")
+    if live is not None and live.serving:
+        print(f"the web viewer stays up at {live.web_url} — Ctrl-C to stop it", file=sys.stderr)
+        live.wait()
     return 0
 
 
@@ -255,6 +278,37 @@ def _schema(args) -> int:
     return 0
 
 
+def _reproduce(args) -> int:
+    from pathlib import Path
+
+    from .reproduce import ReproduceError, reproduce
+
+    out = Path(args.out) if args.out else Path("runs") / ("reproduce_quick" if args.quick else "reproduce")
+    try:
+        reproduce(out, quick=args.quick, log=lambda m: print(m, flush=True), workers=args.workers)
+    except ReproduceError as e:
+        print(f"entrain reproduce: {e}", file=sys.stderr)
+        return 1
+    except OSError as e:
+        print(f"entrain reproduce: cannot write into {out}: {e.strerror or e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print(f"\nentrain reproduce: interrupted; finished studies are kept in {out}: run the same command "
+              "again to resume", file=sys.stderr)
+        return 130
+    return 0
+
+
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if not 1 <= n <= 4096:
+        raise argparse.ArgumentTypeError(f"must be between 1 and 4096, got {n}")
+    return n
+
+
 def build_parser() -> argparse.ArgumentParser:
     import entrain
     from entrain.walkers.params import Integration
@@ -273,9 +327,16 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="run a scenario file (or a shipped example by name) and write its outputs")
     r.add_argument("file", help="a scenario file, or the name of a shipped example (see `entrain examples`)")
     r.add_argument("--out", help="output folder (default runs/<name>/)")
-    r.add_argument("--workers", type=int, help="sweeps: local worker processes (default: all cores)")
+    r.add_argument("--workers", type=_positive_int, help="sweeps: local worker processes (default: all cores)")
     r.add_argument("--dask", action="store_true", help="sweeps: run on a local Dask cluster")
     r.add_argument("--address", help="sweeps: run on the Dask scheduler at this address (tcp://host:8786)")
+    r.add_argument("--view", action="store_true", help="watch it live: spawn the Rerun viewer and stream to it "
+                                                     "(the .rrd is written as well)")
+    r.add_argument("--connect", metavar="ADDR", help="stream live to a Rerun viewer/server already running at "
+                                                     "ADDR (PORT, HOST:PORT or rerun+http://HOST:PORT/proxy)")
+    r.add_argument("--web", metavar="PORT", type=int, nargs="?", const=9090,
+                   help="no display: serve a web viewer on 127.0.0.1:PORT (default 9090) and stream to it; "
+                        "it stays up after the run until Ctrl-C")
     r.add_argument("--fresh", action="store_true",
                    help="the output folder holds other results: move them aside (to NAME.old-N) and start anew")
     r.set_defaults(func=_run)
@@ -284,6 +345,11 @@ def build_parser() -> argparse.ArgumentParser:
     v.set_defaults(func=_validate)
     e = sub.add_parser("examples", help="list the shipped scenarios: name, estimated run time, what each shows")
     e.set_defaults(func=_examples)
+    p = sub.add_parser("reproduce", help="run the paper's studies and write a report, one row per claim")
+    p.add_argument("--quick", action="store_true", help="short versions (a few minutes; what CI runs)")
+    p.add_argument("--out", help="output folder (default runs/reproduce/ or runs/reproduce_quick/)")
+    p.add_argument("--workers", type=_positive_int, help="sweeps: local worker processes (default: all cores)")
+    p.set_defaults(func=_reproduce)
     s = sub.add_parser("schema", help="print the JSON schema of scenario files")
     s.set_defaults(func=_schema)
     return ap

@@ -28,6 +28,7 @@ class Run:
     runs: list
     system: object
     terrain: object
+    recording: object = None  # a Rerun recording fed while it ran (live viewing), else None
 
 
 class StridesCsv:
@@ -65,18 +66,44 @@ class PhaseCsv:
         return {"phase": "phase.csv"}
 
 
+def open_recording(scn: Scenario, path: Path, sinks=()):
+    """A Rerun recording of this scenario to ``path`` and ``sinks`` (live viewers), fed by
+    ``run.simulate_scenario`` as the run advances."""
+    import yaml
+
+    from entrain.recording.rerun import RunRecording  # rerun-sdk: loaded when used
+
+    from .build import build_terrain
+
+    text = yaml.safe_dump(scn.model_dump(mode="json", by_alias=True, exclude_none=True), sort_keys=False)
+    return RunRecording(path, scn.name, [w.name for w in scn.walkers], build_terrain(scn),
+                        coupling_start=None if scn.coupling is None else scn.coupling.start,
+                        duration=scn.duration, start_x=[w.start.x for w in scn.walkers],
+                        scenario_text=text, sinks=sinks)
+
+
 class RerunRecording:
-    """<name>.rrd: the Rerun recording of the bodies, signals and events."""
+    """<name>.rrd: the Rerun recording of the bodies, signals, each pair's Δx and relative
+    phase, the stride periods and events, with the scenario and summary as documents."""
 
     def wanted(self, scn):
         return scn.output.rerun
 
     def write(self, run: Run, folder: Path) -> dict:
-        from entrain.recording.rerun import coupling_series, write_recording  # rerun-sdk: loaded when used
+        from entrain.recording.rerun import coupling_series, neighbour_pairs
 
-        series = coupling_series(run.system.signals) if run.scn.coupling is not None else None
-        write_recording(folder / f"{run.scn.name}.rrd", run.scn.name, run.runs, run.terrain, series)
-        return {"rerun": f"{run.scn.name}.rrd"}
+        rec = run.recording or open_recording(run.scn, folder / f"{run.scn.name}.rrd")
+        trs = dict(run.runs)
+        files = {"rerun": f"{run.scn.name}.rrd"}
+        try:
+            rec.finish(run.runs, coupling_series(run.system.signals) if run.scn.coupling is not None else None,
+                       relative_phase={(a, b): sync.relative_phase(trs[a], trs[b])
+                                       for a, b in neighbour_pairs(list(trs))},
+                       stride_periods={w: tuple(gait.strides(tr, 0)[:, :2].T) for w, tr in run.runs},
+                       summary={**run.summary, "files": {**run.summary["files"], **files}})
+        finally:
+            rec.close()
+        return files
 
 
 class Figures:

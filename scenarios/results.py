@@ -26,14 +26,14 @@ GAIT_KEYS = ("status", "fall_time", "speed", "stride_length", "stride_period", "
              "double_support", "flight", "n_strides", "gait")
 RECOVERY_KEYS = ("recovered", "steps_to_recover", "recovery_time", "max_step_deviation", "steps_after")
 DYNAMICS_KEYS = ("gait_class", "period", "lyapunov_per_s", "leading_multiplier")  # with analysis.dynamics
-SYNC_KEYS = ("locked", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
+SYNC_KEYS = ("locked", "in_step", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
 STEPS_KEPT = 15  # relative step lengths after a push kept per row (for the recovery plot)
 
 # The type of each result column (by its name after any "walker." / "sync." prefix); any
 # other column (the swept axes) is a number.
 TEXT = ("status", "gait", "gait_class", "direction", "error")
 COUNTS = ("n_strides", "steps_to_recover", "period", "index")
-FLAGS = ("recovered", "locked")
+FLAGS = ("recovered", "locked", "in_step")
 LISTS = {"steps_after": "{:.5f}", "stride_lengths": "{:.6f}"}  # written with these digits
 CHECK = "check"  # the last column of every row
 
@@ -155,6 +155,11 @@ def status_counts(records) -> dict:
 
 
 # --- the rows file --------------------------------------------------------------------------------
+def _no_follow(path, flags):
+    """Open without following a symlink at the last component (a planted link is an error)."""
+    return os.open(path, flags | os.O_NOFOLLOW, 0o644)
+
+
 def _line(fields: list[str]) -> str:
     buf = io.StringIO()
     csv.writer(buf, lineterminator="\n").writerow(fields)
@@ -174,6 +179,8 @@ class RowsFile:
         self.n_axes = 0
         self.rows: dict[int, list[str]] = {}
         rejected = []
+        if self.path.is_symlink():  # a planted link would have rows appended wherever it points
+            raise OSError(f"{self.path} is a symbolic link, not a rows file; move it away or rerun with --fresh")
         if self.path.exists():
             text = self.path.read_bytes().decode("utf-8", errors="replace")
             lines = text.splitlines(keepends=True)
@@ -186,13 +193,13 @@ class RowsFile:
                 else:
                     self.rows[int(row[0])] = row
         if rejected:
-            with open(self.path.with_name("rows.rejected.csv"), "a") as f:
+            with open(self.path.with_name("rows.rejected.csv"), "a", opener=_no_follow) as f:
                 f.writelines(rejected)
                 f.flush()
                 os.fsync(f.fileno())
         if rejected or not self.path.exists():
             self._rewrite()
-        self._f = open(self.path, "a", newline="")
+        self._f = open(self.path, "a", newline="", opener=_no_follow)
 
     def _check(self, fields: list[str]) -> str:
         return hashlib.sha256("\x1f".join([self.digest, *fields]).encode()).hexdigest()[:16]
@@ -244,7 +251,7 @@ def read_rows(path: Path) -> list[dict]:
 # --- the text table -------------------------------------------------------------------------------
 TABLE_COLUMNS = ("direction", "status", "fall_time", "gait", "period", "gait_class", "lyapunov_per_s",
                  "leading_multiplier", "speed", "stride_length", "stride_period",
-                 "steps_to_recover", "recovery_time", "sync.locked", "sync.plv", "sync.relative_phase_deg",
+                 "steps_to_recover", "recovery_time", "sync.locked", "sync.in_step", "sync.plv", "sync.relative_phase_deg",
                  "sync.dx_max_late")
 
 

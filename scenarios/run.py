@@ -21,7 +21,7 @@ from entrain.recording.files import atomic_write_json, move_aside
 
 from .build import build_coupling, build_walkers
 from .folders import claim, digest, write_manifest
-from .outputs import OUTPUTS, Run
+from .outputs import OUTPUTS, Run, open_recording
 from .spec import Scenario
 
 
@@ -40,11 +40,19 @@ def scenario_digest(scn: Scenario) -> str:
     return digest(scn.model_dump(mode="json"))
 
 
-def simulate_scenario(scn: Scenario, progress=None, log=None):
+def simulate_scenario(scn: Scenario, progress=None, log=None, recording=None):
     """Run a scenario without writing anything: (summary, runs, system), where runs is a list
-    of (walker name, Trajectory) and system the CoupledSystem (its coupling signals)."""
+    of (walker name, Trajectory) and system the CoupledSystem (its coupling signals).
+    ``recording`` (``outputs.open_recording``) receives the samples as the run advances."""
     walkers = build_walkers(scn)
     system = CoupledSystem(walkers, build_coupling(scn))
+    if recording is not None:
+        shown = progress
+
+        def progress(t, t_end):
+            recording.update([(w.name, w.trajectory) for w in walkers])
+            if shown is not None:
+                shown(t, t_end)
     system.run(scn.duration, progress)
     runs = [(w.name, w.trajectory) for w in walkers]
     t_end = scn.analysis.end
@@ -72,28 +80,36 @@ def simulate_scenario(scn: Scenario, progress=None, log=None):
     return _clean(summary), runs, system
 
 
-def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print, fresh: bool = False) -> dict:
+def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print, fresh: bool = False,
+                 sinks=()) -> dict:
     """Run and write every output; returns the summary written to summary.json. Raises
     folders.FolderInUse when ``out_dir`` holds results of something else (``fresh`` moves
-    them aside)."""
+    them aside). ``sinks``: Rerun sinks (live viewers) that watch the recording as it is made
+    (the .rrd is written as well)."""
     out_dir = Path(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     what = scenario_digest(scn)
     claim(out_dir, "run", what, fresh)
     stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.partial-", dir=out_dir.parent))
     write_manifest(stage, "run", scn.name, what, "running")
+    recording = None
     try:
-        summary, runs, system = simulate_scenario(scn, progress, log)
+        if sinks:
+            scn = scn.model_copy(update={"output": scn.output.model_copy(update={"rerun": True})})
+            recording = open_recording(scn, stage / f"{scn.name}.rrd", sinks)
+        summary, runs, system = simulate_scenario(scn, progress, log, recording)
         for name, tr in runs:
             if tr.status != "ok":
                 log(f"{scn.name}: walker {name} {tr.status}: {tr.reason}")
-        run = Run(scn, summary, runs, system, system.walkers[0].terrain)
+        run = Run(scn, summary, runs, system, system.walkers[0].terrain, recording)
         for output in OUTPUTS:
             if output.wanted(scn):
                 summary["files"].update(output.write(run, stage))
         atomic_write_json(stage / "summary.json", summary)
         write_manifest(stage, "run", scn.name, what, "complete")
     except BaseException as e:
+        if recording is not None:
+            recording.close()  # what was recorded stays with the failed run
         status = "interrupted" if isinstance(e, KeyboardInterrupt) else "failed"
         write_manifest(stage, "run", scn.name, what, status, error=f"{type(e).__name__}: {e}",
                        traceback=traceback.format_exc())

@@ -34,7 +34,7 @@ W = LANES  # row stride of every per-lane array (see layout)
 
 
 def weight_matrix(p: WalkerParams) -> np.ndarray:
-    """w[i, j], the weight from neuron j to neuron i (0-based), as listed in MODEL.md §6.
+    """w[i, j], the weight from neuron j to neuron i (0-based), as listed in docs/model.md (Neural rhythm generator).
     (The kernel applies the same sparse structure written out; a test checks they agree.)"""
     n = p.neural
     w = np.zeros((12, 12))
@@ -79,7 +79,7 @@ def _pos(u):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _passive(t, s, td, sd, X, l):
-    """Hip viscosity and knee stop torques of one leg (MODEL.md §3); the parameter's reading
+    """Hip viscosity and knee stop torques of one leg (docs/model.md, Passive joints); the parameter's reading
     is chosen per lane by selects."""
     hv = X[(IN_P + P_HIPV) * W + l]
     b1 = X[(IN_P + P_b1) * W + l]
@@ -182,7 +182,7 @@ def _body_accelerations(S, l, trig8, fg, tr, X):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _ground(xh, yh, vxh, vyh, ct, st, cs, ss, td, sd, ax, ay, on, l1, l2, kg, bg):
-    """Ground reaction (fx, fy) on one ankle (MODEL.md §4): a spring-damper to the anchor
+    """Ground reaction (fx, fy) on one ankle (docs/model.md, Ground): a spring-damper to the anchor
     (ax, ay) while the foot's contact flag ``on`` is set; the damper pushes, never pulls."""
     xa = xh + l1 * ct + l2 * cs
     ya = yh - l1 * st - l2 * ss
@@ -195,7 +195,7 @@ def _ground(xh, yh, vxh, vyh, ct, st, cs, ss, td, sd, ax, ay, on, l1, l2, kg, bg
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _neuron(S, l, i, syn, fb, yi, X, D):
-    """du_i/dt and dv_i/dt (MODEL.md §6): tau u' = -u + syn - beta v + drive + feedback,
+    """du_i/dt and dv_i/dt (docs/model.md (Neural rhythm generator)): tau u' = -u + syn - beta v + drive + feedback,
     tau' v' = -v + y."""
     u, v = S[(U + i) * W + l], S[(V + i) * W + l]
     drive = X[(IN_DRIVE + i) * W + l]
@@ -232,7 +232,7 @@ def rhs_lane(S, X, D, l):
     y0, y1, y2, y3 = _pos(S[u]), _pos(S[u + W]), _pos(S[u + 2 * W]), _pos(S[u + 3 * W])
     y4, y5, y6, y7 = _pos(S[u + 4 * W]), _pos(S[u + 5 * W]), _pos(S[u + 6 * W]), _pos(S[u + 7 * W])
     y8, y9, y10, y11 = _pos(S[u + 8 * W]), _pos(S[u + 9 * W]), _pos(S[u + 10 * W]), _pos(S[u + 11 * W])
-    # joint torques (MODEL.md §5)
+    # joint torques (docs/model.md, Joint torques)
     tr1 = X[(IN_P + P_peh) * W + l] * y1 - X[(IN_P + P_pfh) * W + l] * y0
     tr2 = X[(IN_P + P_peh) * W + l] * y3 - X[(IN_P + P_pfh) * W + l] * y2
     tr3 = X[(IN_P + P_pek) * W + l] * y5 - X[(IN_P + P_pfk) * W + l] * y4
@@ -243,7 +243,7 @@ def rhs_lane(S, X, D, l):
     D[x], D[x + W], D[x + 2 * W], D[x + 3 * W] = fg1, fg2, fg3, fg4
     x += AUX_TR * W
     D[x], D[x + W], D[x + 2 * W], D[x + 3 * W], D[x + 4 * W], D[x + 5 * W] = tr1, tr2, tr3, tr4, tr5, tr6
-    # sensory feedback (MODEL.md §7), one value per flexor; the extensor gets its negative
+    # sensory feedback (docs/model.md, Sensory feedback), one value per flexor; the extensor gets its negative
     a1, a2, a3, a4 = X[(IN_P + P_A) * W + l], X[(IN_P + P_A + 1) * W + l], X[(IN_P + P_A + 2) * W + l], X[(IN_P + P_A + 3) * W + l]
     a5, a6, a7, a8 = X[(IN_P + P_A + 4) * W + l], X[(IN_P + P_A + 5) * W + l], X[(IN_P + P_A + 6) * W + l], X[(IN_P + P_A + 7) * W + l]
     dtR, dtL, dsR, dsL = tR - HALF_PI, tL - HALF_PI, sR - HALF_PI, sL - HALF_PI
@@ -253,7 +253,7 @@ def rhs_lane(S, X, D, l):
     feed6 = -a5 * dsR * gR
     feed8 = -a6 * dsR * gR - a7 * dsL * gL - a8 * S[b + 10 * W] * gR
     feed10 = -a6 * dsL * gL - a7 * dsR * gR - a8 * S[b + 11 * W] * gL
-    # synaptic input sum_j w_ij y_j with the weights of MODEL.md §6
+    # synaptic input sum_j w_ij y_j with the weights of docs/model.md (Neural rhythm generator)
     w_fe, w_rl, w_hka = X[(IN_P + P_W_FE) * W + l], X[(IN_P + P_W_RL) * W + l], X[(IN_P + P_W_HKA) * W + l]
     hip_r = w_hka * (y0 + y1)  # right hip neurons -> right knee/ankle extensors
     hip_l = w_hka * (y2 + y3)
