@@ -200,7 +200,7 @@ def _ground(xh, yh, vxh, vyh, ct, st, cs, ss, td, sd, ax, ay, on, l1, l2, kg, bg
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _neuron(S, l, i, syn, fb, yi, X, D):
-    """du_i/dt and dv_i/dt (docs/model.md, Neural rhythm generator): tau u' = -u + syn - beta v + drive + feedback,
+    """du_i/dt and dv_i/dt (docs/model.md (Neural rhythm generator)): tau u' = -u + syn - beta v + drive + feedback,
     tau' v' = -v + y."""
     u, v = S[(U + i) * W + l], S[(V + i) * W + l]
     drive = X[(IN_DRIVE + i) * W + l]
