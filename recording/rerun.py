@@ -534,13 +534,22 @@ class LiveViewers:
             self.close()
 
     def close(self) -> None:
+        # `python -m rerun` runs the viewer binary as its child: end the whole process group
+        # (each server was started in a session of its own), or the binary outlives us
+        import os
+        import signal
+
         for p in self._procs:
-            if p.poll() is None:
-                p.terminate()
+            for sig, wait in ((signal.SIGTERM, 5), (signal.SIGKILL, 5)):
                 try:
-                    p.wait(5)
+                    os.killpg(p.pid, sig)
+                except (ProcessLookupError, PermissionError):
+                    break
+                try:
+                    p.wait(wait)
+                    break
                 except Exception:
-                    p.kill()
+                    continue
         self._procs = []
 
 

@@ -16,6 +16,7 @@ import json
 import os
 import re
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -63,7 +64,8 @@ class Viewer:
         self.web_port, grpc_port = _free_port(), _free_port()
         self._procs.append(subprocess.Popen(
             [sys.executable, "-m", "rerun", "--serve-web", "--bind", "127.0.0.1", "--web-viewer-port",
-             str(self.web_port), "--port", str(grpc_port)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+             str(self.web_port), "--port", str(grpc_port)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            start_new_session=True))  # `python -m rerun` runs the binary as a child: close() ends the group
         self._profile = tempfile.mkdtemp(prefix="entrain-chromium-")
         chrome = subprocess.Popen(
             [exe, "--headless=new", "--no-sandbox", "--remote-debugging-port=0", f"--user-data-dir={self._profile}",
@@ -147,13 +149,18 @@ class Viewer:
     def close(self) -> None:
         if self._http is not None:
             self._http.shutdown()
+        server, *others = self._procs
         for p in self._procs:
-            if p.poll() is None:
-                p.terminate()
-                try:
-                    p.wait(10)
-                except subprocess.TimeoutExpired:
-                    p.kill()
+            try:
+                if p is server:  # the whole group: `python -m rerun` runs the viewer binary as its child
+                    os.killpg(p.pid, signal.SIGTERM)
+                else:
+                    p.terminate()
+                p.wait(10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+            except ProcessLookupError:
+                pass
         shutil.rmtree(self._profile, ignore_errors=True)
 
 
