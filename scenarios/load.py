@@ -21,7 +21,7 @@ from pydantic import ValidationError
 from .grid import assignment, completed, continuation_values, continued_parameter, with_path
 from entrain.walkers import WalkerParams
 
-from .spec import TERRAIN_MODELS, Scenario, Sweep, semantic_problems
+from .spec import FLOOR_TAGS, TERRAIN_MODELS, Scenario, Sweep, semantic_problems
 
 MAX_FILE_BYTES = 4 * 1024 * 1024
 MAX_DEPTH = 32
@@ -202,7 +202,7 @@ def _clean_loc(loc, tags=()) -> tuple:
 def model_problems(e: ValidationError, prefix: tuple = ()) -> list[tuple[tuple, str]]:
     """(key path, message) of each error of a model's validation."""
     out = []
-    tags = tuple(TERRAIN_MODELS)
+    tags = tuple(TERRAIN_MODELS) + FLOOR_TAGS
     for err in e.errors(include_url=False):
         loc = prefix + _clean_loc(err["loc"], tags)
         msg = err["msg"].removeprefix("Value error, ")

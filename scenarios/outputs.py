@@ -106,6 +106,37 @@ class RerunRecording:
         return files
 
 
+class FloorRecording:
+    """<name>_floor.rrd: a moving floor's Rerun entities (the deck, its displacement, each
+    walker's phase to it), under the walkers' recording id: opened with <name>.rrd, the viewer
+    shows one recording."""
+
+    def wanted(self, scn):
+        return scn.output.rerun and scn.floor is not None
+
+    def write(self, run: Run, folder: Path) -> dict:
+        from entrain.analysis import floor as fa
+        from entrain.recording.floor_rerun import write_floor_recording  # rerun-sdk: loaded when used
+
+        fl, rec = run.system.floor, run.system.floor_record
+        t, d, _ = fa.point_motion(fl, rec, fa.floor_point(fl))
+        motion = getattr(fl, "motion", None)
+        freq = motion.frequency_hint() if motion is not None else None
+        phases = {}
+        for name, tr in run.runs:
+            if run.summary["floor"]["walkers"].get(name) is None:
+                continue
+            te = fa.step_times(tr)
+            theta = fa.floor_phase_at(te, frequency=freq, phase=motion.phase if freq else 0.0, t=t, z=d) \
+                if len(te) else te
+            phases[name] = (te, fa.nm_phase(theta))
+        xs = np.concatenate([tr.q[:, 0] for _, tr in run.runs if len(tr.t)] or [np.zeros(1)])
+        name = f"{run.scn.name}_floor.rrd"
+        write_floor_recording(folder / name, run.scn.name, fl, rec, run.terrain, float(xs.min()) - 2.0,
+                              float(xs.max()) + 3.0, phases)
+        return {"rerun_floor": name}
+
+
 class Figures:
     """PNG figures: stick strips, synchronization, traces, limit cycles, step convergence and,
     with analysis.dynamics, return maps."""
@@ -145,4 +176,4 @@ class Figures:
         return files
 
 
-OUTPUTS = [StridesCsv(), PhaseCsv(), RerunRecording(), Figures()]
+OUTPUTS = [StridesCsv(), PhaseCsv(), RerunRecording(), FloorRecording(), Figures()]

@@ -29,6 +29,7 @@ from entrain.walkers.fields import Rule, field_types, rule_of
 from entrain.walkers.inputs import ParamChange
 from entrain.walkers.params import Integration as IntegrationRules
 from entrain.walkers.params import check_run_size, parameter_fields
+from entrain.walkers import floor as floors
 from entrain.walkers.terrain import TERRAINS
 
 NAME_PATTERN = r"^[A-Za-z0-9_\-]+$"
@@ -236,6 +237,59 @@ TERRAIN_MODELS = {tag: _terrain_model(tag, cls) for tag, cls in TERRAINS.items()
 TerrainSpec = Annotated[Union[tuple(TERRAIN_MODELS.values())], Field(discriminator="type")]  # type: ignore
 
 
+# --- moving floor (walkers.floor: a platform's prescribed motion or a lively bridge) --------------
+def _floor_check(build):
+    """An after-validator that builds the floor object (the domain class's rules decide)."""
+    def validate(self):
+        try:
+            build(self)
+        except ParameterError as e:
+            raise ValueError(str(e)) from None
+        return self
+    return model_validator(mode="after")(validate)
+
+
+def _tagged(tag, what):
+    return {"type": (Literal[tag], Field(description=what))}
+
+
+SineMotionSpec = model_of(floors.SineMotion, "SineMotionSpec", (floors.SineMotion.__doc__ or "").strip(),
+                          extra=_tagged("sine", "a sinusoidal motion"))
+
+
+def build_motion(m) -> floors.Motion:
+    cls = floors.MOTION_KINDS[m.type]
+    if m.type == "table":
+        return cls(**domain_kwargs(m, cls, times=tuple(m.times), heights=tuple(m.heights)))
+    return cls(**domain_kwargs(m, cls))
+
+
+TableMotionSpec = model_of(floors.TableMotion, "TableMotionSpec", (floors.TableMotion.__doc__ or "").strip(),
+                           extra=_tagged("table", "a motion through a table of times and heights"), check=False)
+TableMotionSpec = create_model("TableMotionSpec", __base__=TableMotionSpec, __doc__=TableMotionSpec.__doc__,
+                               __validators__={"_domain": _floor_check(build_motion)})
+MotionSpec = Annotated[Union[SineMotionSpec, TableMotionSpec], Field(discriminator="type")]  # type: ignore
+
+
+def build_floor(f) -> floors.Floor:
+    """The domain object of a validated floor block."""
+    cls = floors.FLOOR_KINDS[f.type]
+    if f.type == "platform":
+        return cls(**domain_kwargs(f, cls, motion=build_motion(f.motion)))
+    return cls(**domain_kwargs(f, cls))
+
+
+PlatformSpec = model_of(floors.Platform, "PlatformSpec", (floors.Platform.__doc__ or "").strip(),
+                        extra=_tagged("platform", "a stretch of floor (or the whole floor) moving by a prescribed motion"),
+                        fields={"motion": (MotionSpec, Field(description="type sine or table"))}, check=False)
+PlatformSpec = create_model("PlatformSpec", __base__=PlatformSpec, __doc__=PlatformSpec.__doc__,
+                            __validators__={"_domain": _floor_check(build_floor)})
+BridgeSpec = model_of(floors.Bridge, "BridgeSpec", (floors.Bridge.__doc__ or "").strip(),
+                      extra=_tagged("bridge", "a lively footbridge driven by the walkers on it"))
+FloorSpec = Annotated[Union[PlatformSpec, BridgeSpec], Field(discriminator="type")]  # type: ignore
+FLOOR_TAGS = ("platform", "bridge", "sine", "table")  # union members' names in error locations
+
+
 # --- coupling -------------------------------------------------------------------------------------
 PulseSpec = model_of(PulseRule, "PulseSpec", "Contact pulse: a partner's touchdown excites one's hip neurons.")
 TonicSpec = model_of(TonicRule, "TonicSpec", "Tonic u0 adjustment toward the partner's position and speed.")
@@ -285,6 +339,8 @@ class Scenario(Strict):
     dt: field_of(IntegrationRules, "dt")[0] = field_of(IntegrationRules, "dt")[1]  # type: ignore[valid-type]
     seed: Integer = Field(0, ge=0, le=2**63 - 1, description="for anything random (bumpy terrain, randomized starts)")
     terrain: TerrainSpec = Field(default_factory=lambda: TERRAIN_MODELS["flat"](type="flat"))
+    floor: FloorSpec | None = Field(None, description="a moving floor over the terrain: an oscillating platform "
+                                                      "or a lively bridge (docs/moving_floor.md)")
     walkers: list[WalkerSpec] = Field(min_length=1, max_length=MAX_WALKERS)
     coupling: CouplingSpec | None = None
     perturbations: list[Perturbation] = Field(default_factory=list)  # type: ignore[valid-type]
@@ -334,6 +390,15 @@ def semantic_problems(scn: Scenario) -> list[tuple[tuple, str]]:
         check_run_size(scn.duration, scn.dt, 1.0 / scn.output.log_rate, len(scn.walkers))
     except ParameterError as e:
         problems.append((("duration",), str(e).removeprefix("parameter duration ")))
+    if scn.floor is not None:  # the lockstep floor kernel: RK4, contact changes at step ends
+        if scn.integration.locate_events:
+            problems.append((("integration", "locate_events"), "must be false with a moving floor (contact changes "
+                                                               "are taken at step ends)"))
+        if scn.integration.method != "rk4":
+            problems.append((("integration", "method"), "must be rk4 with a moving floor"))
+        if scn.analysis.dynamics:
+            problems.append((("analysis", "dynamics"), "continues each walker alone on the static terrain: not "
+                                                       "available with a moving floor"))
     a = scn.analysis
     if a.start is not None and a.end is not None and a.end <= a.start:
         problems.append((("analysis", "end"), f"must be after analysis.start ({a.start}), got {a.end}"))

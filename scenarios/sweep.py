@@ -150,7 +150,9 @@ def sweep_figure(sw, columns, header, records, out_dir):
     if not records:
         return None
     if len(columns) == 2:
-        if "sync.plv" in header:
+        if "floor.plv" in header:
+            key, label, lim, mark = "floor.plv", "PLV of steps with the floor", (0, 1), "floor.locked"
+        elif "sync.plv" in header:
             key, label, lim, mark = "sync.plv", "phase-locking value", (0, 1), ("sync.in_step", "sync.locked")
         elif "recovery_time" in header:
             key, label, lim, mark = "recovery_time", "recovery time (s)", (None, None), None
