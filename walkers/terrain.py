@@ -201,6 +201,32 @@ class Bumps(Terrain):
 
 BUMP_SAMPLES = 16  # floor points per bump
 
+
+@dataclass(frozen=True)
+class Steps(Terrain):
+    """A staircase: ``count`` steps of ``rise`` (m; negative: down) every ``run`` (m) from
+    x = start, flat before the first and after the last. Each riser is a steep ramp ``edge``
+    metres long rather than a jump: the ankle is a point, and a floor that jumps under it
+    would anchor a touchdown inside the step's face."""
+
+    rise: float = param(ge=-0.5, le=0.5, hint="half a leg", doc="height of each step (m); negative: down")
+    run: float = param(gt=0, doc="tread length (m)")
+    count: int = param(10, ge=1, le=100_000, doc="number of steps")
+    start: float = param(1.0, doc="x (m) where the first riser ends (the first tread begins)")
+    edge: float = param(0.01, gt=0, doc="horizontal length of each riser (m)")
+
+    def __post_init__(self):
+        check(self, "terrain")
+        if not self.edge < self.run:
+            raise ParameterError(f"terrain edge must be < run ({self.run:g} m), got {self.edge!r}")
+
+    def _pack(self):
+        k = np.arange(self.count)  # riser k climbs from k·rise to (k+1)·rise, ending at start + k·run
+        top = self.start + k * self.run
+        x = np.column_stack([top - self.edge, top]).ravel()
+        y = np.column_stack([k * self.rise, (k + 1) * self.rise]).ravel()
+        return PROFILE, np.zeros(1), x, y
+
 # The terrains a scenario can name (``terrain: {type: NAME, ...}``): a new terrain is a class
 # above and an entry here; the scenario schema follows from its fields.
-TERRAINS = {"flat": Flat, "slope": Slope, "sinusoid": Sinusoid, "profile": Profile, "bumps": Bumps}
+TERRAINS = {"flat": Flat, "slope": Slope, "sinusoid": Sinusoid, "profile": Profile, "bumps": Bumps, "steps": Steps}
