@@ -9,8 +9,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from matplotlib.figure import Figure
 
-from .figures import _save, axis_label, plt
+from .figures import _save, axis_label
 
 
 def _f(x):
@@ -68,7 +69,8 @@ def headline(records, pname: str) -> dict:
 
 def hysteresis_plot(records, pname, path, title=""):
     """Stride length, stride period and speed against the parameter, both directions."""
-    fig, axes = plt.subplots(3, 1, figsize=(7, 9), sharex=True)
+    fig = Figure(figsize=(7, 9))
+    axes = fig.subplots(3, 1, sharex=True)
     first, back = _going(records, pname, "up"), _going(records, pname, "down")
     style = {("down", "walk"): dict(marker="o", color="#285ad2", mfc="white", ms=8, label=f"walk, {back}"),
              ("down", "run"): dict(marker="^", color="#d23c28", mfc="white", ms=8, label=f"run, {back}"),
@@ -96,7 +98,8 @@ def hysteresis_plot(records, pname, path, title=""):
 def bifurcation_diagram(records, pname, path, title=""):
     """Every stride length of each held value's analysis window against the parameter: one
     dot per value for a period-1 gait, k for period-k, a smear for quasi-periodic or chaotic."""
-    fig, ax = plt.subplots(figsize=(8, 5))
+    fig = Figure(figsize=(8, 5))
+    ax = fig.subplots()
     for direction, style in (("down", dict(mfc="white", color="#d23c28", label=_going(records, pname, "down"))),
                              ("up", dict(color="#285ad2", label=_going(records, pname, "up")))):
         xs, ys = [], []

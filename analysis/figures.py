@@ -1,5 +1,7 @@
-"""Figures (matplotlib, Agg): stick-figure strips like the paper's Fig. 3, joint-angle and
-neural-activity traces. Each function writes one PNG atomically and returns its path."""
+"""Figures: stick-figure strips like the paper's Fig. 3, joint-angle and
+neural-activity traces. Each function writes one PNG atomically and returns its path.
+They draw on matplotlib ``Figure`` objects, never pyplot: importing or drawing changes no global
+backend or state (a notebook's inline figures keep working)."""
 
 from __future__ import annotations
 
@@ -7,12 +9,10 @@ import os
 from pathlib import Path
 
 import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from entrain.walkers.kinematics import coordinates, joints  # noqa: E402
+from entrain.walkers.kinematics import coordinates, joints
 
 RIGHT, LEFT = "#d23c28", "#285ad2"
 
@@ -33,7 +33,6 @@ def _save(fig, path):
     path = Path(path)
     tmp = path.with_name(f".{path.stem}.tmp-{os.getpid()}.png")
     fig.savefig(tmp, dpi=110, bbox_inches="tight")
-    plt.close(fig)
     os.replace(tmp, path)
     return path
 
@@ -60,7 +59,8 @@ def draw_sticks(ax, tr, t_from, t_to, every=0.1, y_offset=0.0, terrain=None, alp
 def stick_strip(runs, path, t_from, t_to, every=0.1, terrain=None, title=""):
     """One row of stick figures per walker (runs: list of (name, Trajectory))."""
     n = len(runs)
-    fig, axes = plt.subplots(n, 1, figsize=(12, 2.2 * n + 0.4), squeeze=False, sharex=True)
+    fig = Figure(figsize=(12, 2.2 * n + 0.4))
+    axes = fig.subplots(n, 1, squeeze=False, sharex=True)
     for ax, (name, tr) in zip(axes[:, 0], runs):
         draw_sticks(ax, tr, t_from, t_to, every, terrain=terrain)
         ax.set_aspect("equal")
@@ -79,7 +79,8 @@ def traces(name, tr, path, t_from=None, t_to=None):
     t_to = t[-1] if t_to is None else t_to
     m = (t >= t_from) & (t <= t_to)
     x = coordinates(tr.q[m], tr.params.body)
-    fig, axes = plt.subplots(4, 1, figsize=(11, 9), sharex=True)
+    fig = Figure(figsize=(11, 9))
+    axes = fig.subplots(4, 1, sharex=True)
     ax = axes[0]
     ax.plot(t[m], x[:, 4] - np.pi / 2, color=RIGHT, label="right thigh x5 − π/2")
     ax.plot(t[m], x[:, 7] - np.pi / 2, color=LEFT, label="left thigh x8 − π/2")
@@ -109,8 +110,9 @@ def sync_plot(runs, path, coupling_start=None, title=""):
     from . import gait, sync
 
     name0, tr0 = runs[0]
-    fig, axes = plt.subplots(3, 1, figsize=(11, 8), sharex=True)
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig = Figure(figsize=(11, 8))
+    axes = fig.subplots(3, 1, sharex=True)
+    colors = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, (name, tr) in enumerate(runs):
         c = colors[k % len(colors)]
         s = gait.strides(tr, 0)
@@ -161,7 +163,8 @@ def outcome_map(records, xkey, ykey, value_key, path, title="", label=None, vmin
     xs = sorted({float(r[xkey]) for r in records})
     ys = sorted({float(r[ykey]) for r in records})
     grid = np.full((len(ys), len(xs)), np.nan)
-    fig, ax = plt.subplots(figsize=(7.5, 5.5))
+    fig = Figure(figsize=(7.5, 5.5))
+    ax = fig.subplots()
     if len(xs) > 1 and xs[0] > 0 and xs[-1] / xs[0] >= 8:
         edges_x = np.exp(_edges(np.log(xs)))
     else:
@@ -216,7 +219,8 @@ def sweep_profile(records, xkey, path, title=""):
     """A one-parameter sweep: speed, stride length and period against it; falls marked."""
     ok = [r for r in records if r.get("status") == "ok" and r.get("speed") not in ("", None)]
     fell = [float(r[xkey]) for r in records if r.get("status") in ("fell", "diverged")]
-    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    fig = Figure(figsize=(7, 8))
+    axes = fig.subplots(3, 1, sharex=True)
     x = [float(r[xkey]) for r in ok]
     for ax, key, lab in zip(axes, ("speed", "stride_length", "stride_period"),
                             ("speed (m/s)", "stride length (m)", "stride period (s)")):
@@ -232,7 +236,8 @@ def sweep_profile(records, xkey, path, title=""):
 def sync_profile(records, xkey, path, title=""):
     """A one-parameter sweep of a pair: the locked relative phase (b's touchdowns within a's
     strides, 0° = in step) and the largest late |Δx| against the parameter; filled = locked."""
-    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    fig = Figure(figsize=(8, 6))
+    ax, ax2 = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     for r in records:
         if r.get("sync.relative_phase_deg") in ("", None):
             continue
@@ -261,7 +266,8 @@ def dynamics_profile(records, xkey, path, title="", zero_band=0.05):
     the band counted as zero; below, the mean stride length."""
     colors = {"periodic": "#285ad2", "quasi-periodic": "#2a9d3a", "chaotic": "#d23c28"}
     rows = [r for r in records if r.get("status") == "ok" and r.get("lyapunov_per_s") not in ("", None)]
-    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    fig = Figure(figsize=(8, 6))
+    ax, ax2 = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     ax.axhspan(-zero_band, zero_band, color="0.9", zorder=0)
     ax.axhline(0.0, color="0.5", lw=0.6)
     seen = set()
@@ -292,10 +298,11 @@ def recovery_plot(records, xkey, path, title="", tol=0.05):
     """Step length after the push (relative to the steady step) against step number, one line
     per run coloured by the swept value; a run that fell ends in a cross. The ±tol band is the
     recovery criterion."""
-    fig, ax = plt.subplots(figsize=(8, 5))
+    fig = Figure(figsize=(8, 5))
+    ax = fig.subplots()
     runs = [r for r in records if r.get("steps_after")]
     values = [float(r[xkey]) for r in runs]
-    cmap = plt.get_cmap("viridis")
+    cmap = matplotlib.colormaps["viridis"]
     lo, hi = (min(values), max(values)) if values else (0.0, 1.0)
     for r, v in zip(runs, values):
         rel = list(r["steps_after"])
@@ -321,7 +328,8 @@ def phase_portraits(name, tr, path, t_from, t_to):
     knee angle against thigh angle, and the hip neurons' u1 against u3 (paper Fig. 5 / 10)."""
     m = (tr.t >= t_from) & (tr.t <= t_to)
     q, qd, u = tr.q[m], tr.qd[m], tr.u[m]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    fig = Figure(figsize=(13, 4))
+    axes = fig.subplots(1, 3)
     axes[0].plot(q[:, 2] - np.pi / 2, qd[:, 2], color=RIGHT, lw=0.8, label="right")
     axes[0].plot(q[:, 3] - np.pi / 2, qd[:, 3], color=LEFT, lw=0.8, label="left")
     axes[0].set_xlabel("thigh angle − π/2 (rad)")
@@ -345,7 +353,8 @@ def convergence(name, tr, path):
     from . import gait
 
     st = gait.steps(tr)
-    fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    fig = Figure(figsize=(8, 5))
+    axes = fig.subplots(2, 1, sharex=True)
     n = np.arange(1, len(st) + 1)
     for foot, c in ((0, RIGHT), (1, LEFT)):
         sel = st[:, 1] == foot
@@ -363,7 +372,8 @@ def return_map(name, obs, path, title="", wavelength=None, start=0.0):
     """Stride-to-stride return map L(n+1) against L(n), the right thigh's angle and rate at
     each touchdown, and on a periodic floor L against the floor phase at touchdown (obs from
     analysis.chaos.stride_observables)."""
-    fig, axes = plt.subplots(1, 3 if wavelength else 2, figsize=(16 if wavelength else 11, 4.5))
+    fig = Figure(figsize=(16 if wavelength else 11, 4.5))
+    axes = fig.subplots(1, 3 if wavelength else 2)
     if wavelength:
         phase = ((obs[:, 6] - start) / wavelength) % 1.0
         axes[2].plot(phase, obs[:, 1], ".", ms=4, color=LEFT)
