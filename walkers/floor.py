@@ -22,6 +22,7 @@ import numpy as np
 from numba import njit
 
 from .fields import ParameterError, check, param
+from .terrain import PackedOnce
 
 # motion codes
 SINE, TABLE = 0, 1
@@ -142,17 +143,8 @@ def _motions(ts, code, mp, mt, mz, ms):
 # prescribed motions
 
 
-class Motion:
+class Motion(PackedOnce):
     """A prescribed vertical motion z(t) (m); subclasses define ``_pack()`` → (code, mp, mt, mz, ms)."""
-
-    def packed(self):
-        cached = self.__dict__.get("_packed")
-        if cached is None:
-            cached = self._pack()
-            for a in cached[1:]:
-                a.flags.writeable = False
-            self.__dict__["_packed"] = cached  # frozen dataclass: bypass __setattr__
-        return cached
 
     def at(self, t):
         """(z, z', z'') at time t: scalars for a scalar t, else arrays of t's shape."""

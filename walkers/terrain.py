@@ -55,14 +55,14 @@ def _heights(xs, code, tp, px, py):
     return out
 
 
-class Terrain:
-    """Base class: subclasses define ``_pack()`` → (code, tp, px, py)."""
+class PackedOnce:
+    """Base of the frozen dataclasses that hand the kernel a (code, arrays...) tuple: subclasses
+    define ``_pack()``; ``packed()`` computes it once and makes the arrays read-only."""
 
     def _pack(self):
         raise NotImplementedError
 
     def packed(self):
-        """(code, tp, px, py) for the kernel; computed once per terrain."""
         cached = self.__dict__.get("_packed")
         if cached is None:
             cached = self._pack()
@@ -70,6 +70,10 @@ class Terrain:
                 a.flags.writeable = False
             self.__dict__["_packed"] = cached  # frozen dataclass: bypass __setattr__
         return cached
+
+
+class Terrain(PackedOnce):
+    """Base class: subclasses define ``_pack()`` → (code, tp, px, py) for the kernel."""
 
     def height(self, x):
         """y_g(x) for a scalar or an array of x (m)."""
