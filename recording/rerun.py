@@ -72,6 +72,10 @@ TORQUES = ("R hip Tr1 (N·m)", "L hip Tr2 (N·m)", "R knee Tr3 (N·m)", "L knee 
 GROUND_FORCES = ("R horizontal Fg1 (N)", "R vertical Fg2 (N)", "L horizontal Fg3 (N)", "L vertical Fg4 (N)")
 
 
+
+FLOOR_LIMIT = 1e6  # m: the floor is drawn within +-1000 km at most
+MAX_FLOOR_POINTS = 200_000  # 10 km at 5 cm
+
 def walker_color(index: int) -> tuple[int, int, int]:
     return PALETTE[index % len(PALETTE)]
 
@@ -234,8 +238,13 @@ class RunRecording:
             self.rec.reset_time()
 
     def _log_floor(self, x_from, x_to):
-        """The terrain under every lane, from x_from to x_to (m); logging it again replaces it."""
-        floor_x = np.arange(x_from, x_to, 0.05)
+        """The terrain under every lane, from x_from to x_to (m); logging it again replaces it.
+        The extent is clamped (a diverging walker's last samples can be finite but ~1e300 m)
+        and the line has at most MAX_FLOOR_POINTS points (drawn coarser beyond 10 km)."""
+        x_from, x_to = max(x_from, -FLOOR_LIMIT), min(x_to, FLOOR_LIMIT)
+        if not x_to > x_from:
+            return
+        floor_x = np.linspace(x_from, x_to, min(MAX_FLOOR_POINTS, int((x_to - x_from) / 0.05) + 2))
         floor = np.c_[floor_x, self.terrain.height(floor_x)]
         for w in self.names:
             self.rec.log(f"world/{w}/floor", rr.LineStrips2D([floor], colors=[GREY], radii=[0.012]), static=True)

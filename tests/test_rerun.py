@@ -188,3 +188,16 @@ def test_live_viewing_streams_and_still_writes_the_file(tmp_path):
     assert main(["run", str(tmp_path / "x.yaml"), "--out", str(tmp_path / "x"), "--connect", "127.0.0.1:1"]) == 2
     assert main(["run", str(tmp_path / "x.yaml"), "--out", str(tmp_path / "x"), "--connect", "no-port"]) == 2
     assert not (tmp_path / "x").exists()  # refused before anything ran
+
+
+def test_a_walker_blowing_up_with_rerun_on_is_a_result_and_every_output_is_written(tmp_path):
+    """A ground 10,000x stiffer at dt 1 ms blows the walker up within a few steps: its last
+    samples are finite but ~1e50 m (they once made the floor line a 1e51-point array). The run
+    ends with the walker's status and reason, and the recording and figures are all written."""
+    scn = parse_scenario("name: blowup\nduration: 1.0\ndt: 0.001\n"
+                         "walkers: [{name: a, params: {kg: 1.0e7, bg: 1.0e5}}]\n")
+    summary = run_scenario(scn, tmp_path / "out", log=lambda m: None)
+    a = summary["walkers"]["a"]
+    assert a["status"] in ("fell", "diverged") and a["reason"] and a["fall_time"] < 0.1
+    assert (tmp_path / "out" / "blowup.rrd").stat().st_size > 0
+    assert {"blowup.rrd", "sticks.png", "summary.json"} <= {p.name for p in (tmp_path / "out").iterdir()}
