@@ -1,5 +1,5 @@
 """Environment throughput: entrain's two-walker PettingZoo env against PettingZoo's
-multiwalker_v9 (two walkers, Box2D) on the same machine in one run.
+multiwalker_v10 (two walkers, Box2D) on the same machine in one run.
 
     python benchmarks/bench_env.py [--steps 3000] [--repeats 3]
 
@@ -43,20 +43,21 @@ def main(argv=None):
     _rate(lambda: parallel_env(), 20, 1)
     rows = [("entrain two_walkers-v0, coupling on (10 ms control period)", _rate(parallel_env, args.steps, args.repeats)),
             ("entrain two_walkers-v0, coupling off", _rate(lambda: parallel_env(coupling="off"), args.steps, args.repeats))]
-    try:
-        from pettingzoo.sisl import multiwalker_v9
-
-        mw = _rate(lambda: multiwalker_v9.parallel_env(n_walkers=2), args.steps, args.repeats)
-        rows.append(("pettingzoo multiwalker_v9, n_walkers=2", mw))
-    except ImportError:
+    try:  # multiwalker_v9 is deprecated: importing it raises, which once skipped it silently
+        from pettingzoo.sisl import multiwalker_v10
+    except ImportError as e:
         mw = None
+        print(f"  (multiwalker_v10 unavailable: {e})")
+    else:
+        mw = _rate(lambda: multiwalker_v10.parallel_env(n_walkers=2), args.steps, args.repeats)
+        rows.append(("pettingzoo multiwalker_v10, n_walkers=2", mw))
     print(f"environment benchmark — env steps per second, random actions, median of {args.repeats}")
     for name, rate in rows:
         print(f"  {name:<62} {rate:8.0f} steps/s")
     if mw:
         print(f"  {'ratio entrain (coupling on) / multiwalker':<62} {rows[0][1] / mw:8.2f}x")
     else:
-        print("  multiwalker_v9 not installed: pip install 'pettingzoo[sisl]'")
+        print("  multiwalker_v10 not installed: pip install 'pettingzoo[sisl]'")
 
 
 if __name__ == "__main__":
