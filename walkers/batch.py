@@ -124,7 +124,7 @@ def rk_step(n, h, method, y, x, k, tmp, y1, s0):
 # per lane: floor, contacts, events, checks
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def floor_at(xa, f, fl):
     """Height of floor f at x. (The per-lane code below takes the floors as a tuple of
     arrays, unpacked once per step: reading a named tuple's field in a loop costs numba a
@@ -133,7 +133,7 @@ def floor_at(xa, f, fl):
     return floor_height(xa, code[f], tp, 4 * f, px, py, offset[f], offset[f + 1])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _gap(S, l, foot, x, f, fl):
     """Ankle height above floor f (negative: below) of lane l of the state S."""
     xa, ya, _, _ = kernel.ankle_lane(S, l, foot, x)
@@ -145,7 +145,7 @@ def _changed(g, on):
     return (on == 0.0 and g < 0.0) or (on != 0.0 and g > 0.0)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _first_contact_change(y, y1, l, x, f, fl):
     """The foot whose contact changes first between y and y1 (-1 if none) and the fraction of
     the step at which it does (linear interpolation of the gap; 0 if already due)."""
@@ -264,7 +264,7 @@ def _located(y, x, k, tmp, y1, t, dt, method, f, fl, events, n_ev):
     return update_contacts(y, 0, tt + remaining, x, f, fl, events, n_ev)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def check(y, l, fall_height, f, fl):
     """RUNNING, FELL (hip lower than fall_height above the floor) or DIVERGED (non-finite)."""
     s = 0.0
