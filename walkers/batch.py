@@ -189,6 +189,13 @@ def _toggle(y, l, foot, t, x, f, fl, events, n_ev):
     return n_ev + 1
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def contact_due(y, l, x, f, fl):
+    """Whether a foot of lane l of y is below the floor without its anchor, or above it with one."""
+    return (_changed(_gap(y, l, 0, x, f, fl), x[IN_ACT * W + l])
+            or _changed(_gap(y, l, 1, x, f, fl), x[(IN_ACT + 1) * W + l]))
+
+
 @njit(cache=True, error_model="numpy")
 def update_contacts(y, l, t, x, f, fl, events, n_ev):
     """At a step boundary: set the anchor of every foot that went below the floor, clear it for
@@ -199,7 +206,7 @@ def update_contacts(y, l, t, x, f, fl, events, n_ev):
     return n_ev
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _copy_lane(dst, src, l):
     for i in range(NSTATE):
         dst[i * W + l] = src[i * W + l]
@@ -348,7 +355,8 @@ def step_block(b, opts, st, fl, rec, work, solo):
                 _swap_lane(y, x, y1, l, solo, False)
         else:
             _copy_lane(y, y1, l)
-            n_events[l] = update_contacts(y, l, t + dt, x, f, floors, events[l], n_events[l])
+            if contact_due(y, l, x, f, floors):  # (rare: the call and its view of events[l] are not)
+                n_events[l] = update_contacts(y, l, t + dt, x, f, floors, events[l], n_events[l])
         step[l] += 1
         status[l] = check(y, l, fall[l], f, floors)
     return n
