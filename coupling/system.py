@@ -17,7 +17,7 @@ from numba import njit
 
 from entrain.walkers import batch, floor_kernel, kernel, terrain, trig
 from entrain.walkers.fields import ParameterError, param
-from entrain.walkers.jitcache import drop_stale
+from entrain.walkers import jitcache
 from entrain.walkers.layout import EV_FOOT, EV_KIND, EV_T, HIP_VX, HIP_X, IN_DRIVE, LANES, NNEURON, RUNNING, TOUCHDOWN
 from entrain.walkers.trajectory import joined
 from entrain.walkers.walker import Walker, run_lockstep
@@ -26,7 +26,7 @@ from . import rules
 from .graph import Edge, mutual
 from .rules import RECT, SHAPES, PulseRule, TonicRule, pulse_value, ramp_factor
 
-drop_stale(__file__, batch.__file__, floor_kernel.__file__, kernel.__file__, terrain.__file__, trig.__file__, rules.__file__)
+jitcache.watch(__file__, batch.__file__, floor_kernel.__file__, kernel.__file__, terrain.__file__, trig.__file__, rules.__file__)
 
 NCSIG = 3  # coupling signals recorded per walker: pulse input, u0 adjustment, smoothed speed
 

@@ -19,3 +19,41 @@ def test_cache_dropped_when_a_dependency_changes(tmp_path):
     dep.write_text("v2")
     drop_stale(str(module), str(dep))
     assert not entry.exists() and other.exists()
+
+
+def _in_fresh_process(code: str) -> str:
+    import subprocess
+    import sys
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-2000:]
+    return out.stdout
+
+
+def test_importing_the_kernel_modules_touches_no_cache():
+    """Importing changes nothing on disk: the stale-cache check runs at the first call into
+    compiled code, not at import."""
+    out = _in_fresh_process(
+        "import entrain.walkers.jitcache as j\n"
+        "def boom(*a): raise SystemExit('drop_stale ran at import: ' + a[0])\n"
+        "j.drop_stale = boom\n"
+        "import entrain.walkers, entrain.walkers.kernel, entrain.walkers.batch, entrain.walkers.floor_kernel\n"
+        "import entrain.coupling, entrain.coupling.env, entrain.scenarios.cli\n"
+        "print(sorted(p.rsplit('/', 1)[-1] for p in j._watched))\n")
+    assert "'batch.py'" in out and "'kernel.py'" in out and "'system.py'" in out and "'floor_kernel.py'" in out
+
+
+def test_a_run_checks_every_watched_module_before_it_compiles():
+    out = _in_fresh_process(
+        "import entrain.walkers.jitcache as j\n"
+        "seen = []\n"
+        "real = j.drop_stale\n"
+        "j.drop_stale = lambda m, *d: (seen.append(m.rsplit('/', 1)[-1]), real(m, *d))\n"
+        "from entrain.coupling import CoupledSystem, Coupling\n"
+        "from entrain.walkers import Start, Walker\n"
+        "Walker().run(0.001)\n"
+        "print(sorted(seen))\n"
+        "CoupledSystem([Walker(name='a'), Walker(name='b', start=Start(x=-0.4))], Coupling()).run(0.001)\n"
+        "print(len(seen))\n")
+    first, count = out.split("\n")[:2]
+    assert all(f"'{m}'" in first for m in ("batch.py", "kernel.py", "floor_kernel.py", "system.py"))
+    assert int(count) == 4  # once per module and process

@@ -31,14 +31,13 @@ from collections import namedtuple
 import numpy as np
 from numba import njit, prange
 
-from . import kernel, terrain, trig
-from .jitcache import drop_stale
+from . import jitcache, kernel, terrain, trig
 from .layout import (DIVERGED, EV_FOOT, EV_KIND, EV_STATE, EV_T, EV_X, EV_Y, FELL, HIP_X, HIP_Y, IN_ACT, NEVCOL,
                      IN_ANC, IN_DRIVE, LANES, LIFTOFF, NAUX, NIN, NNEURON, NSTATE, REC_AUX, REC_DRIVE,
                      REC_STATE, REC_T, RK4, RUNNING, TOUCHDOWN)
 from .terrain import floor_height
 
-drop_stale(__file__, kernel.__file__, terrain.__file__, trig.__file__)
+jitcache.watch(__file__, kernel.__file__, terrain.__file__, trig.__file__)
 
 W = LANES
 PADDING = -1  # status of the unused lanes of the last block
@@ -401,6 +400,7 @@ def new_work(n_blocks: int) -> Work:
 def update_contacts_one(y, t, anchors, active, p, terrain) -> None:
     """``update_contacts`` for one walker given as vectors: y (NSTATE), anchors (4) and active
     (2, updated in place), packed parameters p, on a Terrain (the reference formulation's step)."""
+    jitcache.refresh()
     code, tp, px, py = terrain.packed()
     tp4 = np.zeros(4)
     tp4[:len(tp)] = tp

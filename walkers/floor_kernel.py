@@ -21,13 +21,12 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from . import batch, floor, kernel, terrain, trig
+from . import batch, floor, jitcache, kernel, terrain, trig
 from .floor import BRIDGE, floor_shape, prescribed_motion
-from .jitcache import drop_stale
 from .layout import (EV_Y, FELL, HIP_X, HIP_Y, IN_ACT, IN_ANC, IN_ANC_RATE, IN_DRIVE, LANES, NAUX, NNEURON,
                      NSTATE, REC_AUX, REC_DRIVE, REC_STATE, REC_T, RUNNING, TOUCHDOWN)
 
-drop_stale(__file__, kernel.__file__, batch.__file__, terrain.__file__, trig.__file__, floor.__file__)
+jitcache.watch(__file__, kernel.__file__, batch.__file__, terrain.__file__, trig.__file__, floor.__file__)
 
 W = LANES
 NFLOORREC = 3  # per degree of freedom: z, z', z''

@@ -1,8 +1,12 @@
 """Numba's on-disk cache tracks only each function's own source file: a cached function that
 calls jitted code from another file keeps the old machine code when that file changes (a
-developer would silently run the old physics). ``drop_stale`` is called by each module with
-cached functions, before any of them compiles: it deletes the module's cache entries when
-the source of a file it calls into has changed since they were written."""
+developer would silently run the old physics).
+
+Each module with cached functions declares the files it calls into with ``watch`` (no I/O: a
+name in a table). ``refresh`` — called by the Python entry points into compiled code
+(``walker._run``, ``kernel.rhs``, …) before their first call — deletes the cached entries of
+every watched module whose dependencies changed since they were written, once per module and
+process. So importing a module changes nothing on disk."""
 
 from __future__ import annotations
 
@@ -10,8 +14,26 @@ import hashlib
 import os
 from pathlib import Path
 
+_watched: dict[str, tuple[str, ...]] = {}  # module file -> the files its compiled code calls into
+_fresh: set[str] = set()  # modules already checked in this process
+
+
+def watch(module_file: str, *dependencies: str) -> None:
+    """Declare that the cached compiled code of ``module_file`` calls into ``dependencies``."""
+    _watched[module_file] = dependencies
+
+
+def refresh() -> None:
+    """``drop_stale`` for every watched module not yet checked in this process (cheap after
+    the first call: a set difference)."""
+    for module_file in _watched.keys() - _fresh:
+        drop_stale(module_file, *_watched[module_file])
+        _fresh.add(module_file)
+
 
 def drop_stale(module_file: str, *dependencies: str) -> None:
+    """Delete module_file's cache entries if the dependencies' sources changed since the digest
+    stamped beside them (then stamp the new digest)."""
     cache_dir = Path(module_file).parent / "__pycache__"
     stem = Path(module_file).stem
     digest = hashlib.sha256(b"".join(Path(d).read_bytes() for d in dependencies)).hexdigest()

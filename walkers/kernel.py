@@ -20,14 +20,14 @@ import numpy as np
 from numba import njit
 
 from . import trig
-from .jitcache import drop_stale
+from . import jitcache
 from .layout import (AUX_TR, IN_ACT, IN_ANC, IN_ANC_RATE, IN_DRIVE, IN_EXT, IN_P, LANES, NAUX, NIN, NPARAM, NSTATE, P_A,
                      P_HIPV, P_I1, P_I2, P_KNEE, P_M, P_TAU, P_TAUP, P_W_FE, P_W_HKA, P_W_RL, P_b1, P_b2,
                      P_beta, P_bg, P_bk, P_g, P_kg, P_kk, P_l1, P_l2, P_m1, P_m2, P_pea, P_peh, P_pek,
                      P_pfa, P_pfh, P_pfk, SHANK_L, SHANK_R, THIGH_L, THIGH_R, U, V)
 from .params import HIP_VISCOSITY_FORMS, KNEE_STOP_READINGS, WalkerParams
 
-drop_stale(__file__, trig.__file__)
+jitcache.watch(__file__, trig.__file__)
 
 HALF_PI = 0.5 * math.pi
 W = LANES  # row stride of every per-lane array (see layout)
@@ -349,6 +349,7 @@ def lane_state(y) -> np.ndarray:
 
 def rhs(y, p, drive, ext, anc, active, dy, aux):
     """dy/dt of one walker into dy (NSTATE); its ground forces and torques into aux (NAUX)."""
+    jitcache.refresh()
     D = np.empty((NSTATE + NAUX) * W)
     rhs_lanes(1, lane_state(y), lane_inputs(p, drive, ext, anc, active), D)
     dy[:] = D[:NSTATE * W:W]
@@ -358,6 +359,7 @@ def rhs(y, p, drive, ext, anc, active, dy, aux):
 def rhs_moving(y, p, drive, ext, anc, anc_rate, active, dy, aux):
     """``rhs`` with the contact anchors moving at anc_rate (4: right x', y', left x', y'), as
     on a moving floor: the ground damping acts on the ankle's velocity relative to its anchor."""
+    jitcache.refresh()
     X = lane_inputs(p, drive, ext, anc, active)
     X[IN_ANC_RATE * W:(IN_ANC_RATE + 4) * W:W] = anc_rate
     D = np.empty((NSTATE + NAUX) * W)
@@ -380,5 +382,6 @@ def body_accelerations(y, aux, ext, p):
     """Generalized accelerations q'' (6-tuple) of one walker. y: state (only q, q' are read);
     aux: Fg1..Fg4 then Tr1..Tr6; ext: external forces on the centres of mass, (fx, fy) for
     trunk, right thigh, left thigh, right shank, left shank."""
+    jitcache.refresh()
     X = lane_inputs(p, np.zeros(12), ext, np.zeros(4), np.zeros(2))
     return _body_block(lane_state(y), X, np.ascontiguousarray(aux, dtype=np.float64))

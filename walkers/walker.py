@@ -8,7 +8,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from . import batch, kernel
+from . import batch, jitcache, kernel
 from .batch import Floors, Options, Recorder, State
 from .layout import (DIVERGED, GILL, IN_ACT, IN_ANC, IN_DRIVE, IN_EXT, IN_P, LANES, NAUX, NEVCOL, NIN,
                      NPARAM, NRECCOL, NSTATE, RK4, RUNNING)
@@ -189,6 +189,7 @@ def _cuts(w: Walker, start: int, end: int, per_chunk: int) -> list[int]:
 def _run(walkers, duration, progress, chunk, threads, shared_cuts, stepper):
     if not duration >= 0:
         raise ParameterError(f"parameter duration must be >= 0, got {duration!r}")
+    jitcache.refresh()  # before the first call into compiled code: no stale machine code
     w0 = walkers[0]
     dt, every = w0.dt, w0.record_every
     opts = Options(dt, METHODS[w0.method], w0.locate_events, every)
