@@ -205,6 +205,18 @@ def update_contacts(y, l, t, x, f, fl, events, n_ev):
     return n_ev
 
 
+@njit(cache=True, error_model="numpy")
+def record_sample(row, t, y, aux, x, l):
+    """Write lane l's sample (time, state, ground forces and torques, drive) into a record row."""
+    row[REC_T] = t
+    for i in range(NSTATE):
+        row[REC_STATE + i] = y[i * W + l]
+    for i in range(NAUX):
+        row[REC_AUX + i] = aux[(NSTATE + i) * W + l]
+    for i in range(NNEURON):
+        row[REC_DRIVE + i] = x[(IN_DRIVE + i) * W + l]
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def _copy_lane(dst, src, l):
     for i in range(NSTATE):
@@ -333,14 +345,7 @@ def step_block(b, opts, st, fl, rec, work, solo):
             continue
         r = n_rows[l]
         if step[l] % every == 0 and r < rows.shape[1]:  # a sample of the state before the step
-            row = rows[l, r]
-            row[REC_T] = step[l] * dt
-            for i in range(NSTATE):
-                row[REC_STATE + i] = y[i * W + l]
-            for i in range(NAUX):
-                row[REC_AUX + i] = aux[(NSTATE + i) * W + l]
-            for i in range(NNEURON):
-                row[REC_DRIVE + i] = x[(IN_DRIVE + i) * W + l]
+            record_sample(rows[l, r], step[l] * dt, y, aux, x, l)
             n_rows[l] = r + 1
         t = step[l] * dt  # from the lane's step count: the same whatever the chunking
         f = floor[l]

@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit
 
 from .fields import ParameterError, check, param
-from .terrain import PackedOnce
+from .terrain import PackedOnce, bracket
 
 # motion codes
 SINE, TABLE = 0, 1
@@ -99,13 +99,7 @@ def prescribed_motion(t, code, mp, mt, mz, ms):
         elif tt > mt[n - 1]:
             z, zd, zdd = mz[n - 1], 0.0, 0.0
         else:
-            lo, hi = 0, n - 1
-            while hi - lo > 1:
-                mid = (lo + hi) >> 1
-                if mt[mid] <= tt:
-                    lo = mid
-                else:
-                    hi = mid
+            lo, hi = bracket(mt, tt, 0, n - 1)
             h = mt[hi] - mt[lo]
             s = (tt - mt[lo]) / h
             p0, p1, m0, m1 = mz[lo], mz[hi], ms[lo] * h, ms[hi] * h

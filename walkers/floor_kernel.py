@@ -23,8 +23,7 @@ from numba import njit
 
 from . import batch, floor, jitcache, kernel, terrain, trig
 from .floor import BRIDGE, floor_shape, prescribed_motion
-from .layout import (EV_Y, FELL, HIP_X, HIP_Y, IN_ACT, IN_ANC, IN_ANC_RATE, IN_DRIVE, LANES, NAUX, NNEURON,
-                     NSTATE, REC_AUX, REC_DRIVE, REC_STATE, REC_T, RUNNING, TOUCHDOWN)
+from .layout import (EV_Y, FELL, HIP_X, HIP_Y, IN_ACT, IN_ANC, IN_ANC_RATE, LANES, NSTATE, RUNNING)
 
 jitcache.watch(__file__, kernel.__file__, batch.__file__, terrain.__file__, trig.__file__, floor.__file__)
 
@@ -206,14 +205,7 @@ def floor_step(opts, st, fl, rec, work, fa):
                 continue
             r = n_rows[b, l]
             if st.step[b, l] % every == 0 and r < rows.shape[1]:  # the state before the step
-                row = rows[l, r]
-                row[REC_T] = t
-                for i in range(NSTATE):
-                    row[REC_STATE + i] = y[i * W + l]
-                for i in range(NAUX):
-                    row[REC_AUX + i] = k0[(NSTATE + i) * W + l]
-                for i in range(NNEURON):
-                    row[REC_DRIVE + i] = x[(IN_DRIVE + i) * W + l]
+                batch.record_sample(rows[l, r], t, y, k0, x, l)
                 n_rows[b, l] = r + 1
             for i in range(NSTATE):
                 j = i * W + l

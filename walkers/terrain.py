@@ -20,6 +20,19 @@ MAX_TERRAIN_SAMPLES = 1_000_000  # floor points the kernel holds (16 per bump); 
 
 
 @njit(cache=True, inline="always")
+def bracket(xs, x, lo, hi):
+    """(a, a + 1) with xs[a] <= x < xs[a + 1], by bisection of the sorted xs[lo:hi + 1]
+    (xs[lo] <= x < xs[hi])."""
+    while hi - lo > 1:
+        mid = (lo + hi) >> 1
+        if xs[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    return lo, hi
+
+
+@njit(cache=True, inline="always")
 def floor_height(x, code, tp, t0, px, py, lo, hi):
     """Floor height at x of a floor given by its code, its parameters tp[t0:] and its profile
     points px[lo:hi], py[lo:hi] (the batch engine keeps all its floors in shared arrays)."""
@@ -33,13 +46,7 @@ def floor_height(x, code, tp, t0, px, py, lo, hi):
         return py[lo]
     if x >= px[hi - 1]:
         return py[hi - 1]
-    a, b = lo, hi - 1
-    while b - a > 1:
-        mid = (a + b) >> 1
-        if px[mid] <= x:
-            a = mid
-        else:
-            b = mid
+    a, b = bracket(px, x, lo, hi - 1)
     w = (x - px[a]) / (px[b] - px[a])
     return py[a] + w * (py[b] - py[a])
 
