@@ -37,10 +37,15 @@ from .layout import (DIVERGED, EV_FOOT, EV_KIND, EV_STATE, EV_T, EV_X, EV_Y, FEL
                      REC_STATE, REC_T, RK4, RUNNING, TOUCHDOWN)
 from .terrain import floor_height
 
+lane_code = kernel.lane_code
+
 jitcache.watch(__file__, kernel.__file__, terrain.__file__, trig.__file__)
 
 W = LANES
 PADDING = -1  # status of the unused lanes of the last block
+# LIT: a call from compiled code with a constant argument (rk_step(1, ...)) or with a variable
+# first set to one (n = 0) compiles the callee once more for that literal value; rk_step takes
+# ~15 s CPU to compile, so its callers pass typed integers (np.int64): one compile, not four.
 MAX_SPLITS = 8  # sub-steps per step at most; past that the step finishes unsplit
 EVENT_MARGIN = 4  # a lane pauses when its event buffer has fewer free rows than this
 
@@ -123,7 +128,7 @@ def rk_step(n, h, method, y, x, k, tmp, y1, s0):
 # per lane: floor, contacts, events, checks
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_code
 def floor_at(xa, f, fl):
     """Height of floor f at x. (The per-lane code below takes the floors as a tuple of
     arrays, unpacked once per step: reading a named tuple's field in a loop costs numba a
@@ -132,7 +137,7 @@ def floor_at(xa, f, fl):
     return floor_height(xa, code[f], tp, 4 * f, px, py, offset[f], offset[f + 1])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_code
 def _gap(S, l, foot, x, f, fl):
     """Ankle height above floor f (negative: below) of lane l of the state S."""
     xa, ya, _, _ = kernel.ankle_lane(S, l, foot, x)
@@ -144,7 +149,7 @@ def _changed(g, on):
     return (on == 0.0 and g < 0.0) or (on != 0.0 and g > 0.0)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_code
 def _first_contact_change(y, y1, l, x, f, fl):
     """The foot whose contact changes first between y and y1 (-1 if none) and the fraction of
     the step at which it does (linear interpolation of the gap; 0 if already due)."""
@@ -188,11 +193,13 @@ def _toggle(y, l, foot, t, x, f, fl, events, n_ev):
     return n_ev + 1
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_code
 def contact_due(y, l, x, f, fl):
     """Whether a foot of lane l of y is below the floor without its anchor, or above it with one."""
-    return (_changed(_gap(y, l, 0, x, f, fl), x[IN_ACT * W + l])
-            or _changed(_gap(y, l, 1, x, f, fl), x[(IN_ACT + 1) * W + l]))
+    for foot in range(2):  # (a loop, not the literals 0 and 1: see LIT)
+        if _changed(_gap(y, l, foot, x, f, fl), x[(IN_ACT + foot) * W + l]):
+            return True
+    return False
 
 
 @njit(cache=True, error_model="numpy")
@@ -217,7 +224,7 @@ def record_sample(row, t, y, aux, x, l):
         row[REC_DRIVE + i] = x[(IN_DRIVE + i) * W + l]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_code
 def _copy_lane(dst, src, l):
     for i in range(NSTATE):
         dst[i * W + l] = src[i * W + l]
@@ -234,33 +241,35 @@ def _located(y, x, k, tmp, y1, t, dt, method, f, fl, events, n_ev):
     period-1 walk at dt = 2.5e-4 repeats its stride period to 7e-7 s (5e-8 s at 1e-4); without
     location, to 5e-4 s (events snap to the grid).
     """
+    ONE = np.int64(1)  # lane 0 of a block of one (not literals: see LIT)
+    LANE0 = np.int64(0)
     remaining = dt
     tt = t
     fresh = True  # y1 holds the step of length `remaining` from y
-    s0 = 0  # 1: stage 0 at y (with the current contacts) is in k
+    s0 = np.int64(0)  # 1: stage 0 at y (with the current contacts) is in k
     for _ in range(MAX_SPLITS):
         if not fresh:
-            rk_step(1, remaining, method, y, x, k, tmp, y1, s0)
+            rk_step(ONE, remaining, method, y, x, k, tmp, y1, s0)
             s0 = 1
         fresh = False
-        which, frac = _first_contact_change(y, y1, 0, x, f, fl)
+        which, frac = _first_contact_change(y, y1, LANE0, x, f, fl)
         if which < 0:
-            _copy_lane(y, y1, 0)
+            _copy_lane(y, y1, LANE0)
             return n_ev
         if frac == 0.0:
             h = 0.0  # already across at the start (a contact due now)
         else:
-            g_a = _gap(y, 0, which, x, f, fl)
-            g_b = _gap(y1, 0, which, x, f, fl)
+            g_a = _gap(y, LANE0, which, x, f, fl)
+            g_b = _gap(y1, LANE0, which, x, f, fl)
             far = 1.0 if g_b > 0.0 else -1.0  # sign of the function past the surface
             ha, hb = 0.0, remaining
             for _it in range(60):
                 h = hb - g_b * (hb - ha) / (g_b - g_a) if g_b != g_a else 0.5 * (ha + hb)
                 if not (min(ha, hb) < h < max(ha, hb)):
                     h = 0.5 * (ha + hb)
-                rk_step(1, h, method, y, x, k, tmp, y1, s0)
+                rk_step(ONE, h, method, y, x, k, tmp, y1, s0)
                 s0 = 1
-                g_h = _gap(y1, 0, which, x, f, fl)
+                g_h = _gap(y1, LANE0, which, x, f, fl)
                 if g_h * g_b < 0.0:
                     ha, g_a = hb, g_b
                 else:
@@ -269,20 +278,20 @@ def _located(y, x, k, tmp, y1, t, dt, method, f, fl, events, n_ev):
                 if abs(hb - ha) < 1e-12 or (abs(g_b) < 1e-12 and g_b * far >= 0.0):
                     break
             h = hb if g_b * far >= 0.0 else ha  # the bracket end past the surface
-            rk_step(1, h, method, y, x, k, tmp, y1, s0)
-            _copy_lane(y, y1, 0)
+            rk_step(ONE, h, method, y, x, k, tmp, y1, s0)
+            _copy_lane(y, y1, LANE0)
         tt += h
         remaining -= h
-        n_ev = _toggle(y, 0, which, tt, x, f, fl, events, n_ev)
+        n_ev = _toggle(y, LANE0, which, tt, x, f, fl, events, n_ev)
         s0 = 0  # a new state or new contacts
         if remaining <= 1e-9 * dt:
             return n_ev
-    rk_step(1, remaining, method, y, x, k, tmp, y1, s0)
-    _copy_lane(y, y1, 0)
-    return update_contacts(y, 0, tt + remaining, x, f, fl, events, n_ev)
+    rk_step(ONE, remaining, method, y, x, k, tmp, y1, s0)
+    _copy_lane(y, y1, LANE0)
+    return update_contacts(y, LANE0, tt + remaining, x, f, fl, events, n_ev)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_code
 def check(y, l, fall_height, f, fl):
     """RUNNING, FELL (hip lower than fall_height above the floor) or DIVERGED (non-finite)."""
     s = 0.0
@@ -331,14 +340,14 @@ def step_block(b, opts, st, fl, rec, work, solo):
     floors = (fl.code, fl.tp, fl.px, fl.py, fl.offset)
     floor = fl.index[b]
     ev_cap = events.shape[1] - EVENT_MARGIN
-    n = 0
+    n = np.int64(0)  # (not the literal 0: see LIT)
     for l in range(W):
         if status[l] == RUNNING and step[l] < end[l] and n_events[l] < ev_cap:  # live
             n = l + 1
     if n == 0:
         return 0
     dt, method, every = opts.dt, opts.method, opts.record_every
-    rk_step(n, dt, method, y, x, k, tmp, y1, 0)
+    rk_step(n, dt, method, y, x, k, tmp, y1, np.int64(0))
     aux = k[0]
     for l in range(n):
         if not (status[l] == RUNNING and step[l] < end[l] and n_events[l] < ev_cap):

@@ -30,6 +30,13 @@ from .params import HIP_VISCOSITY_FORMS, KNEE_STOP_READINGS, WalkerParams
 jitcache.watch(__file__, trig.__file__)
 
 HALF_PI = 0.5 * math.pi
+
+# Compiled code that takes arrays and allocates none, for the per-lane hot paths: without
+# numba's reference counting (``_nrt=False``), a call costs nothing once LLVM inlines it (with
+# it, every call, or every inline="always" expansion with branches, kept two atomic calls per
+# array: ~40 ns a floor height), and nothing is inlined at numba's IR level (whose deep copies
+# of the callee made the first compile minutes long).
+lane_code = njit(cache=True, error_model="numpy", _nrt=False)
 W = LANES  # row stride of every per-lane array (see layout)
 
 
@@ -313,7 +320,7 @@ def rhs_lanes_moving(n, S, X, D):
         rhs_lane_moving(S, X, D, l)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_code
 def ankle_lane(S, l, foot, X):
     """Ankle position and velocity (x, y, x', y') of foot 0 (right) or 1 (left) of lane l."""
     l1, l2 = X[(IN_P + P_l1) * W + l], X[(IN_P + P_l2) * W + l]
