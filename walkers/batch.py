@@ -78,50 +78,53 @@ def rk_step(n, h, method, y, x, k, tmp, y1, s0):
     torques at y); tmp: a stage's input state. s0 = 1: stage 0 is already in k (same y and
     contacts). The stage loop around the lane loop also lets the compiler vectorise the
     latter (alone in a function it did not)."""
-    # the stage inputs and the result, element by element: as one flat loop over all lanes of
-    # the block when most of them run, else slot by slot over the lanes that run (the flat loop
-    # would do 16 lanes' work for one or two; NSTATE short loops per lane cost ~0.4 µs a step)
-    nl, m, stride = (1, NSTATE * W, 1) if n > W // 2 else (n, NSTATE, W)
     for s in range(s0, 4):
         src = y
         if s > 0:
-            if method == RK4 or s == 1:
-                c = (1.0 if s == 3 else 0.5) * h
-                kp = k[s - 1]
-                for l in range(nl):
-                    for i in range(m):
-                        j = i * stride + l
-                        tmp[j] = y[j] + c * kp[j]
-            elif s == 2:  # Runge–Kutta–Gill
-                a, b = _GILL_R - 0.5, 1.0 - _GILL_R
-                k0, k1 = k[0], k[1]
-                for l in range(nl):
-                    for i in range(m):
-                        j = i * stride + l
-                        tmp[j] = y[j] + h * (a * k0[j] + b * k1[j])
-            else:
-                a, b = -_GILL_R, 1.0 + _GILL_R
-                k1, k2 = k[1], k[2]
-                for l in range(nl):
-                    for i in range(m):
-                        j = i * stride + l
-                        tmp[j] = y[j] + h * (a * k1[j] + b * k2[j])
+            _combine(n, (s if method == RK4 or s == 1 else s + 2), h, y, k, tmp)
             src = tmp
         d = k[s]
         for l in range(n):
             kernel.rhs_lane(src, x, d, l)
-    k0, k1, k2, k3 = k[0], k[1], k[2], k[3]
-    if method == RK4:
-        for l in range(nl):
-            for i in range(m):
-                j = i * stride + l
-                y1[j] = y[j] + h * (k0[j] + 2.0 * (k1[j] + k2[j]) + k3[j]) / 6.0
+    _combine(n, (RK4_RESULT if method == RK4 else GILL_RESULT), h, y, k, y1)
+
+
+# what _combine computes: the input of stage 1, 2 or 3 (Runge–Kutta: y + c·h·k[s-1]; Gill's
+# stages 2 and 3 are 4 and 5), or the step's result
+RK4_RESULT, GILL_RESULT = 6, 7
+
+
+@lane_code
+def _combine(n, kind, h, y, k, dst):
+    """dst = y + h·(the weighted stage derivatives k that ``kind`` names), on the state rows of
+    lanes 0..n-1: row by row over the lanes when most of the block runs (contiguous:
+    vectorised), else lane by lane over its rows (a loop over one or two lanes per row cost
+    more than it did). The index is i * W + l with W a constant: with a variable stride it
+    could have been negative, numba's wraparound fix-up stayed in, and the loop was scalar (a
+    third of a 16-lane step)."""
+    if n > W // 2:
+        for i in range(NSTATE):
+            for l in range(n):
+                _combine_at(i * W + l, kind, h, y, k, dst)
     else:
-        b1, b2 = 2.0 * (1.0 - _GILL_R), 2.0 * (1.0 + _GILL_R)
-        for l in range(nl):
-            for i in range(m):
-                j = i * stride + l
-                y1[j] = y[j] + h * (k0[j] + b1 * k1[j] + b2 * k2[j] + k3[j]) / 6.0
+        for l in range(n):
+            for i in range(NSTATE):
+                _combine_at(i * W + l, kind, h, y, k, dst)
+
+
+@lane_code
+def _combine_at(j, kind, h, y, k, dst):
+    if kind <= 3:  # Runge–Kutta stage input (and Gill's first)
+        dst[j] = y[j] + ((1.0 if kind == 3 else 0.5) * h) * k[kind - 1, j]
+    elif kind == 4:  # Gill, stage 2
+        dst[j] = y[j] + h * ((_GILL_R - 0.5) * k[0, j] + (1.0 - _GILL_R) * k[1, j])
+    elif kind == 5:  # Gill, stage 3
+        dst[j] = y[j] + h * (-_GILL_R * k[1, j] + (1.0 + _GILL_R) * k[2, j])
+    elif kind == RK4_RESULT:
+        dst[j] = y[j] + h * (k[0, j] + 2.0 * (k[1, j] + k[2, j]) + k[3, j]) / 6.0
+    else:
+        dst[j] = y[j] + h * (k[0, j] + 2.0 * (1.0 - _GILL_R) * k[1, j] + 2.0 * (1.0 + _GILL_R) * k[2, j]
+                             + k[3, j]) / 6.0
 
 
 # ---------------------------------------------------------------------------------------
