@@ -196,11 +196,25 @@ def _toggle(y, l, foot, t, x, f, fl, events, n_ev):
     return n_ev + 1
 
 
+@njit(cache=True, error_model="numpy")
+def ankle_rows(n, S, X, A):
+    """The ankle positions of lanes 0..n-1 of S into rows 0..3 of A (right x, y, left x, y):
+    one loop over the lanes, vectorised, so that the per-lane contact check that follows only
+    looks up floor heights (its four sin/cos per lane, scalar, were ~12% of a 16-lane step)."""
+    for foot in range(2):
+        for l in range(n):
+            xa, ya, _, _ = kernel.ankle_lane(S, l, foot, X)
+            A[2 * foot * W + l] = xa
+            A[(2 * foot + 1) * W + l] = ya
+
+
 @lane_code
-def contact_due(y, l, x, f, fl):
-    """Whether a foot of lane l of y is below the floor without its anchor, or above it with one."""
+def contact_due(A, l, x, f, fl):
+    """Whether a foot of lane l, at the ankle positions A (``ankle_rows``), is below the floor
+    without its anchor, or above it with one."""
     for foot in range(2):  # (a loop, not the literals 0 and 1: see LIT)
-        if _changed(_gap(y, l, foot, x, f, fl), x[(IN_ACT + foot) * W + l]):
+        gap = A[(2 * foot + 1) * W + l] - floor_at(A[2 * foot * W + l], f, fl)
+        if _changed(gap, x[(IN_ACT + foot) * W + l]):
             return True
     return False
 
@@ -352,6 +366,9 @@ def step_block(b, opts, st, fl, rec, work, solo):
     dt, method, every = opts.dt, opts.method, opts.record_every
     rk_step(n, dt, method, y, x, k, tmp, y1, np.int64(0))
     aux = k[0]
+    ankles = tmp  # (free once the step is taken)
+    if not opts.locate:
+        ankle_rows(n, y1, x, ankles)
     for l in range(n):
         if not (status[l] == RUNNING and step[l] < end[l] and n_events[l] < ev_cap):
             continue
@@ -371,7 +388,7 @@ def step_block(b, opts, st, fl, rec, work, solo):
                 _swap_lane(y, x, y1, l, solo, False)
         else:
             _copy_lane(y, y1, l)
-            if contact_due(y, l, x, f, floors):  # (rare: the call and its view of events[l] are not)
+            if contact_due(ankles, l, x, f, floors):  # (rare: the call and its view of events[l] are not)
                 n_events[l] = update_contacts(y, l, t + dt, x, f, floors, events[l], n_events[l])
         step[l] += 1
         status[l] = check(y, l, fall[l], f, floors)

@@ -320,9 +320,10 @@ def rhs_lanes_moving(n, S, X, D):
         rhs_lane_moving(S, X, D, l)
 
 
-@lane_code
+@njit(cache=True, error_model="numpy", inline="always")
 def ankle_lane(S, l, foot, X):
-    """Ankle position and velocity (x, y, x', y') of foot 0 (right) or 1 (left) of lane l."""
+    """Ankle position and velocity (x, y, x', y') of foot 0 (right) or 1 (left) of lane l
+    (straight-line code: inlined, so that a loop of it over lanes is vectorised)."""
     l1, l2 = X[(IN_P + P_l1) * W + l], X[(IN_P + P_l2) * W + l]
     b = l
     t, s = S[b + (THIGH_R + foot) * W], S[b + (SHANK_R + foot) * W]
