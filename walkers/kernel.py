@@ -21,7 +21,7 @@ from numba import njit
 
 from . import trig
 from . import jitcache
-from .layout import (AUX_TR, IN_ACT, IN_ANC, IN_ANC_RATE, IN_DRIVE, IN_EXT, IN_P, LANES, NAUX, NIN, NPARAM, NSTATE, P_A,
+from .layout import (AUX_TR, HIP_VX, HIP_VY, SHANK_R_RATE, THIGH_R_RATE, IN_ACT, IN_ANC, IN_ANC_RATE, IN_DRIVE, IN_EXT, IN_P, LANES, NAUX, NIN, NPARAM, NSTATE, P_A,
                      P_HIPV, P_I1, P_I2, P_KNEE, P_M, P_TAU, P_TAUP, P_W_FE, P_W_HKA, P_W_RL, P_b1, P_b2,
                      P_beta, P_bg, P_bk, P_g, P_kg, P_kk, P_l1, P_l2, P_m1, P_m2, P_pea, P_peh, P_pek,
                      P_pfa, P_pfh, P_pfk, SHANK_L, SHANK_R, THIGH_L, THIGH_R, U, V)
@@ -188,18 +188,29 @@ def _body_accelerations(S, l, trig8, fg, tr, X):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _ground(xh, yh, vxh, vyh, ct, st, cs, ss, td, sd, ax, ay, on, l1, l2, kg, bg, moving, X, a_rate):
-    """Ground reaction (fx, fy) on one ankle (docs/model.md, Ground): a spring-damper to the anchor
-    (ax, ay) while the foot's contact flag ``on`` is set; the damper pushes, never pulls. On a
-    moving floor (``moving``, a compile-time constant: a still floor's code has no such terms)
-    the damper acts on the ankle's velocity relative to its anchor, whose rates are at X[a_rate]."""
-    xa = xh + l1 * ct + l2 * cs
-    ya = yh - l1 * st - l2 * ss
-    vxa = vxh - l1 * st * td - l2 * ss * sd
-    vya = vyh - l1 * ct * td - l2 * cs * sd
+def _ankle(S, l, foot, X, st, ct, ss, cs):
+    """Ankle position and velocity (x, y, x', y') of foot 0 (right) or 1 (left) of lane l, given
+    the sin and cos of its thigh (st, ct) and shank (ss, cs) angles."""
+    l1, l2 = X[(IN_P + P_l1) * W + l], X[(IN_P + P_l2) * W + l]
+    td, sd = S[l + (THIGH_R_RATE + foot) * W], S[l + (SHANK_R_RATE + foot) * W]
+    return (S[l] + l1 * ct + l2 * cs, S[l + W] - l1 * st - l2 * ss,
+            S[l + HIP_VX * W] - l1 * st * td - l2 * ss * sd, S[l + HIP_VY * W] - l1 * ct * td - l2 * cs * sd)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _ground(S, X, l, foot, st, ct, ss, cs, moving):
+    """Ground reaction (fx, fy) on the ankle of foot 0 (right) or 1 (left) of lane l
+    (docs/model.md, Ground): a spring-damper to the foot's anchor while its contact flag is set;
+    the damper pushes, never pulls. On a moving floor (``moving``, a compile-time constant: a
+    still floor's code has no such terms) the damper acts on the ankle's velocity relative to
+    its anchor, whose rates are in the IN_ANC_RATE rows."""
+    xa, ya, vxa, vya = _ankle(S, l, foot, X, st, ct, ss, cs)
     if moving:
-        vxa -= X[a_rate]
-        vya -= X[a_rate + W]
+        vxa -= X[(IN_ANC_RATE + 2 * foot) * W + l]
+        vya -= X[(IN_ANC_RATE + 2 * foot + 1) * W + l]
+    kg, bg = X[(IN_P + P_kg) * W + l], X[(IN_P + P_bg) * W + l]
+    ax, ay = X[(IN_ANC + 2 * foot) * W + l], X[(IN_ANC + 2 * foot + 1) * W + l]
+    on = X[(IN_ACT + foot) * W + l] != 0.0
     fx = -kg * (xa - ax) - bg * vxa
     fy = -kg * (ya - ay) + (bg * -vya if vya < 0.0 else 0.0)
     return (fx if on else 0.0), (fy if on else 0.0)
@@ -232,24 +243,19 @@ def rhs_lane_moving(S, X, D, l):
 def _rhs_lane(S, X, D, l, moving):
     """The right-hand side of lane l, written once for a still and a moving floor."""
     b = l
-    l1, l2, kg, bg = X[(IN_P + P_l1) * W + l], X[(IN_P + P_l2) * W + l], X[(IN_P + P_kg) * W + l], X[(IN_P + P_bg) * W + l]
     tR, tL, sR, sL = S[b + THIGH_R * W], S[b + THIGH_L * W], S[b + SHANK_R * W], S[b + SHANK_L * W]
     stR, ctR = trig.sincos(tR)
     stL, ctL = trig.sincos(tL)
     ssR, csR = trig.sincos(sR)
     ssL, csL = trig.sincos(sL)
-    xh, yh, vxh, vyh = S[b], S[b + W], S[b + 6 * W], S[b + 7 * W]
     # ground reaction on each ankle. Contact is a discrete mode: the force and the CPG gates
     # gR, gL follow the foot's flag, which changes only between steps (or at a located event),
     # never inside one. (Testing the gap at every RK stage instead made the stage that ends a
     # located lift-off sub-step feel the ground or not by rounding: the stride map then jumped
     # by ~1e-3 at random.)
-    a = IN_ANC * W + l
     onR, onL = X[IN_ACT * W + l] != 0.0, X[(IN_ACT + 1) * W + l] != 0.0
-    fg1, fg2 = _ground(xh, yh, vxh, vyh, ctR, stR, csR, ssR, S[b + 8 * W], S[b + 10 * W], X[a], X[a + W], onR,
-                       l1, l2, kg, bg, moving, X, IN_ANC_RATE * W + l)
-    fg3, fg4 = _ground(xh, yh, vxh, vyh, ctL, stL, csL, ssL, S[b + 9 * W], S[b + 11 * W], X[a + 2 * W],
-                       X[a + 3 * W], onL, l1, l2, kg, bg, moving, X, (IN_ANC_RATE + 2) * W + l)
+    fg1, fg2 = _ground(S, X, l, 0, stR, ctR, ssR, csR, moving)
+    fg3, fg4 = _ground(S, X, l, 1, stL, ctL, ssL, csL, moving)
     gR = 1.0 if onR else 0.0
     gL = 1.0 if onL else 0.0
     # neuron outputs y_i = f(u_i)
@@ -324,14 +330,9 @@ def rhs_lanes_moving(n, S, X, D):
 def ankle_lane(S, l, foot, X):
     """Ankle position and velocity (x, y, x', y') of foot 0 (right) or 1 (left) of lane l
     (straight-line code: inlined, so that a loop of it over lanes is vectorised)."""
-    l1, l2 = X[(IN_P + P_l1) * W + l], X[(IN_P + P_l2) * W + l]
-    b = l
-    t, s = S[b + (THIGH_R + foot) * W], S[b + (SHANK_R + foot) * W]
-    td, sd = S[b + (THIGH_R + 6 + foot) * W], S[b + (SHANK_R + 6 + foot) * W]
-    st, ct = trig.sincos(t)
-    ss, cs = trig.sincos(s)
-    return (S[b] + l1 * ct + l2 * cs, S[b + W] - l1 * st - l2 * ss,
-            S[b + 6 * W] - l1 * st * td - l2 * ss * sd, S[b + 7 * W] - l1 * ct * td - l2 * cs * sd)
+    st, ct = trig.sincos(S[l + (THIGH_R + foot) * W])
+    ss, cs = trig.sincos(S[l + (SHANK_R + foot) * W])
+    return _ankle(S, l, foot, X, st, ct, ss, cs)
 
 
 # ---------------------------------------------------------------------------------------
