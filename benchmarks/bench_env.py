@@ -1,9 +1,12 @@
-"""Environment throughput: entrain's two-walker PettingZoo env against PettingZoo's
-multiwalker_v10 (two walkers, Box2D) on the same machine in one run.
+"""Environment throughput in one run: entrain's two-walker PettingZoo env (coupling on and
+off), the vector environment at 1, 16 and 64 pairs, and PettingZoo's multiwalker_v10 (two
+walkers, Box2D) on the same machine. One env step = all agents of one pair; a vector step of
+P pairs counts P. Random actions in [-0.3, 0.3]; medians of --repeats.
 
     python benchmarks/bench_env.py [--steps 3000] [--repeats 3]
 
-multiwalker needs ``pip install 'pettingzoo[sisl]'`` (extra ``bench``).
+multiwalker needs ``pip install 'pettingzoo[sisl]'`` (extra ``bench``). Threads: numba's
+default (all cores), or NUMBA_NUM_THREADS=n in the environment.
 """
 
 from __future__ import annotations
@@ -14,23 +17,64 @@ import time
 
 import numpy as np
 
+PAIRS = (1, 16, 64)
 
-def _rate(make, steps, repeats, seed=0):
+
+def parallel_rate(make, steps: int, repeats: int) -> float:
+    """Env steps per second of a PettingZoo Parallel env (reset when an episode ends)."""
     rates = []
     for r in range(repeats):
         env = make()
-        env.reset(seed=seed + r)
+        env.reset(seed=r)
         rng = np.random.default_rng(r)
-        n = 0
         t = time.perf_counter()
-        while n < steps:
+        for _ in range(steps):
             if not env.agents:
                 env.reset()
-            acts = {a: rng.uniform(-0.3, 0.3, env.action_space(a).shape).astype(np.float32) for a in env.agents}
-            env.step(acts)
-            n += 1
-        rates.append(n / (time.perf_counter() - t))
+            env.step({a: rng.uniform(-0.3, 0.3, env.action_space(a).shape).astype(np.float32) for a in env.agents})
+        rates.append(steps / (time.perf_counter() - t))
     return statistics.median(rates)
+
+
+def vector_rate(pairs: int, steps: int, repeats: int) -> float:
+    """Env steps per second of ``PairsVectorEnv(pairs)`` (autoreset inside): steps // pairs
+    vector steps (at least 20), each counting ``pairs`` env steps."""
+    from entrain.coupling.vector_env import PairsVectorEnv
+
+    rates = []
+    for r in range(repeats):
+        venv = PairsVectorEnv(pairs)
+        venv.reset(seed=r)
+        rng = np.random.default_rng(r)
+        n = max(20, steps // pairs)
+        shape = venv.action_space.shape
+        t = time.perf_counter()
+        for _ in range(n):
+            venv.step(rng.uniform(-0.3, 0.3, shape).astype(np.float32))
+        rates.append(n * pairs / (time.perf_counter() - t))
+    return statistics.median(rates)
+
+
+def env_rows(steps: int, repeats: int) -> list[tuple[str, float]]:
+    """(name, env steps per s) of every environment measured here, warmed up first."""
+    from entrain.coupling.env import parallel_env
+
+    parallel_rate(parallel_env, 20, 1)
+    for p in PAIRS:
+        vector_rate(p, 20 * p, 1)
+    rows = [("entrain two_walkers-v0, coupling on (10 ms control period)", parallel_rate(parallel_env, steps, repeats)),
+            ("entrain two_walkers-v0, coupling off",
+             parallel_rate(lambda: parallel_env(coupling="off"), steps, repeats))]
+    rows += [(f"entrain PairsVectorEnv, {p} pair{'s' if p > 1 else ''}", vector_rate(p, steps, repeats)) for p in PAIRS]
+    try:  # multiwalker_v9 is deprecated: importing it raises, which once skipped it silently
+        from pettingzoo.sisl import multiwalker_v10
+    except ImportError as e:
+        rows.append((f"pettingzoo multiwalker_v10 unavailable ({e}): pip install 'pettingzoo[sisl]'", float("nan")))
+    else:
+        parallel_rate(lambda: multiwalker_v10.parallel_env(n_walkers=2), 20, 1)
+        rows.append(("pettingzoo multiwalker_v10, n_walkers=2",
+                     parallel_rate(lambda: multiwalker_v10.parallel_env(n_walkers=2), steps, repeats)))
+    return rows
 
 
 def main(argv=None):
@@ -38,26 +82,16 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=3000)
     ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args(argv)
-    from entrain.coupling.env import parallel_env
+    import numba
 
-    _rate(lambda: parallel_env(), 20, 1)
-    rows = [("entrain two_walkers-v0, coupling on (10 ms control period)", _rate(parallel_env, args.steps, args.repeats)),
-            ("entrain two_walkers-v0, coupling off", _rate(lambda: parallel_env(coupling="off"), args.steps, args.repeats))]
-    try:  # multiwalker_v9 is deprecated: importing it raises, which once skipped it silently
-        from pettingzoo.sisl import multiwalker_v10
-    except ImportError as e:
-        mw = None
-        print(f"  (multiwalker_v10 unavailable: {e})")
-    else:
-        mw = _rate(lambda: multiwalker_v10.parallel_env(n_walkers=2), args.steps, args.repeats)
-        rows.append(("pettingzoo multiwalker_v10, n_walkers=2", mw))
-    print(f"environment benchmark — env steps per second, random actions, median of {args.repeats}")
+    rows = env_rows(args.steps, args.repeats)
+    print(f"environments — env steps per s (one step = all agents of one pair), random actions, "
+          f"{numba.get_num_threads()} threads, median of {args.repeats}")
     for name, rate in rows:
-        print(f"  {name:<62} {rate:8.0f} steps/s")
-    if mw:
-        print(f"  {'ratio entrain (coupling on) / multiwalker':<62} {rows[0][1] / mw:8.2f}x")
-    else:
-        print("  multiwalker_v10 not installed: pip install 'pettingzoo[sisl]'")
+        print(f"  {name:<62} {rate:8.0f}")
+    mw = rows[-1][1]
+    if mw == mw:
+        print(f"  {'ratio entrain single env (coupling on) / multiwalker':<62} {rows[0][1] / mw:8.2f}x")
 
 
 if __name__ == "__main__":

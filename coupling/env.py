@@ -47,6 +47,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from gymnasium import spaces
+from numba import njit
 from pettingzoo import ParallelEnv
 from pettingzoo.utils import wrappers
 from pettingzoo.utils.conversions import parallel_to_aec
@@ -56,10 +57,14 @@ import sys
 from pathlib import Path
 
 from entrain.walkers import Start, Walker, WalkerParams
-from entrain.walkers.layout import (ANGLE_RATE_SLOTS, ANGLE_SLOTS, HIP_RATE_SLOTS, HIP_SLOTS, HIP_X, HIP_Y,
-                                    U_SLOTS)
+from entrain.walkers import terrain
+from entrain.walkers.jitcache import drop_stale
+from entrain.walkers.layout import HIP_VX, HIP_X, HIP_Y, NNEURON, RUNNING, STATUS_NAMES, THIGH_R, THIGH_R_RATE, U
+from entrain.walkers.terrain import Flat, terrain_height
 
-from .system import CoupledSystem, Coupling
+from .system import CoupledBatch, CoupledSystem, Coupling
+
+drop_stale(__file__, terrain.__file__)
 
 N_OBS = 33
 OBS_NAMES = (("R thigh angle", "L thigh angle", "R shank angle", "L shank angle")  # x5, x8, x11, x14 − π/2 (rad)
@@ -83,14 +88,180 @@ ACT_LOW = np.full(4, ACT_BOUND[0], dtype=np.float32)
 ACT_HIGH = np.full(4, ACT_BOUND[1], dtype=np.float32)
 
 DEFAULT_REWARDS = {"progress": 1.0, "abreast": 1.0, "phase": 0.5, "alive": 0.1, "effort": 0.01, "fall": 10.0}
+REWARD_ORDER = ("progress", "abreast", "phase", "alive", "effort", "fall")  # as ``_score`` reads them
 DEFAULT_RANDOMIZE = {"spread": (0.25, 0.3), "x_offset": (-0.5, 0.0), "leg_scale": (1.0, 1.04), "u0": (5.4, 5.6)}
 
 
+FLOOR = Flat()  # the environment's walkers walk on level ground
+
+
 @dataclass
-class _Episode:
-    last_td: np.ndarray  # (N, 2) last touchdown times
-    prev_td: np.ndarray  # (N,) the right touchdown before the last
-    n_events: np.ndarray  # (N,) events already seen
+class _Episodes:
+    """The running episodes of P copies of the environment (one for ``EntrainEnv``, one per
+    pair for the vector environment), as arrays over (copy, walker): what a step reads and
+    updates, so that it is computed for all copies at once."""
+
+    last_td: np.ndarray  # (P, N, 2) last touchdown times
+    prev_td: np.ndarray  # (P, N) the right touchdown before the last
+    n_events: np.ndarray  # (P, N) events already seen
+    alive: np.ndarray  # (P, N) bool: the agent is still in the episode
+    cycles: np.ndarray  # (P,) steps taken
+    supraspinal: np.ndarray  # (P, N, 12) the walkers' supraspinal inputs (their ``supraspinal`` are these rows)
+
+    @classmethod
+    def new(cls, copies: int, n: int) -> "_Episodes":
+        return cls(np.full((copies, n, 2), -1e9), np.full((copies, n), np.nan), np.zeros((copies, n), dtype=np.int64),
+                   np.zeros((copies, n), dtype=bool), np.zeros(copies, dtype=np.int64), np.zeros((copies, n, 12)))
+
+    def start(self, p: int) -> None:
+        self.last_td[p], self.prev_td[p], self.n_events[p] = -1e9, np.nan, 0
+        self.alive[p], self.cycles[p], self.supraspinal[p] = True, 0, 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _inputs(actions, given, supraspinal, effort):
+    """Supraspinal inputs (K, 12) and |action|² (K,) of actions (K, 4), clamped to the action
+    bounds; rows not ``given`` (no action, or the walker is down) get zeros."""
+    lo, hi = ACT_BOUND
+    for k in range(actions.shape[0]):
+        s = supraspinal[k]
+        if not given[k]:
+            s[:] = 0.0
+            effort[k] = 0.0
+            continue
+        hip = min(max(actions[k, 0], lo), hi)
+        knee = min(max(actions[k, 1], lo), hi)
+        ankle = min(max(actions[k, 2], lo), hi)
+        turn = min(max(actions[k, 3], lo), hi)
+        for c in range(4):
+            s[c], s[4 + c], s[8 + c] = hip, knee, ankle
+        if turn >= 0:  # extensor of the right hip, flexor of the left
+            s[1] += turn
+            s[2] += turn
+        else:
+            s[3] -= turn
+            s[0] -= turn
+        effort[k] = hip * hip + knee * knee + ankle * ankle + turn * turn
+
+
+@njit(cache=True, error_model="numpy")
+def _observe(Y, C, T, n, last_td, code, tp, px, py, low, high, obs):
+    """Observations obs (K, N_OBS) of K walkers in groups of n (walker k's partner: the next in
+    its group) from their states Y (K, NSTATE), contact flags C (K, 2), clocks T (K,) and last
+    touchdown times (K, 2), on the floor (code, tp, px, py); within the bounds low, high."""
+    for k in range(obs.shape[0]):
+        j = k - k % n + (k % n + 1) % n
+        y, yp, o = Y[k], Y[j], obs[k]
+        for c in range(4):
+            o[c] = y[THIGH_R + c] - math.pi / 2
+            o[4 + c] = y[THIGH_R_RATE + c]
+        for f in range(2):
+            o[8 + f] = C[k, f]
+            o[29 + f] = C[j, f]
+        for c in range(NNEURON):
+            o[10 + c] = max(y[U + c], 0.0)
+        o[22] = y[HIP_Y] - terrain_height(y[HIP_X], code, tp, px, py)
+        for c in range(2):
+            o[23 + c] = y[HIP_VX + c]
+            o[25 + c] = yp[HIP_X + c] - y[HIP_X + c]
+            o[27 + c] = yp[HIP_VX + c] - y[HIP_VX + c]
+            o[31 + c] = min(T[k] - last_td[j, c], 5.0)
+        for c in range(N_OBS):  # a diverged walker reports zeros, not NaN; then the bounds
+            v = o[c]
+            if v != v:
+                v = 0.0
+            o[c] = min(max(v, low[c]), high[c])
+
+
+@njit(cache=True, error_model="numpy")
+def _score(x, status, n, x_before, effort, was_running, alive, phase, w, period, terminate_all, term):
+    """Rewards (K,) of K walkers in groups of n after a step, from their hip x before and now,
+    statuses, |action|², phase rewards (weights w: progress, abreast, phase, alive, effort, fall;
+    per ``period`` s); term (K,) receives whether each agent is terminated (its walker is down,
+    or, with ``terminate_all``, an agent in its group still in went down)."""
+    K = x.shape[0]
+    r = np.empty(K)
+    for k in range(K):
+        j = k - k % n + (k % n + 1) % n
+        running = status[k] == RUNNING
+        v = w[0] * (x[k] - x_before[k])
+        v = v - w[1] * abs(x[j] - x[k]) * period
+        v = v + w[2] * phase[k]
+        v = v + (w[3] * period if running else 0.0)
+        v = v - w[4] * effort[k] * period
+        v = v - (w[5] if was_running[k] and not running else 0.0)
+        r[k] = v
+        term[k] = not running
+    if terminate_all:
+        for g in range(0, K, n):
+            down = False
+            for k in range(g, g + n):
+                down |= alive[k] and term[k]
+            if down:
+                term[g:g + n] = True
+    return r
+
+
+def _observations(Y, C, T, n, last_td) -> np.ndarray:
+    """``_observe`` of K walkers (arrays as there): (K, N_OBS) float32."""
+    obs = np.empty((len(Y), N_OBS), dtype=np.float32)
+    _observe(Y, C, T, n, last_td, *FLOOR.packed(), OBS_LOW, OBS_HIGH, obs)
+    return obs
+
+
+def _touchdowns(batch, eps: _Episodes) -> np.ndarray:
+    """Update touchdown times from new events; the phase reward (P, N) of each walker's new
+    right touchdowns: cos of its phase within the partner's current stride."""
+    P, N = eps.n_events.shape
+    out = np.zeros((P, N))
+    counts = batch.event_count().reshape(P, N)
+    for k in np.flatnonzero(counts > eps.n_events):  # walker k = p * N + i, in order
+        p, i = divmod(int(k), N)
+        new = batch.events_since(k, eps.n_events[p, i])
+        eps.n_events[p, i] = counts[p, i]
+        last_td, prev_td = eps.last_td[p], eps.prev_td[p]
+        for t, foot, kind in new[:, :3]:
+            if kind != 1.0:
+                continue
+            foot = int(foot)
+            if foot == 0:
+                j = (i + 1) % N
+                t_p, t_pp = last_td[j, 0], prev_td[j]
+                if t_pp == t_pp and t_p > 0:  # partner's stride known
+                    out[p, i] += math.cos(2 * math.pi * (t - t_p) / (t_p - t_pp))
+                prev_td[i] = last_td[i, 0]
+            last_td[i, foot] = t
+    return out
+
+
+def _step(cfg: "EntrainEnv", cb: CoupledBatch, eps: _Episodes, actions: np.ndarray):
+    """One step of P copies of the environment whose walkers are the batch ``cb``'s (copy p:
+    walkers p * N ...): actions (P, N, 4) of the agents still in (``eps.alive``). Returns
+    observations (P, N, N_OBS), rewards, terminations, truncations (P, N; meaningful where an
+    agent was in), and the walkers' clocks and statuses (P, N)."""
+    P, N = eps.alive.shape
+    b = cb.batch
+    alive = eps.alive.ravel()
+    was_running = b.statuses() == RUNNING
+    effort = np.empty(P * N)
+    _inputs(actions.reshape(P * N, 4), alive & was_running, eps.supraspinal.reshape(P * N, 12), effort)
+    x_before = b.states()[:, HIP_X]
+    cb.run(cfg.control_period)
+    eps.cycles += 1
+    phase = _touchdowns(b, eps)
+    Y, T, status = b.states(), b.times(), b.statuses()
+    obs = _observations(Y, b.contacts(), T, N, eps.last_td.reshape(P * N, 2))
+    term = np.empty(P * N, dtype=np.bool_)
+    r = _score(Y[:, HIP_X], status, N, x_before, effort, was_running, alive, phase.ravel(), cfg._weights,
+               cfg.control_period, cfg.terminate_on_fall == "all", term)
+    trunc = np.broadcast_to((eps.cycles >= cfg.max_cycles)[:, None], (P, N))
+    return obs.reshape(P, N, N_OBS), r.reshape(P, N), term.reshape(P, N), trunc, T.reshape(P, N), status.reshape(P, N)
+
+
+def _infos(walkers, T, status) -> list[dict]:
+    """Each walker's info: status ("ok", "fell", "diverged"), clock, and why it stopped."""
+    return [{"status": STATUS_NAMES[s], "t": float(t), **({"reason": w.trajectory.reason} if s != RUNNING else {})}
+            for w, t, s in zip(walkers, T, status)]
 
 
 class EntrainEnv(ParallelEnv):
@@ -138,6 +309,7 @@ class EntrainEnv(ParallelEnv):
         self.base_starts = list(starts) if starts else [Start(x=-0.4 * i) for i in range(n_walkers)]
         self.randomize = None if randomize is None else {**DEFAULT_RANDOMIZE, **randomize}
         self.weights = {**DEFAULT_REWARDS, **(reward_weights or {})}
+        self._weights = np.array([float(self.weights[k]) for k in REWARD_ORDER])
         self.terminate_on_fall = terminate_on_fall
         self.render_mode, self.rerun_path = render_mode, rerun_path
         self.metadata = {**self.metadata, "render_fps": round(1.0 / control_period)}  # one frame per step
@@ -155,6 +327,12 @@ class EntrainEnv(ParallelEnv):
         self.state_space = spaces.Box(np.tile(OBS_LOW, n_walkers), np.tile(OBS_HIGH, n_walkers), dtype=np.float32)
         self._rng = np.random.default_rng()
         self.system: CoupledSystem | None = None
+        self._eps, self._row = _Episodes.new(1, n_walkers), 0  # a vector environment gives each pair a row of its own
+
+    @property
+    def cycles(self) -> int:
+        """Steps taken in this episode."""
+        return int(self._eps.cycles[self._row])
 
     def observation_space(self, agent):
         return self._obs_space
@@ -189,58 +367,19 @@ class EntrainEnv(ParallelEnv):
                 params[i] = p
                 x = 0.0 if i == 0 else starts[i].x + self._rng.uniform(*r["x_offset"])
                 starts[i] = replace(starts[i], x=x, spread=self._rng.uniform(*r["spread"]))
-        walkers = [Walker(p, start=s, dt=self.dt, record_interval=self.control_period, name=a)
+        walkers = [Walker(p, FLOOR, s, dt=self.dt, record_interval=self.control_period, name=a)
                    for p, s, a in zip(params, starts, self.possible_agents)]
+        self._eps.start(self._row)
+        for w, s in zip(walkers, self._eps.supraspinal[self._row]):
+            w.supraspinal = s  # the episode's row: a step writes every walker's input at once
         self.system = CoupledSystem(walkers, self.coupling)
         self.agents = list(self.possible_agents)
-        self.cycles = 0
         self.episode += 1
         self._recorded = False
-        n = self.n_walkers
-        self._ep = _Episode(np.full((n, 2), -1e9), np.full(n, np.nan), np.zeros(n, dtype=int))
         obs = self._observe()
         return {a: obs[i] for i, a in enumerate(self.agents)}, {a: {} for a in self.agents}
 
     def step(self, actions):
-        prepared = self._prepare(actions)
-        self.system.run(self.control_period)
-        return self._outcome(*prepared)
-
-    def _apply_actions(self, actions):
-        """Write each agent's action into its walker's supraspinal input; returns |action|²."""
-        walkers = self.system.walkers
-        effort = np.zeros(self.n_walkers)
-        for i, w in enumerate(walkers):
-            a = actions.get(self.possible_agents[i])
-            w.supraspinal[:] = 0.0
-            if a is None or not w.running:
-                continue
-            if np.size(a) != 4:
-                raise ValueError(f"action of {self.possible_agents[i]} must be 4 numbers (hip, knee, ankle, "
-                                 f"turn), got {np.size(a)}")
-            try:
-                a = np.asarray(a, dtype=float)
-            except (TypeError, ValueError):
-                raise ValueError(f"action of {self.possible_agents[i]} must be 4 numbers, got {a!r}") from None
-            if not np.isfinite(a).all():
-                raise ValueError(f"action of {self.possible_agents[i]} must be finite, got {a.ravel().tolist()}")
-            hip, knee, ankle, turn = (min(max(float(v), ACT_BOUND[0]), ACT_BOUND[1]) for v in np.ravel(a))
-            s = w.supraspinal
-            s[0:4] = hip
-            s[4:8] = knee
-            s[8:12] = ankle
-            if turn >= 0:  # extensor of the right hip, flexor of the left
-                s[1] += turn
-                s[2] += turn
-            else:
-                s[3] -= turn
-                s[0] -= turn
-            effort[i] = hip * hip + knee * knee + ankle * ankle + turn * turn
-        return effort
-
-    def _prepare(self, actions):
-        """The part of ``step`` before the physics: the actions as supraspinal inputs. Returns
-        what ``_outcome`` needs (a vector environment runs many pairs' physics in between)."""
         if not self.agents:
             raise RuntimeError("step() called on a finished episode; call reset()")
         if not isinstance(actions, dict):
@@ -248,90 +387,32 @@ class EntrainEnv(ParallelEnv):
         unknown = [a for a in actions if a not in self.possible_agents]
         if unknown:
             raise ValueError(f"actions: unknown agent {unknown[0]!r}; agents are {self.possible_agents}")
-        walkers = self.system.walkers
-        x_before = np.array([w.state.y[HIP_X] for w in walkers])
-        effort = self._apply_actions(actions)
-        return x_before, effort, [w.running for w in walkers]
-
-    def _outcome(self, x_before, effort, was_running):
-        """The part of ``step`` after the physics: observations, rewards, ends."""
-        walkers = self.system.walkers
-        self.cycles += 1
-        phase_reward = self._touchdowns()
-        obs = self._observe()
-        T = self.control_period
-        rewards, terminations, truncations, infos = {}, {}, {}, {}
-        any_fell = False
-        for agent in self.agents:
-            i = self.possible_agents.index(agent)
-            w = walkers[i]
-            partner = walkers[(i + 1) % self.n_walkers]
-            fell = was_running[i] and not w.running
-            any_fell |= not w.running
-            r = (self.weights["progress"] * (w.state.y[0] - x_before[i])
-                 - self.weights["abreast"] * abs(partner.state.y[0] - w.state.y[0]) * T
-                 + self.weights["phase"] * phase_reward[i]
-                 + (self.weights["alive"] * T if w.running else 0.0)
-                 - self.weights["effort"] * effort[i] * T
-                 - (self.weights["fall"] if fell else 0.0))
-            rewards[agent] = float(r)
-            terminations[agent] = not w.running
-            truncations[agent] = self.cycles >= self.max_cycles
-            infos[agent] = {"status": w.trajectory.status, "t": w.state.t,
-                            **({"reason": w.trajectory.reason} if not w.running else {})}
-        if any_fell and self.terminate_on_fall == "all":
-            terminations = {a: True for a in terminations}
-        observations = {a: obs[self.possible_agents.index(a)] for a in self.agents}
-        self.agents = [a for a in self.agents if not (terminations[a] or truncations[a])]
+        A = np.zeros((1, self.n_walkers, 4))
+        for i, agent in enumerate(self.possible_agents):
+            a = actions.get(agent)
+            if a is not None and self.system.walkers[i].running:
+                A[0, i] = _checked_action(agent, a)
+        alive = self._eps.alive[self._row].copy()
+        obs, r, term, trunc, T, status = _step(self, self.system.batch(), self._eps, A)
+        agents = [a for a, live in zip(self.possible_agents, alive) if live]
+        idx = [i for i, live in enumerate(alive) if live]
+        infos = _infos([self.system.walkers[i] for i in idx], T[0, idx], status[0, idx])
+        observations = {a: obs[0, i] for a, i in zip(agents, idx)}
+        rewards = {a: float(r[0, i]) for a, i in zip(agents, idx)}
+        terminations = {a: bool(term[0, i]) for a, i in zip(agents, idx)}
+        truncations = {a: bool(trunc[0, i]) for a, i in zip(agents, idx)}
+        self._eps.alive[self._row, idx] = [not (terminations[a] or truncations[a]) for a in agents]
+        self.agents = [a for a in agents if not (terminations[a] or truncations[a])]
         if not self.agents:
             self._write_recording()
-        return observations, rewards, terminations, truncations, infos
-
-    # --- observations, rewards ----------------------------------------------------------------
-    def _touchdowns(self):
-        """Update touchdown times from new events; the phase reward of each walker's new right
-        touchdowns: cos of its phase within the partner's current stride."""
-        out = np.zeros(self.n_walkers)
-        ep = self._ep
-        for i, w in enumerate(self.system.walkers):
-            ev = w.trajectory.event_rows
-            new = ev[ep.n_events[i]:]
-            ep.n_events[i] = len(ev)
-            for t, foot, kind in new[:, :3]:
-                if kind != 1.0:
-                    continue
-                foot = int(foot)
-                if foot == 0:
-                    j = (i + 1) % self.n_walkers
-                    t_p, t_pp = ep.last_td[j, 0], ep.prev_td[j]
-                    if t_pp == t_pp and t_p > 0:  # partner's stride known
-                        out[i] += math.cos(2 * math.pi * (t - t_p) / (t_p - t_pp))
-                    ep.prev_td[i] = ep.last_td[i, 0]
-                ep.last_td[i, foot] = t
-        return out
+        return observations, rewards, terminations, truncations, dict(zip(agents, infos))
 
     def _observe(self):
+        """Observations (N, N_OBS) now, from the walkers' states."""
         walkers = self.system.walkers
-        out = np.empty((self.n_walkers, N_OBS), dtype=np.float32)
-        for i, w in enumerate(walkers):
-            p = walkers[(i + 1) % self.n_walkers]
-            y, yp = w.state.y, p.state.y
-            t = w.state.t
-            o = out[i]
-            o[0:4] = y[ANGLE_SLOTS] - math.pi / 2
-            o[4:8] = y[ANGLE_RATE_SLOTS]
-            o[8:10] = w.state.active
-            o[10:22] = np.maximum(y[U_SLOTS], 0.0)
-            o[22] = y[HIP_Y] - w.terrain.height(y[HIP_X])
-            o[23:25] = y[HIP_RATE_SLOTS]
-            o[25:27] = yp[HIP_SLOTS] - y[HIP_SLOTS]
-            o[27:29] = yp[HIP_RATE_SLOTS] - y[HIP_RATE_SLOTS]
-            o[29:31] = p.state.active
-            o[31:33] = np.minimum(t - self._ep.last_td[(i + 1) % self.n_walkers], 5.0)
-        if not np.isfinite(out).all():  # a diverged walker: report zeros, not NaN
-            np.nan_to_num(out, copy=False, nan=0.0)
-        np.clip(out, OBS_LOW, OBS_HIGH, out=out)
-        return out
+        states = [w.state for w in walkers]
+        return _observations(np.array([s.y for s in states]), np.array([s.active for s in states], dtype=float),
+                             np.array([s.t for s in states]), self.n_walkers, self._eps.last_td[self._row])
 
     def state(self):
         return self._observe().ravel()
@@ -404,6 +485,19 @@ def render_rgb(walkers, width=640, height=240) -> np.ndarray:
                     if 0 <= px < width and 0 <= py < height:
                         img[max(0, py - 1):py + 2, max(0, px - 1):px + 2] = c
     return img
+
+
+def _checked_action(agent: str, a) -> np.ndarray:
+    """An agent's action as 4 finite floats, or a ValueError naming the agent."""
+    if np.size(a) != 4:
+        raise ValueError(f"action of {agent} must be 4 numbers (hip, knee, ankle, turn), got {np.size(a)}")
+    try:
+        a = np.asarray(a, dtype=float).ravel()
+    except (TypeError, ValueError):
+        raise ValueError(f"action of {agent} must be 4 numbers, got {a!r}") from None
+    if not np.isfinite(a).all():
+        raise ValueError(f"action of {agent} must be finite, got {a.tolist()}")
+    return a
 
 
 def parallel_env(**kwargs) -> EntrainEnv:

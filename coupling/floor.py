@@ -14,7 +14,7 @@ from entrain.walkers.layout import LANES
 from entrain.walkers.trajectory import joined
 from entrain.walkers.walker import Walker
 
-from .system import CoupledSystem, Coupling, run_together
+from .system import CoupledSystem, Coupling
 
 
 class FloorSystem(CoupledSystem):
@@ -52,7 +52,7 @@ class FloorSystem(CoupledSystem):
         return rec[:, 0], rec[:, 1:1 + nd] @ phi, rec[:, 1 + nd:1 + 2 * nd] @ phi, rec[:, 1 + 2 * nd:] @ phi
 
     def floor_args(self, rows: int) -> floor_kernel.FloorArgs:
-        """The floor's kernel arrays for one call of ``rows`` record rows (``run_together``)."""
+        """The floor's kernel arrays for one call of ``rows`` record rows (``CoupledBatch``)."""
         n_lanes = -(-len(self.walkers) // LANES) * LANES
         return floor_kernel.floor_args(self.floor, self.floor_state, n_lanes, rows)
 
@@ -64,7 +64,7 @@ class FloorSystem(CoupledSystem):
         """Advance walkers and floor by ``duration`` s (the run ends early when every walker has
         stopped: the floor is not advanced alone)."""
         fallen = {w.name for w in self.walkers if w.trajectory.status == "fell"}
-        run_together([self], duration, progress, floor=self)
+        self.batch(floor=self).run(duration, progress)
         for w in self.walkers:
             if w.trajectory.status == "fell" and w.name not in fallen:
                 self._fall_reason(w)

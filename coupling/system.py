@@ -20,7 +20,7 @@ from entrain.walkers.fields import ParameterError, param
 from entrain.walkers.jitcache import drop_stale
 from entrain.walkers.layout import EV_FOOT, EV_KIND, EV_T, HIP_VX, HIP_X, IN_DRIVE, LANES, NNEURON, RUNNING, TOUCHDOWN
 from entrain.walkers.trajectory import joined
-from entrain.walkers.walker import Walker, run_lockstep
+from entrain.walkers.walker import Batch, Walker
 
 from . import rules
 from .graph import Edge, mutual
@@ -218,10 +218,14 @@ class CoupledSystem:
         self._last_td = np.full((len(names), 2), -1e9)
         self._vs = np.array([w.state.y[6] for w in self.walkers])
         self._signal_chunks = {n: [] for n in names}
+        self._owner: CoupledBatch | None = None  # the batch that holds the latest coupling state
+        self._own: CoupledBatch | None = None  # this system's own batch (kept across runs)
 
     @property
     def signals(self) -> dict:
         """Coupling signals per walker (chunks joined on first use: appending is O(1))."""
+        if self._owner is not None:
+            self._owner.sync()
         return {n: joined(chunks, 1 + NCSIG) for n, chunks in self._signal_chunks.items()}
 
     @property
@@ -229,46 +233,125 @@ class CoupledSystem:
         return [w.name for w in self.walkers]
 
     def run(self, duration: float, progress: Callable | None = None) -> None:
-        run_together([self], duration, progress)
+        self.batch().run(duration, progress)
+
+    def batch(self, floor=None) -> "CoupledBatch":
+        """This system's own batch, kept across runs (``floor``: see ``run_together``)."""
+        if self._own is None:
+            self._own = CoupledBatch([self], floor)
+        return self._own
+
+
+class CoupledBatch:
+    """Coupled systems (each its own walkers, edges and coupling state, e.g. the pairs of a
+    vector environment) as one batch kept across runs (``walkers.walker.Batch``): one kernel
+    call per chunk for all, with the coupling computed at every step (``simulate_coupled``).
+
+    Their couplings must have the same rules (edges and gains may differ); their walkers the
+    same dt, method, event location and sampling. ``floor``: a moving floor under all of them
+    (``floor.FloorSystem``: ``floor_args(rows)`` gives its kernel arrays for a call,
+    ``keep_floor_record`` takes them back), stepped with the walkers (``floor_kernel``).
+    The coupling signals are recorded across calls like the walkers' rows and copied out to
+    the systems on ``sync`` (reading ``signals`` or a walker's state or trajectory does it)."""
+
+    def __init__(self, systems: Sequence[CoupledSystem], floor=None):
+        self.systems = list(systems)
+        cp, targets = self.systems[0]._cp, self.systems[0]._targets
+        for s in self.systems[1:]:
+            if not (np.array_equal(s._cp, cp) and np.array_equal(s._targets, targets)):
+                raise ValueError("coupled systems run together must share their coupling rules")
+        self.cp, self.targets, self.floor = cp, targets, floor
+        self.first = np.cumsum([0] + [len(s.walkers) for s in self.systems])
+        self.edge_first = np.cumsum([0] + [len(s._listener) for s in self.systems])
+        self.listener = np.concatenate([s._listener + k for s, k in zip(self.systems, self.first)])
+        self.source = np.concatenate([s._source + k for s, k in zip(self.systems, self.first)])
+        self.pulse_gain = np.concatenate([s._pulse_gain for s in self.systems])
+        self.tonic_gain = np.concatenate([s._tonic_gain for s in self.systems])
+        self.offset = np.concatenate([s._offset for s in self.systems])
+        nw = int(self.first[-1])
+        self.last_td = np.zeros((nw, 2))
+        self.vs = np.zeros(nw)
+        self.CREC: np.ndarray | None = None
+        self.n_crec = np.zeros(nw, dtype=np.int64)
+        self.batch = Batch([w for s in self.systems for w in s.walkers], stepper=self)
+        for k, s in enumerate(self.systems):
+            self._take(k, s)
+
+    def _take(self, k: int, s: CoupledSystem) -> None:
+        """System k's coupling state (the latest: from the batch that had it) into the arrays."""
+        if s._owner is not None and s._owner is not self:
+            s._owner.sync()
+        a, b = self.first[k], self.first[k + 1]
+        self.last_td[a:b] = s._last_td
+        self.vs[a:b] = s._vs
+        s._owner = self
+
+    def replace(self, k: int, system: CoupledSystem) -> None:
+        """Put ``system`` in place k (same number of walkers and edges, same rules) instead of
+        the system there, which keeps its state and records."""
+        old = self.systems[k]
+        if (len(system.walkers), len(system._listener)) != (len(old.walkers), len(old._listener)) \
+                or not (np.array_equal(system._cp, self.cp) and np.array_equal(system._targets, self.targets)):
+            raise ValueError("a coupled system replaced in a batch must have the same walkers, edges and rules")
+        self.sync()
+        if old._owner is self:
+            old._owner = None
+        self.systems[k] = system
+        e0, e1, w0 = self.edge_first[k], self.edge_first[k + 1], self.first[k]
+        self.listener[e0:e1] = system._listener + w0
+        self.source[e0:e1] = system._source + w0
+        self.pulse_gain[e0:e1] = system._pulse_gain
+        self.tonic_gain[e0:e1] = system._tonic_gain
+        self.offset[e0:e1] = system._offset
+        for i, w in enumerate(system.walkers):
+            self.batch.replace(w0 + i, w)
+        self._take(k, system)
+
+    def run(self, duration: float, progress: Callable | None = None) -> "CoupledBatch":
+        for k, s in enumerate(self.systems):
+            if s._owner is not self:
+                self._take(k, s)
+        self.batch.run(duration, progress)
+        return self
+
+    def sync(self) -> None:
+        """Walkers' states and rows, and the coupling signals and state, copied out."""
+        self.batch.sync()
+
+    def close(self) -> None:
+        self.batch.close()
+        for s in self.systems:
+            if s._owner is self:
+                s._owner = None
+
+    # the batch's stepper -------------------------------------------------------------------
+    def __call__(self, opts, st, fl, rec, work):
+        rows = rec.rows.shape[2]
+        if self.CREC is None or self.CREC.shape[1] != rows:  # (the batch syncs before a new recorder)
+            self.CREC = np.empty((len(self.vs), rows, 1 + NCSIG))
+        fa = None if self.floor is None else self.floor.floor_args(rows)
+        simulate_coupled(opts, st, fl, rec, work, len(self.vs), self.listener, self.source, self.pulse_gain,
+                         self.tonic_gain, self.offset, self.targets, self.cp, self.last_td, self.vs, self.CREC,
+                         self.n_crec, fa)
+        if self.floor is not None:
+            self.floor.keep_floor_record(fa)
+
+    def flush(self) -> None:
+        """(Called by the batch's sync.) Coupling signals and state out to the systems."""
+        for k, s in enumerate(self.systems):
+            if s._owner is not self:
+                continue
+            a = self.first[k]
+            for i, chunks in enumerate(s._signal_chunks.values()):
+                if self.n_crec[a + i]:
+                    chunks.append(self.CREC[a + i, :self.n_crec[a + i]].copy())
+            s._last_td[:] = self.last_td[a:self.first[k + 1]]
+            s._vs[:] = self.vs[a:self.first[k + 1]]
+        self.n_crec[:] = 0
 
 
 def run_together(systems: Sequence[CoupledSystem], duration: float, progress: Callable | None = None,
                  floor=None) -> None:
-    """Advance several coupled systems (each its own walkers, edges and coupling state, e.g. the
-    pairs of a vector environment) by ``duration`` as one batch: one kernel call per chunk for
-    all. Their couplings must have the same rules (edges and gains may differ); their walkers the
-    same dt, method, event location and sampling. ``floor``: a moving floor under all of them
-    (``floor.FloorSystem``: ``floor_args(rows)`` gives its kernel arrays for a call,
-    ``keep_floor_record`` takes them back), stepped with the walkers (``floor_kernel``)."""
-    walkers = [w for s in systems for w in s.walkers]
-    cp, targets = systems[0]._cp, systems[0]._targets
-    for s in systems[1:]:
-        if not (np.array_equal(s._cp, cp) and np.array_equal(s._targets, targets)):
-            raise ValueError("coupled systems run together must share their coupling rules")
-    first = np.cumsum([0] + [len(s.walkers) for s in systems])
-    listener = np.concatenate([s._listener + k for s, k in zip(systems, first)])
-    source = np.concatenate([s._source + k for s, k in zip(systems, first)])
-    pulse_gain = np.concatenate([s._pulse_gain for s in systems])
-    tonic_gain = np.concatenate([s._tonic_gain for s in systems])
-    offset = np.concatenate([s._offset for s in systems])
-    last_td = np.concatenate([s._last_td for s in systems])
-    vs = np.concatenate([s._vs for s in systems])
-    chunks = [c for s in systems for c in s._signal_chunks.values()]
-    nw = len(walkers)
-
-    def stepper(opts, st, fl, rec, work):
-        CREC = np.empty((nw, rec.rows.shape[2], 1 + NCSIG))
-        n_crec = np.zeros(nw, dtype=np.int64)
-        fa = None if floor is None else floor.floor_args(rec.rows.shape[2])
-        simulate_coupled(opts, st, fl, rec, work, nw, listener, source, pulse_gain, tonic_gain, offset,
-                         targets, cp, last_td, vs, CREC, n_crec, fa)
-        if floor is not None:
-            floor.keep_floor_record(fa)
-        for i in range(nw):
-            if n_crec[i]:
-                chunks[i].append(CREC[i, :n_crec[i]])
-
-    run_lockstep(walkers, duration, progress, stepper=stepper)
-    for s, k in zip(systems, first):
-        s._last_td[:] = last_td[k:k + len(s.walkers)]
-        s._vs[:] = vs[k:k + len(s.walkers)]
+    """Advance several coupled systems by ``duration`` as one batch (``CoupledBatch``, made for
+    this run): one kernel call per chunk for all."""
+    CoupledBatch(systems, floor).run(duration, progress).close()

@@ -23,19 +23,23 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from .env import EntrainEnv, N_OBS
-from .system import run_together
+from .env import N_OBS, EntrainEnv, _Episodes, _infos, _step
+from .system import CoupledBatch
 
 
 class PairsVectorEnv(VectorEnv):
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP}
 
     def __init__(self, num_pairs: int = 1, **env_kwargs):
-        if not (isinstance(num_pairs, int) and num_pairs >= 1):
+        if isinstance(num_pairs, bool) or not (isinstance(num_pairs, int) and num_pairs >= 1):
             raise ValueError(f"num_pairs must be an integer >= 1, got {num_pairs!r}")
         if env_kwargs.get("n_walkers", 2) != 2:
             raise ValueError("the vector environment holds pairs: n_walkers must be 2")
         self.envs = [EntrainEnv(n_walkers=2, **env_kwargs) for _ in range(num_pairs)]
+        self._eps = _Episodes.new(num_pairs, 2)  # every pair's episode, a row each
+        for p, env in enumerate(self.envs):
+            env._eps, env._row = self._eps, p
+        self._batch: CoupledBatch | None = None  # all pairs' walkers: one batch, pairs replaced at their resets
         self.num_pairs = num_pairs
         self.num_envs = 2 * num_pairs
         e = self.envs[0]
@@ -45,14 +49,19 @@ class PairsVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
 
-    def _slots(self, p, per_agent: dict, fill):
-        return [per_agent.get(a, fill) for a in self.agents_per_pair]
+    def _reset_pair(self, p: int, seed=None, options=None) -> np.ndarray:
+        """Pair p's next episode; its first observations (2, N_OBS)."""
+        env = self.envs[p]
+        o, _ = env.reset(seed=seed, options=options)
+        if self._batch is not None:
+            self._batch.replace(p, env.system)
+        return np.stack([o[a] for a in self.agents_per_pair])
 
     def reset(self, *, seed=None, options=None):
-        obs = np.zeros((self.num_envs, N_OBS), dtype=np.float32)
-        for p, env in enumerate(self.envs):
-            o, _ = env.reset(seed=None if seed is None else seed + p, options=options)
-            obs[2 * p:2 * p + 2] = self._slots(p, o, np.zeros(N_OBS, dtype=np.float32))
+        self._batch = None
+        obs = np.concatenate([self._reset_pair(p, None if seed is None else seed + p, options)
+                              for p in range(self.num_pairs)])
+        self._batch = CoupledBatch([env.system for env in self.envs])
         return obs, {}
 
     def step(self, actions):
@@ -60,32 +69,38 @@ class PairsVectorEnv(VectorEnv):
         if actions.shape != (self.num_envs,) + self.single_action_space.shape:
             raise ValueError(f"actions must have shape {(self.num_envs,) + self.single_action_space.shape}, "
                              f"got {actions.shape}")
-        prepared = []
-        for p, env in enumerate(self.envs):
-            acts = {a: actions[2 * p + i] for i, a in enumerate(self.agents_per_pair) if a in env.agents}
-            prepared.append(env._prepare(acts))
-        run_together([env.system for env in self.envs], self.envs[0].control_period)
-        obs = np.zeros((self.num_envs, N_OBS), dtype=np.float32)
-        rewards = np.zeros(self.num_envs)
-        terms = np.ones(self.num_envs, dtype=bool)
-        truncs = np.zeros(self.num_envs, dtype=bool)
+        if self._batch is None:
+            raise RuntimeError("step() called before reset()")
+        if not np.isfinite(actions).all():
+            slot = int(np.flatnonzero(~np.isfinite(actions).all(axis=1))[0])
+            raise ValueError(f"actions of slot {slot} must be finite, got {actions[slot].tolist()}")
+        P = self.num_pairs
+        alive = self._eps.alive.copy()
+        obs, r, term, trunc, T, status = _step(self.envs[0], self._batch, self._eps,
+                                               actions.astype(float).reshape(P, 2, 4))
+        # slots of agents already out: zero observations and rewards, terminated
+        obs[~alive] = 0.0
+        rewards = np.where(alive, r, 0.0).ravel()
+        terms = np.where(alive, term, True).ravel()
+        truncs = np.where(alive, trunc, False).ravel()
+        obs = obs.reshape(self.num_envs, N_OBS)
+        self._eps.alive &= ~(term | trunc)
+        done = np.zeros(self.num_envs, dtype=bool)
         final_obs = np.full(self.num_envs, None, dtype=object)
         final_info = np.full(self.num_envs, None, dtype=object)
-        done = np.zeros(self.num_envs, dtype=bool)
-        zeros = np.zeros(N_OBS, dtype=np.float32)
-        for p, (env, prep) in enumerate(zip(self.envs, prepared)):
-            o, r, te, tr, inf = env._outcome(*prep)
+        for p in np.flatnonzero((alive != self._eps.alive).any(axis=1)):  # pairs with an agent just out
+            env = self.envs[p]
+            env.agents = [a for a, live in zip(self.agents_per_pair, self._eps.alive[p]) if live]
+            if env.agents:
+                continue
+            env._write_recording()  # the pair's episode is over: autoreset
             s = slice(2 * p, 2 * p + 2)
-            obs[s] = self._slots(p, o, zeros)
-            rewards[s] = self._slots(p, r, 0.0)
-            terms[s] = self._slots(p, te, True)
-            truncs[s] = self._slots(p, tr, False)
-            if not env.agents:  # the pair's episode is over: autoreset
-                done[s] = True
-                for i, a in enumerate(self.agents_per_pair):
-                    final_obs[2 * p + i], final_info[2 * p + i] = obs[2 * p + i].copy(), inf.get(a, {})
-                o, _ = env.reset()
-                obs[s] = self._slots(p, o, zeros)
+            done[s] = True
+            info = _infos(env.system.walkers, T[p], status[p])
+            for i in range(2):
+                final_obs[2 * p + i] = obs[2 * p + i].copy()
+                final_info[2 * p + i] = info[i] if alive[p, i] else {}
+            obs[s] = self._reset_pair(p)
         infos = {"final_obs": final_obs, "_final_obs": done, "final_info": final_info, "_final_info": done} \
             if done.any() else {}
         return obs, rewards, terms, truncs, infos

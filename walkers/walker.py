@@ -4,6 +4,7 @@ call per chunk, ``run_lockstep`` walkers that share a clock (one walker is a bat
 
 from __future__ import annotations
 
+import operator
 from typing import Callable, Sequence
 
 import numpy as np
@@ -52,14 +53,55 @@ class Walker:
         self.schedule = tuple(schedule)
         for ch in self.schedule:
             self.params.with_overrides(ch.set)  # fail now on an unknown parameter name
-        self.state: WalkerState = initial(self.params, self.terrain, self.start)
+        self._batch: Batch | None = None  # the batch whose lanes hold this walker's latest state
+        self._state: WalkerState = initial(self.params, self.terrain, self.start)
         # input from above the rhythm generator (e.g. an agent's action), added to the tonic
         # drive of each of the 12 neurons
         self.supraspinal = np.zeros(12)
         self._swing_sides: dict[int, str] = {}
-        self.status = RUNNING
-        self.trajectory = Trajectory(self.params, self.dt)
+        self._status = RUNNING
+        self._trajectory = Trajectory(self.params, self.dt)
         self._packed = (None, None)  # (params, packed vector) last used
+
+    # state, status and trajectory: up to date when read (a batch's lanes may hold the latest) ------
+    def _synced(self):
+        if self._batch is not None:
+            self._batch.sync()
+        return self
+
+    def _let_go(self):
+        """Before a change from outside: the batch's rows first, then the walker is its own."""
+        self._synced()._batch = None
+
+    @property
+    def state(self) -> WalkerState:
+        """State, contact anchors and clock now."""
+        return self._synced()._state
+
+    @state.setter
+    def state(self, value: WalkerState):
+        self._let_go()
+        self._state = value
+
+    @property
+    def status(self) -> int:
+        """RUNNING, FELL or DIVERGED (layout)."""
+        return self._status
+
+    @status.setter
+    def status(self, value: int):
+        self._let_go()
+        self._status = value
+
+    @property
+    def trajectory(self) -> Trajectory:
+        """Everything recorded so far."""
+        return self._synced()._trajectory
+
+    @trajectory.setter
+    def trajectory(self, value: Trajectory):
+        self._let_go()
+        self._trajectory = value
 
     # inputs in force at time t ---------------------------------------------------------------
     def params_at(self, t: float) -> WalkerParams:
@@ -110,7 +152,7 @@ class Walker:
 
     @property
     def running(self) -> bool:
-        return self.status == RUNNING
+        return self._status == RUNNING
 
     def run(self, duration: float, progress: Callable | None = None) -> Trajectory:
         """Advance by ``duration`` seconds (or until a fall) and return the whole trajectory."""
@@ -142,7 +184,7 @@ def run_batch(walkers: Sequence[Walker], duration: float, progress: Callable | N
     for w in walkers:
         groups.setdefault((w.dt, w.method, w.locate_events, w.record_every), []).append(w)
     for group in groups.values():
-        _run(group, duration, progress, chunk, threads, shared_cuts=False, stepper=None)
+        Batch(group, threads=threads).run(duration, progress, chunk, shared_cuts=False).close()
 
 
 def run_lockstep(walkers: Sequence[Walker], duration: float, progress: Callable | None = None,
@@ -156,9 +198,7 @@ def run_lockstep(walkers: Sequence[Walker], duration: float, progress: Callable 
     coupling inputs at every step (it must advance every lane to its end, as simulate does).
     Walkers that have stopped stay in the arrays with their status, so that indices are stable.
     """
-    for attr in ("dt", "method", "locate_events", "record_every"):
-        _same(walkers, attr)
-    _run(walkers, duration, progress, chunk, threads, shared_cuts=True, stepper=stepper)
+    Batch(walkers, stepper, threads).run(duration, progress, chunk).close()
 
 
 def _floors(walkers):
@@ -186,87 +226,244 @@ def _cuts(w: Walker, start: int, end: int, per_chunk: int) -> list[int]:
     return sorted(c for c in cuts if start < c <= end)
 
 
-def _run(walkers, duration, progress, chunk, threads, shared_cuts, stepper):
-    if not duration >= 0:
-        raise ParameterError(f"parameter duration must be >= 0, got {duration!r}")
-    w0 = walkers[0]
-    dt, every = w0.dt, w0.record_every
-    opts = Options(dt, METHODS[w0.method], w0.locate_events, every)
-    nw = len(walkers)
-    nb = -(-nw // LANES)
-    y = np.zeros((nb, NSTATE * LANES))
-    x = np.zeros((nb, NIN * LANES))
-    status = np.full((nb, LANES), batch.PADDING, dtype=np.int64)
-    step = np.zeros((nb, LANES), dtype=np.int64)
-    end = np.zeros((nb, LANES), dtype=np.int64)
-    fall = np.zeros((nb, LANES))
-    # the same arrays as (block, row, lane), for filling and reading lanes from Python
-    Y3, X3 = y.reshape(nb, NSTATE, LANES), x.reshape(nb, NIN, LANES)
-    index, code, tp, px, py, offset = _floors(walkers)
-    lane_floor = np.zeros((nb, LANES), dtype=np.int64)
-    lane_floor.ravel()[:nw] = index
-    floors = Floors(lane_floor, code, tp, px, py, offset)
-    work = batch.new_work(nb)
-    st = State(y, x, status, step, end, fall)
-    per_chunk = max(1, int(round(chunk / dt)))
-    start = [int(round(w.state.t / dt)) for w in walkers]
-    stop = [s + int(round(duration / dt)) for s in start]
-    if shared_cuts:  # every walker's cuts, counted from each one's own start (clocks may differ)
-        offsets = sorted(set().union(*({c - s for c in _cuts(w, s, e, per_chunk)}
-                                       for w, s, e in zip(walkers, start, stop))))
-        cuts = [[s + o for o in offsets] for s in start]
-    else:
-        cuts = [_cuts(w, s, e, per_chunk) for w, s, e in zip(walkers, start, stop)]
-    nxt = [0] * nw  # index of each walker's next cut
-    lanes = [divmod(i, LANES) for i in range(nw)]
+SHORT_CALL_ROWS = 64  # a run needing fewer record rows than this keeps the recorder for many runs
 
-    def load(i, w):  # a walker's state and its inputs in force from its current step on
-        b, l = lanes[i]
-        Y3[b, :, l] = w.state.y
-        X3[b, IN_ANC:IN_ANC + 4, l] = w.state.anchors
-        X3[b, IN_ACT:IN_ACT + 2, l] = w.state.active
+
+class Batch:
+    """Walkers as the lanes of one batch, kept across runs: the engine's arrays (state, lane
+    inputs, floors, scratch rows, recorder) are allocated once, so that a short run (an
+    environment step: 40 RK4 steps) costs the kernel call and little else.
+
+    The lanes hold the walkers' latest state. Each walker's ``state`` and ``trajectory`` are
+    brought up to date when they are read (``sync``: the lanes and the recorded rows are copied
+    out), so a sequence of runs copies nothing until someone looks. A walker that was run or
+    given a new state elsewhere meanwhile is reloaded at the next run. ``stepper``: see
+    ``run_lockstep``; if it has a ``flush()`` method, ``sync`` calls it (it may keep its own
+    rows across calls, as many as the recorder's).
+    """
+
+    def __init__(self, walkers: Sequence[Walker], stepper: Callable | None = None, threads: bool | None = None):
+        for attr in ("dt", "method", "locate_events", "record_every"):
+            _same(walkers, attr)
+        self.walkers = list(walkers)
+        w0 = self.walkers[0]
+        self.dt, self.every = w0.dt, w0.record_every
+        self.opts = Options(w0.dt, METHODS[w0.method], w0.locate_events, w0.record_every)
+        nw = len(self.walkers)
+        nb = -(-nw // LANES)
+        self.st = State(np.zeros((nb, NSTATE * LANES)), np.zeros((nb, NIN * LANES)),
+                        np.full((nb, LANES), batch.PADDING, dtype=np.int64), np.zeros((nb, LANES), dtype=np.int64),
+                        np.zeros((nb, LANES), dtype=np.int64), np.zeros((nb, LANES)))
+        # the same arrays as (block, row, lane), for filling and reading lanes from Python
+        self.Y3, self.X3 = self.st.y.reshape(nb, NSTATE, LANES), self.st.x.reshape(nb, NIN, LANES)
+        self.block, self.lane = np.divmod(np.arange(nw), LANES)
+        self.work = batch.new_work(nb)
+        self.rec: Recorder | None = None
+        self.stepper = stepper
+        self._simulate = stepper or (batch.simulate_threads if (threads if threads is not None else nb > 1)
+                                     else batch.simulate)
+        self._pending = False  # lanes or recorded rows not yet copied out to the walkers
+        self._params = [None] * nw  # the WalkerParams whose packed vector is in each lane
+        self._u0 = np.zeros(nw)  # u0 of those parameters (the drive is u0 + supraspinal)
+        self._ev_base = np.zeros(nw, dtype=np.int64)  # events in a walker's trajectory before the recorder's
+        self._terrains: list = [None] * nw
+        self.floors: Floors | None = None
+        for i, w in enumerate(self.walkers):
+            self._take(i, w)
+
+    # --- lanes ----------------------------------------------------------------------------
+    def _take(self, i: int, w: Walker) -> None:
+        """Load walker w, as it is now, into lane i (its latest state is then the lane's)."""
+        if w._batch is not None and w._batch is not self:
+            w._batch.sync()
+        b, l = self.block[i], self.lane[i]
+        s = w._state
+        self.Y3[b, :, l] = s.y
+        self.X3[b, :, l] = 0.0
+        self.X3[b, IN_ANC:IN_ANC + 4, l] = s.anchors
+        self.X3[b, IN_ACT:IN_ACT + 2, l] = s.active
+        self.st.status[b, l], self.st.step[b, l] = w._status, int(round(s.t / self.dt))
+        self._params[i] = None
+        self._ev_base[i] = len(w._trajectory.event_rows)
+        w._batch = self
+
+    def replace(self, i: int, w: Walker) -> None:
+        """Put walker w in lane i instead of the walker there (which keeps its state and rows)."""
+        self.sync()
+        old = self.walkers[i]
+        if old._batch is self:
+            old._batch = None
+        self.walkers[i] = w
+        self._take(i, w)
+
+    def _load_inputs(self, i: int, w: Walker) -> None:
+        """A walker's inputs in force from its lane's current step on."""
+        b, l = self.block[i], self.lane[i]
         # inputs are read at the middle of the call's first step: an input that starts or ends
         # between grid points then acts on exactly the steps its rounded times (the cuts) bound
-        t_in = (step[b, l] + 0.5) * dt
+        t_in = (self.st.step[b, l] + 0.5) * self.dt
+        X3 = self.X3
         X3[b, IN_P:IN_P + NPARAM, l] = w.packed_params_at(t_in)
         X3[b, IN_DRIVE:IN_DRIVE + 12, l] = w.drive_at(t_in)
         X3[b, IN_EXT:IN_EXT + 10, l] = w.ext_at(t_in)
+        self._params[i] = w.params if not w.schedule else None
+        self._u0[i] = w.params.u0
 
-    todo = []
-    for i, w in enumerate(walkers):
-        b, l = lanes[i]
-        status[b, l], step[b, l], fall[b, l] = w.status, start[i], w.fall_height
-        if w.running and cuts[i]:
-            end[b, l] = cuts[i][0]
-            load(i, w)
-            todo.append(i)
-    simulate = stepper or (batch.simulate_threads if (threads if threads is not None else nb > 1)
-                           else batch.simulate)
-    while todo:
-        n_steps = max(end[lanes[i]] - step[lanes[i]] for i in todo)
-        rec = Recorder(np.empty((nb, LANES, int(64 * n_steps * dt) + 64, NEVCOL)), np.zeros((nb, LANES), dtype=np.int64),
-                       np.empty((nb, LANES, n_steps // every + 2, NRECCOL)), np.zeros((nb, LANES), dtype=np.int64))
-        simulate(opts, st, floors, rec, work)
-        still = []
-        for i in todo:
-            w, (b, l) = walkers[i], lanes[i]
-            w.trajectory.append(rec.rows[b, l, :rec.n_rows[b, l]].copy(), rec.events[b, l, :rec.n_events[b, l]].copy())
-            w.state = WalkerState(Y3[b, :, l].copy(), X3[b, IN_ANC:IN_ANC + 4, l].copy(),
-                                  X3[b, IN_ACT:IN_ACT + 2, l].astype(np.int64), float(step[b, l] * dt))
-            if status[b, l] != RUNNING:
-                _stop(w, int(status[b, l]), X3[b, :, l])
+    def _refresh(self, todo: np.ndarray) -> None:
+        """Before a run: the floors if a terrain changed, the fall heights, and the inputs of the
+        walkers about to run (``todo``): those with pushes or a schedule (or new parameters) in
+        full, the others' drive only (u0 + supraspinal: nothing else of theirs can change)."""
+        walkers, st = self.walkers, self.st
+        terrains = [w.terrain for w in walkers]
+        if any(map(operator.is_not, terrains, self._terrains)):
+            index, code, tp, px, py, offset = _floors(walkers)
+            lane_floor = np.zeros(st.status.shape, dtype=np.int64)
+            lane_floor.ravel()[:len(index)] = index
+            self.floors = Floors(lane_floor, code, tp, px, py, offset)
+            self._terrains = terrains
+        st.fall.ravel()[:len(walkers)] = [w.fall_height for w in walkers]
+        params = self._params
+        full = [i for i in todo.tolist() if walkers[i].pushes or params[i] is not walkers[i].params]
+        for i in full:
+            self._load_inputs(i, walkers[i])
+        drive = np.setdiff1d(todo, full, assume_unique=True) if full else todo
+        if len(drive):
+            self.X3[self.block[drive], IN_DRIVE:IN_DRIVE + 12, self.lane[drive]] = (
+                self._u0[drive, None] + np.array([walkers[i].supraspinal for i in drive.tolist()]))
+
+    def _room(self, n_steps: int) -> None:
+        """A recorder with room for a kernel call of n_steps (emptied into the walkers, or
+        larger, when it has not)."""
+        rows = n_steps // self.every + 2
+        events = int(64 * n_steps * self.dt) + 64
+        rec = self.rec
+        if rec is not None and rec.rows.shape[2] >= rows and rec.events.shape[2] >= events:
+            if rec.n_rows.max() + rows <= rec.rows.shape[2] and rec.n_events.max() + events <= rec.events.shape[2]:
+                return
+            self.sync()
+            return
+        self.sync()
+        if rows < SHORT_CALL_ROWS:
+            rows, events = 4 * SHORT_CALL_ROWS, 4 * events
+        nb = self.st.y.shape[0]
+        self.rec = Recorder(np.empty((nb, LANES, events, NEVCOL)), np.zeros((nb, LANES), dtype=np.int64),
+                            np.empty((nb, LANES, rows, NRECCOL)), np.zeros((nb, LANES), dtype=np.int64))
+
+    def sync(self) -> None:
+        """Copy the lanes and the recorded rows out to the walkers (states, trajectories) and
+        empty the recorder."""
+        if not self._pending:
+            return
+        self._pending = False
+        rec, Y3, X3, dt = self.rec, self.Y3, self.X3, self.dt
+        for i, w in enumerate(self.walkers):
+            if w._batch is not self:
                 continue
-            if step[b, l] == end[b, l]:  # at a cut: the next stretch, with its inputs
-                nxt[i] += 1
-                if nxt[i] == len(cuts[i]):
-                    continue
-                end[b, l] = cuts[i][nxt[i]]
-                load(i, w)
-            still.append(i)  # (or it paused with a full event buffer: continue as it is)
-        todo = still
-        if progress is not None:
-            t_now = min((step[lanes[i]] for i in todo), default=max(stop)) * dt
-            progress(t_now, max(stop) * dt)
+            b, l = self.block[i], self.lane[i]
+            n_rows, n_ev = rec.n_rows[b, l], rec.n_events[b, l]
+            if n_rows or n_ev:
+                w._trajectory.append(rec.rows[b, l, :n_rows].copy(), rec.events[b, l, :n_ev].copy())
+            self._ev_base[i] += n_ev
+            w._state = WalkerState(Y3[b, :, l].copy(), X3[b, IN_ANC:IN_ANC + 4, l].copy(),
+                                   X3[b, IN_ACT:IN_ACT + 2, l].astype(np.int64), float(self.st.step[b, l] * dt))
+        rec.n_rows[:] = 0
+        rec.n_events[:] = 0
+        flush = getattr(self.stepper, "flush", None)
+        if flush is not None:
+            flush()
+
+    def close(self) -> "Batch":
+        """Sync and let the walkers go (a batch made for one run)."""
+        self.sync()
+        for w in self.walkers:
+            if w._batch is self:
+                w._batch = None
+        return self
+
+    # --- reading lanes ----------------------------------------------------------------------
+    def event_count(self) -> np.ndarray:
+        """Each walker's number of events so far (in its trajectory and in the recorder)."""
+        n = self._ev_base.copy()
+        if self.rec is not None:
+            n += self.rec.n_events[self.block, self.lane]
+        return n
+
+    def events_since(self, i: int, k: int) -> np.ndarray:
+        """Walker i's events from its k-th on (rows as in ``Trajectory.event_rows``)."""
+        b, l = self.block[i], self.lane[i]
+        base = self._ev_base[i]
+        n = 0 if self.rec is None else self.rec.n_events[b, l]
+        if k >= base:
+            return self.rec.events[b, l, k - base:n] if n else np.zeros((0, NEVCOL))
+        return np.concatenate([self.walkers[i].trajectory.event_rows[k:], self.rec.events[b, l, :n]])
+
+    def states(self) -> np.ndarray:
+        """(walkers, NSTATE): every walker's state now (a copy)."""
+        return self.Y3.transpose(0, 2, 1).reshape(-1, NSTATE)[:len(self.walkers)].copy()
+
+    def contacts(self) -> np.ndarray:
+        """(walkers, 2): every walker's contact flags now (1.0: foot on the floor)."""
+        return self.X3[self.block, IN_ACT:IN_ACT + 2, self.lane]
+
+    def times(self) -> np.ndarray:
+        """(walkers,): every walker's clock (s)."""
+        return self.st.step[self.block, self.lane] * self.dt
+
+    def statuses(self) -> np.ndarray:
+        return self.st.status[self.block, self.lane]
+
+    # --- running ------------------------------------------------------------------------------
+    def run(self, duration: float, progress: Callable | None = None, chunk: float = 1.0,
+            shared_cuts: bool = True) -> "Batch":
+        """Advance every running walker by ``duration`` (see ``run_batch``: shared_cuts=False,
+        and ``run_lockstep``: shared_cuts=True)."""
+        if not duration >= 0:
+            raise ParameterError(f"parameter duration must be >= 0, got {duration!r}")
+        walkers, dt, st = self.walkers, self.dt, self.st
+        nw = len(walkers)
+        for i in [i for i, w in enumerate(walkers) if w._batch is not self]:
+            self._take(i, walkers[i])
+        # walker i is lane i of the flat arrays (block i // LANES, lane i % LANES)
+        status, step, end = st.status.ravel()[:nw], st.step.ravel()[:nw], st.end.ravel()[:nw]
+        per_chunk = max(1, int(round(chunk / dt)))
+        n = int(round(duration / dt))
+        start = step.copy()
+        # each walker's cuts, as offsets from its start
+        if not any(w.pushes or w.schedule for w in walkers):  # every walker: every chunk, and the end
+            offsets = [[*range(per_chunk, n, per_chunk), n] if n > 0 else []] * nw
+        elif shared_cuts:  # every walker's cuts, counted from each one's own start (clocks may differ)
+            stop = start + n
+            offsets = [sorted(set().union(*({c - s for c in _cuts(w, s, e, per_chunk)}
+                                            for w, s, e in zip(walkers, start.tolist(), stop.tolist()))))] * nw
+        else:
+            offsets = [[c - s for c in _cuts(w, s, s + n, per_chunk)] for w, s in zip(walkers, start.tolist())]
+        n_cuts = np.array([len(o) for o in offsets])
+        nxt = np.zeros(nw, dtype=np.int64)  # index of each walker's next cut
+        todo = np.flatnonzero((status == RUNNING) & (n_cuts > 0))
+        self._refresh(todo)
+        end[todo] = start[todo] + [offsets[i][0] for i in todo.tolist()]
+        while len(todo):
+            self._room(int((end[todo] - step[todo]).max()))
+            self._simulate(self.opts, st, self.floors, self.rec, self.work)
+            self._pending = True
+            down = todo[status[todo] != RUNNING]
+            if len(down):
+                self.sync()
+                for i in down.tolist():
+                    b, l = self.block[i], self.lane[i]
+                    _stop(walkers[i], int(st.status[b, l]), self.X3[b, :, l])
+                todo = todo[status[todo] == RUNNING]
+            at_cut = todo[step[todo] == end[todo]]  # the others paused with a full event buffer: on as they are
+            if len(at_cut):
+                nxt[at_cut] += 1
+                todo = todo[nxt[todo] < n_cuts[todo]]
+                for i in at_cut[nxt[at_cut] < n_cuts[at_cut]].tolist():  # the next stretch, with its inputs
+                    end[i] = start[i] + offsets[i][nxt[i]]
+                    self._load_inputs(i, walkers[i])
+            if progress is not None:
+                t_end = (start + n).max() * dt
+                progress(step[todo].min() * dt if len(todo) else t_end, t_end)
+        return self
 
 
 def record_row(t, y, x_lane) -> np.ndarray:
@@ -280,14 +477,14 @@ def record_row(t, y, x_lane) -> np.ndarray:
 
 def _stop(w: Walker, status: int, x_lane):
     """Mark a walker as fallen or diverged, with the time and the reason, keeping its last state."""
-    w.status = status
-    tr = w.trajectory
-    t = w.state.t  # the kernel stops a walker right after the step that ended its run
-    tr.append(record_row(t, w.state.y, x_lane)[None, :], np.zeros((0, NEVCOL)))
+    w._status = status
+    tr = w._trajectory
+    t = w._state.t  # the kernel stops a walker right after the step that ended its run
+    tr.append(record_row(t, w._state.y, x_lane)[None, :], np.zeros((0, NEVCOL)))
     tr.fall_time = t
     if status == DIVERGED:
         tr.status, tr.reason = "diverged", f"state became non-finite at t = {t:.4f} s"
     else:
-        h = w.state.y[1] - w.terrain.height(w.state.y[0])
+        h = w._state.y[1] - w.terrain.height(w._state.y[0])
         tr.status = "fell"
         tr.reason = f"hip {h:.3f} m above the floor (limit {w.fall_height} m) at t = {t:.4f} s"
