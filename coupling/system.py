@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from entrain.walkers import batch, floor_kernel, kernel, terrain, trig
 from entrain.walkers.fields import ParameterError, param
@@ -69,14 +69,14 @@ class Coupling:
 
 
 @njit(cache=True, error_model="numpy")
-def _coupling_inputs(dt, st, BASE, LAST_TD, VS, listener, source, pulse_gain, tonic_gain, offset,
+def _coupling_inputs(dt, st, w0, w1, e0, e1, BASE, LAST_TD, VS, listener, source, pulse_gain, tonic_gain, offset,
                      targets, cp, sig):
-    """Write every walker's drive for this step into its lane inputs: base u0, tonic adjustment
-    (clamped), pulses, at the walker's own time (coupled walkers share a clock; independent
-    groups in one batch need not). sig (N, NCSIG) receives the pulse input and the u0
-    adjustment. Walker w is lane w % LANES of block w // LANES."""
-    nw = BASE.shape[0]
-    for w in range(nw):
+    """Write the drive for this step of walkers w0..w1-1 (listeners of edges e0..e1-1) into
+    their lane inputs: base u0, tonic adjustment (clamped), pulses, at the walker's own time
+    (coupled walkers share a clock; independent groups in one batch need not). sig (N, NCSIG)
+    receives the pulse input and the u0 adjustment. Walker w is lane w % LANES of block
+    w // LANES."""
+    for w in range(w0, w1):
         b, l = w // LANES, w % LANES
         for i in range(NNEURON):
             st.x[b, (IN_DRIVE + i) * LANES + l] = BASE[w, i]
@@ -84,7 +84,7 @@ def _coupling_inputs(dt, st, BASE, LAST_TD, VS, listener, source, pulse_gain, to
         sig[w, 1] = 0.0
         sig[w, 2] = VS[w]
     if cp[C_TONIC_ON] != 0.0:
-        for e in range(listener.shape[0]):
+        for e in range(e0, e1):
             i, j = listener[e], source[e]
             if st.step[i // LANES, i % LANES] * dt < cp[C_START]:
                 continue
@@ -94,7 +94,7 @@ def _coupling_inputs(dt, st, BASE, LAST_TD, VS, listener, source, pulse_gain, to
             xj = st.y[j // LANES, HIP_X * LANES + j % LANES]
             sig[i, 1] += tonic_gain[e] * (cp[C_KX] * (xj - xi - offset[e]) + cp[C_KV] * (VS[j] - VS[i]))
         n_target = NNEURON if cp[C_TARGET_ALL] != 0.0 else 4
-        for w in range(nw):
+        for w in range(w0, w1):
             b, l = w // LANES, w % LANES
             t = st.step[b, l] * dt
             if t < cp[C_START]:
@@ -109,7 +109,7 @@ def _coupling_inputs(dt, st, BASE, LAST_TD, VS, listener, source, pulse_gain, to
             sig[w, 1] = u_adj  # the adjustment actually applied (after ramp and clamp)
     if cp[C_PULSE_ON] != 0.0:
         shape = RECT if cp[C_SHAPE] == 0.0 else 1
-        for e in range(listener.shape[0]):
+        for e in range(e0, e1):
             i, j = listener[e], source[e]
             b, l = i // LANES, i % LANES
             t = st.step[b, l] * dt
@@ -125,27 +125,21 @@ def _coupling_inputs(dt, st, BASE, LAST_TD, VS, listener, source, pulse_gain, to
 
 
 @njit(cache=True, error_model="numpy")
-def simulate_coupled(opts, st, fl, rec, work, nw, listener, source, pulse_gain, tonic_gain, offset,
-                     targets, cp, LAST_TD, VS, CREC, n_crec, floor=None):
-    """``batch.simulate`` for nw walkers with coupling: before each step every walker's drive
-    is computed from the partners' states; after it, touchdowns update LAST_TD (N, 2) and the
-    speed estimates VS (N,). CREC (N, rows, 1 + NCSIG) records time and the coupling signals on
-    the walkers' record steps. The drive rows hold the base drive on entry and are restored on
-    return. Stops early (all walkers after the same step) when an event buffer is nearly full."""
-    BASE = np.empty((nw, NNEURON))
-    for w in range(nw):
-        b, l = w // LANES, w % LANES
-        for i in range(NNEURON):
-            BASE[w, i] = st.x[b, (IN_DRIVE + i) * LANES + l]
-    sig = np.zeros((nw, NCSIG))
-    before = np.zeros(nw, dtype=np.int64)  # each walker's step and event count before the step
-    before_ev = np.zeros(nw, dtype=np.int64)
+def _run_coupled(opts, st, fl, rec, work, w0, w1, e0, e1, listener, source, pulse_gain, tonic_gain, offset,
+                 targets, cp, LAST_TD, VS, CREC, n_crec, BASE, sig, floor):
+    """The coupled loop of walkers w0..w1-1 (whole blocks; their coupling edges e0..e1-1 and
+    the sources these name are among them): until none is live, or an event buffer is nearly
+    full (all stop after the same step), every step: drives, coupling record, the step (of
+    their blocks, or of every walker and the floor), touchdowns and speed estimates."""
+    before = np.zeros(w1 - w0, dtype=np.int64)  # each walker's step and event count before the step
+    before_ev = np.zeros(w1 - w0, dtype=np.int64)
     alpha = opts.dt / cp[C_TAU_V] if cp[C_TAU_V] > 0.0 else 1.0
     solo = batch.new_solo()
     ev_cap = rec.events.shape[2] - batch.EVENT_MARGIN
+    b0, b1 = w0 // LANES, (w1 - 1) // LANES + 1
     while True:
         live = False
-        for w in range(nw):
+        for w in range(w0, w1):
             b, l = w // LANES, w % LANES
             if st.status[b, l] == RUNNING and st.step[b, l] < st.end[b, l]:
                 live = True
@@ -154,12 +148,12 @@ def simulate_coupled(opts, st, fl, rec, work, nw, listener, source, pulse_gain, 
                     break
         if not live:
             break
-        _coupling_inputs(opts.dt, st, BASE, LAST_TD, VS, listener, source, pulse_gain, tonic_gain, offset,
-                         targets, cp, sig)
-        for w in range(nw):
+        _coupling_inputs(opts.dt, st, w0, w1, e0, e1, BASE, LAST_TD, VS, listener, source, pulse_gain, tonic_gain,
+                         offset, targets, cp, sig)
+        for w in range(w0, w1):
             b, l = w // LANES, w % LANES
-            before[w] = st.step[b, l]
-            before_ev[w] = rec.n_events[b, l]
+            before[w - w0] = st.step[b, l]
+            before_ev[w - w0] = rec.n_events[b, l]
             if (st.status[b, l] == RUNNING and st.step[b, l] < st.end[b, l] and st.step[b, l] % opts.record_every == 0
                     and n_crec[w] < CREC.shape[1]):
                 CREC[w, n_crec[w], 0] = st.step[b, l] * opts.dt  # from the step count: the same whatever the chunking
@@ -167,22 +161,68 @@ def simulate_coupled(opts, st, fl, rec, work, nw, listener, source, pulse_gain, 
                     CREC[w, n_crec[w], 1 + c] = sig[w, c]
                 n_crec[w] += 1
         if floor is None:
-            for b in range(st.y.shape[0]):
+            for b in range(b0, b1):
                 batch.step_block(b, opts, st, fl, rec, work, solo)
         else:  # walkers and their moving floor in one step (floor_kernel.FloorArgs)
             floor_kernel.floor_step(opts, st, fl, rec, work, floor)
-        for w in range(nw):
+        for w in range(w0, w1):
             b, l = w // LANES, w % LANES
-            if st.step[b, l] == before[w]:
+            if st.step[b, l] == before[w - w0]:
                 continue  # not advanced (stopped, or at its end)
-            for e in range(before_ev[w], rec.n_events[b, l]):
+            for e in range(before_ev[w - w0], rec.n_events[b, l]):
                 if rec.events[b, l, e, EV_KIND] == TOUCHDOWN:
                     LAST_TD[w, int(rec.events[b, l, e, EV_FOOT])] = rec.events[b, l, e, EV_T]
             VS[w] += alpha * (st.y[b, HIP_VX * LANES + l] - VS[w])
+
+
+@njit(cache=True, error_model="numpy")
+def _base_drive(st, nw):
+    """The drive rows of nw walkers (N, NNEURON): the base drive the coupling adds to."""
+    BASE = np.empty((nw, NNEURON))
     for w in range(nw):
         b, l = w // LANES, w % LANES
         for i in range(NNEURON):
+            BASE[w, i] = st.x[b, (IN_DRIVE + i) * LANES + l]
+    return BASE
+
+
+@njit(cache=True, error_model="numpy")
+def _restore_drive(st, BASE):
+    for w in range(BASE.shape[0]):
+        b, l = w // LANES, w % LANES
+        for i in range(NNEURON):
             st.x[b, (IN_DRIVE + i) * LANES + l] = BASE[w, i]
+
+
+@njit(cache=True, error_model="numpy")
+def simulate_coupled(opts, st, fl, rec, work, nw, listener, source, pulse_gain, tonic_gain, offset,
+                     targets, cp, LAST_TD, VS, CREC, n_crec, floor=None):
+    """``batch.simulate`` for nw walkers with coupling: before each step every walker's drive
+    is computed from the partners' states; after it, touchdowns update LAST_TD (N, 2) and the
+    speed estimates VS (N,). CREC (N, rows, 1 + NCSIG) records time and the coupling signals on
+    the walkers' record steps. The drive rows hold the base drive on entry and are restored on
+    return. Stops early (all walkers after the same step) when an event buffer is nearly full."""
+    BASE = _base_drive(st, nw)
+    sig = np.zeros((nw, NCSIG))
+    _run_coupled(opts, st, fl, rec, work, 0, nw, 0, listener.shape[0], listener, source, pulse_gain, tonic_gain,
+                 offset, targets, cp, LAST_TD, VS, CREC, n_crec, BASE, sig, floor)
+    _restore_drive(st, BASE)
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def simulate_coupled_threads(opts, st, fl, rec, work, nw, block_edges, listener, source, pulse_gain, tonic_gain,
+                             offset, targets, cp, LAST_TD, VS, CREC, n_crec):
+    """``simulate_coupled`` with each block of lanes on a thread of its own (``prange``; count:
+    ``numba.set_num_threads``), for coupling that stays within blocks: the edges of block b are
+    block_edges[b]..block_edges[b + 1] - 1 and name only its walkers. The same numbers (a block
+    stops on its own when one of its event buffers is nearly full)."""
+    BASE = _base_drive(st, nw)
+    sig = np.zeros((nw, NCSIG))
+    for b in prange(st.y.shape[0]):
+        _run_coupled(opts, st, fl, rec, work, b * LANES, min(nw, (b + 1) * LANES), block_edges[b], block_edges[b + 1],
+                     listener, source, pulse_gain, tonic_gain, offset, targets, cp, LAST_TD, VS, CREC, n_crec, BASE,
+                     sig, None)
+    _restore_drive(st, BASE)
 
 
 class CoupledSystem:
@@ -252,9 +292,15 @@ class CoupledBatch:
     (``floor.FloorSystem``: ``floor_args(rows)`` gives its kernel arrays for a call,
     ``keep_floor_record`` takes them back), stepped with the walkers (``floor_kernel``).
     The coupling signals are recorded across calls like the walkers' rows and copied out to
-    the systems on ``sync`` (reading ``signals`` or a walker's state or trajectory does it)."""
+    the systems on ``sync`` (reading ``signals`` or a walker's state or trajectory does it).
 
-    def __init__(self, systems: Sequence[CoupledSystem], floor=None):
+    ``threads=True``: when every coupling edge stays within a block of LANES walkers (e.g.
+    pairs), run the blocks on numba's threads (``simulate_coupled_threads``): for idle cores;
+    on a machine whose cores are busy it is several times slower (a block waits for a
+    descheduled thread), so it is off by default.
+    """
+
+    def __init__(self, systems: Sequence[CoupledSystem], floor=None, threads: bool = False):
         self.systems = list(systems)
         cp, targets = self.systems[0]._cp, self.systems[0]._targets
         for s in self.systems[1:]:
@@ -269,6 +315,8 @@ class CoupledBatch:
         self.tonic_gain = np.concatenate([s._tonic_gain for s in self.systems])
         self.offset = np.concatenate([s._offset for s in self.systems])
         nw = int(self.first[-1])
+        self.threads = bool(threads)
+        self.block_edges = self._block_edges()
         self.last_td = np.zeros((nw, 2))
         self.vs = np.zeros(nw)
         self.CREC: np.ndarray | None = None
@@ -276,6 +324,19 @@ class CoupledBatch:
         self.batch = Batch([w for s in self.systems for w in s.walkers], stepper=self)
         for k, s in enumerate(self.systems):
             self._take(k, s)
+
+    def _block_edges(self):
+        """Where each block's edges begin (nb + 1), if threads were asked for and the blocks
+        can run on threads of their own: no floor, every edge within a block, edges in block
+        order (the order of a listener's edges is kept, and with it its sums); else None."""
+        nw = int(self.first[-1])
+        nb = -(-nw // LANES)
+        if not self.threads or self.floor is not None or nb < 2:
+            return None
+        lb, sb = self.listener // LANES, self.source // LANES
+        if np.any(lb != sb) or np.any(np.diff(lb) < 0):
+            return None
+        return np.searchsorted(lb, np.arange(nb + 1)).astype(np.int64)
 
     def _take(self, k: int, s: CoupledSystem) -> None:
         """System k's coupling state (the latest: from the batch that had it) into the arrays."""
@@ -300,6 +361,7 @@ class CoupledBatch:
         e0, e1, w0 = self.edge_first[k], self.edge_first[k + 1], self.first[k]
         self.listener[e0:e1] = system._listener + w0
         self.source[e0:e1] = system._source + w0
+        self.block_edges = self._block_edges()
         self.pulse_gain[e0:e1] = system._pulse_gain
         self.tonic_gain[e0:e1] = system._tonic_gain
         self.offset[e0:e1] = system._offset
@@ -329,6 +391,11 @@ class CoupledBatch:
         rows = rec.rows.shape[2]
         if self.CREC is None or self.CREC.shape[1] != rows:  # (the batch syncs before a new recorder)
             self.CREC = np.empty((len(self.vs), rows, 1 + NCSIG))
+        if self.block_edges is not None:
+            simulate_coupled_threads(
+                opts, st, fl, rec, work, len(self.vs), self.block_edges, self.listener, self.source, self.pulse_gain,
+                self.tonic_gain, self.offset, self.targets, self.cp, self.last_td, self.vs, self.CREC, self.n_crec)
+            return
         fa = None if self.floor is None else self.floor.floor_args(rows)
         simulate_coupled(opts, st, fl, rec, work, len(self.vs), self.listener, self.source, self.pulse_gain,
                          self.tonic_gain, self.offset, self.targets, self.cp, self.last_td, self.vs, self.CREC,

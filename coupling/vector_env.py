@@ -15,6 +15,11 @@ same-step mode, as SuperSuit): when a pair's episode ends, its slots return the 
 observation of the next episode and ``infos["final_obs"]`` / ``infos["final_info"]`` (masked
 by ``infos["_final_obs"]``) hold the last ones. An agent that is out while its pair runs on
 (``terminate_on_fall="agent"``) gets zero observations and rewards.
+
+Speed: one kernel call per step for all pairs, and observations, rewards and ends computed for
+all pairs at once (the single env's code, over arrays). The pairs' blocks of 16 walkers run
+one after the other; ``threads=True`` spreads them over numba's threads (faster on idle cores,
+much slower on busy ones: see docs/performance.md).
 """
 
 from __future__ import annotations
@@ -30,7 +35,7 @@ from .system import CoupledBatch
 class PairsVectorEnv(VectorEnv):
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP}
 
-    def __init__(self, num_pairs: int = 1, **env_kwargs):
+    def __init__(self, num_pairs: int = 1, threads: bool = False, **env_kwargs):
         if isinstance(num_pairs, bool) or not (isinstance(num_pairs, int) and num_pairs >= 1):
             raise ValueError(f"num_pairs must be an integer >= 1, got {num_pairs!r}")
         if env_kwargs.get("n_walkers", 2) != 2:
@@ -40,6 +45,7 @@ class PairsVectorEnv(VectorEnv):
         for p, env in enumerate(self.envs):
             env._eps, env._row = self._eps, p
         self._batch: CoupledBatch | None = None  # all pairs' walkers: one batch, pairs replaced at their resets
+        self.threads = bool(threads)
         self.num_pairs = num_pairs
         self.num_envs = 2 * num_pairs
         e = self.envs[0]
@@ -61,7 +67,7 @@ class PairsVectorEnv(VectorEnv):
         self._batch = None
         obs = np.concatenate([self._reset_pair(p, None if seed is None else seed + p, options)
                               for p in range(self.num_pairs)])
-        self._batch = CoupledBatch([env.system for env in self.envs])
+        self._batch = CoupledBatch([env.system for env in self.envs], threads=self.threads)
         return obs, {}
 
     def step(self, actions):

@@ -47,3 +47,49 @@ def test_vector_env_spaces_and_bad_input():
         venv.step(np.zeros((2, 4)))
     with pytest.raises(ValueError, match="num_pairs"):
         PairsVectorEnv(num_pairs=0)
+
+
+def test_threads_and_block_order_give_the_same_pairs_through_autoresets():
+    """Nine pairs fill two blocks of lanes: with the blocks on threads, the numbers are those of
+    the blocks in lockstep, and pair 8 (second block) is still the single env of seed + 8."""
+    kw = dict(max_cycles=25)
+    a, b = PairsVectorEnv(num_pairs=9, **kw), PairsVectorEnv(num_pairs=9, threads=True, **kw)
+    single = parallel_env(**kw)
+    oa, _ = a.reset(seed=3)
+    ob, _ = b.reset(seed=3)
+    o, _ = single.reset(seed=3 + 8)
+    np.testing.assert_array_equal(oa, ob)
+    rng = np.random.default_rng(1)
+    for _ in range(60):
+        actions = rng.uniform(-1, 1, (18, 4)).astype(np.float32)
+        ra, rb = a.step(actions), b.step(actions)
+        for x, y in zip(ra[:4], rb[:4]):
+            np.testing.assert_array_equal(x, y)
+        o, r, te, tr, _ = single.step({ag: actions[16 + i] for i, ag in enumerate(single.possible_agents)})
+        np.testing.assert_array_equal(ra[1][16:], [r[ag] for ag in single.possible_agents])
+        if not single.agents:
+            o, _ = single.reset()
+        np.testing.assert_array_equal(ra[0][16:], np.stack([o[ag] for ag in single.possible_agents]))
+
+
+def test_every_episode_of_a_pair_is_recorded_whole():
+    """A pair's walkers leave the shared batch at its autoreset with their whole trajectories:
+    the recorder gets the same rows and events as the single env's."""
+    got = {"vector": [], "single": []}
+    kw = dict(max_cycles=30, coupling="on")
+    venv = PairsVectorEnv(num_pairs=2, recorder=lambda ep, runs, terrain, sig: got["vector"].append((runs, sig)), **kw)
+    env = parallel_env(recorder=lambda ep, runs, terrain, sig: got["single"].append((runs, sig)), **kw)
+    venv.reset(seed=5)
+    env.reset(seed=6)  # pair 1
+    rng = np.random.default_rng(2)
+    for _ in range(30):
+        actions = rng.uniform(-0.5, 0.5, (4, 4)).astype(np.float32)
+        venv.step(actions)
+        env.step({a: actions[2 + i] for i, a in enumerate(env.possible_agents)})
+    assert len(got["vector"]) == 2 and len(got["single"]) == 1
+    (runs_v, sig_v), (runs_s, sig_s) = got["vector"][1], got["single"][0]
+    for (name_v, tr_v), (name_s, tr_s) in zip(runs_v, runs_s):
+        assert name_v == name_s and len(tr_v.rows) == 30
+        np.testing.assert_array_equal(tr_v.rows, tr_s.rows)
+        np.testing.assert_array_equal(tr_v.event_rows, tr_s.event_rows)
+        np.testing.assert_array_equal(sig_v[name_v], sig_s[name_s])
