@@ -36,14 +36,14 @@ def parallel_rate(make, steps: int, repeats: int) -> float:
     return statistics.median(rates)
 
 
-def vector_rate(pairs: int, steps: int, repeats: int) -> float:
-    """Env steps per second of ``PairsVectorEnv(pairs)`` (autoreset inside): steps // pairs
-    vector steps (at least 20), each counting ``pairs`` env steps."""
+def vector_rate(pairs: int, steps: int, repeats: int, threads: bool = False) -> float:
+    """Env steps per second of ``PairsVectorEnv(pairs, threads)`` (autoreset inside): steps //
+    pairs vector steps (at least 20), each counting ``pairs`` env steps."""
     from entrain.coupling.vector_env import PairsVectorEnv
 
     rates = []
     for r in range(repeats):
-        venv = PairsVectorEnv(pairs)
+        venv = PairsVectorEnv(pairs, **({'threads': True} if threads else {}))
         venv.reset(seed=r)
         rng = np.random.default_rng(r)
         n = max(20, steps // pairs)
@@ -66,6 +66,11 @@ def env_rows(steps: int, repeats: int) -> list[tuple[str, float]]:
             ("entrain two_walkers-v0, coupling off",
              parallel_rate(lambda: parallel_env(coupling="off"), steps, repeats))]
     rows += [(f"entrain PairsVectorEnv, {p} pair{'s' if p > 1 else ''}", vector_rate(p, steps, repeats)) for p in PAIRS]
+    for p in PAIRS[1:]:
+        try:
+            rows.append((f"entrain PairsVectorEnv, {p} pairs, threads=True", vector_rate(p, steps, repeats, True)))
+        except TypeError:  # an older revision (benchmarked side by side) without the option
+            rows.append((f"entrain PairsVectorEnv, {p} pairs, threads=True (not in this revision)", float("nan")))
     try:  # multiwalker_v9 is deprecated: importing it raises, which once skipped it silently
         from pettingzoo.sisl import multiwalker_v10
     except ImportError as e:
@@ -89,7 +94,7 @@ def main(argv=None):
           f"{numba.get_num_threads()} threads, median of {args.repeats}")
     for name, rate in rows:
         print(f"  {name:<62} {rate:8.0f}")
-    mw = rows[-1][1]
+    mw = rows[-1][1]  # (nan when multiwalker is not installed)
     if mw == mw:
         print(f"  {'ratio entrain single env (coupling on) / multiwalker':<62} {rows[0][1] / mw:8.2f}x")
 

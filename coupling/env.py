@@ -254,7 +254,7 @@ def _step(cfg: "EntrainEnv", cb: CoupledBatch, eps: _Episodes, actions: np.ndarr
     term = np.empty(P * N, dtype=np.bool_)
     r = _score(Y[:, HIP_X], status, N, x_before, effort, was_running, alive, phase.ravel(), cfg._weights,
                cfg.control_period, cfg.terminate_on_fall == "all", term)
-    trunc = np.broadcast_to((eps.cycles >= cfg.max_cycles)[:, None], (P, N))
+    trunc = (eps.cycles >= cfg.max_cycles)[:, None].repeat(N, axis=1)
     return obs.reshape(P, N, N_OBS), r.reshape(P, N), term.reshape(P, N), trunc, T.reshape(P, N), status.reshape(P, N)
 
 
@@ -392,19 +392,22 @@ class EntrainEnv(ParallelEnv):
             a = actions.get(agent)
             if a is not None and self.system.walkers[i].running:
                 A[0, i] = _checked_action(agent, a)
-        alive = self._eps.alive[self._row].copy()
+        alive = self._eps.alive[self._row].tolist()
         obs, r, term, trunc, T, status = _step(self, self.system.batch(), self._eps, A)
-        agents = [a for a, live in zip(self.possible_agents, alive) if live]
         idx = [i for i, live in enumerate(alive) if live]
+        agents = [self.possible_agents[i] for i in idx]
         infos = _infos([self.system.walkers[i] for i in idx], T[0, idx], status[0, idx])
+        r, term, trunc = r[0].tolist(), term[0].tolist(), trunc[0].tolist()
         observations = {a: obs[0, i] for a, i in zip(agents, idx)}
-        rewards = {a: float(r[0, i]) for a, i in zip(agents, idx)}
-        terminations = {a: bool(term[0, i]) for a, i in zip(agents, idx)}
-        truncations = {a: bool(trunc[0, i]) for a, i in zip(agents, idx)}
-        self._eps.alive[self._row, idx] = [not (terminations[a] or truncations[a]) for a in agents]
-        self.agents = [a for a in agents if not (terminations[a] or truncations[a])]
-        if not self.agents:
-            self._write_recording()
+        rewards = {a: r[i] for a, i in zip(agents, idx)}
+        terminations = {a: term[i] for a, i in zip(agents, idx)}
+        truncations = {a: trunc[i] for a, i in zip(agents, idx)}
+        out = [i for i in idx if term[i] or trunc[i]]
+        if out:
+            self._eps.alive[self._row, out] = False
+            self.agents = [a for a, i in zip(agents, idx) if not (term[i] or trunc[i])]
+            if not self.agents:
+                self._write_recording()
         return observations, rewards, terminations, truncations, dict(zip(agents, infos))
 
     def _observe(self):
@@ -489,14 +492,15 @@ def render_rgb(walkers, width=640, height=240) -> np.ndarray:
 
 def _checked_action(agent: str, a) -> np.ndarray:
     """An agent's action as 4 finite floats, or a ValueError naming the agent."""
-    if np.size(a) != 4:
-        raise ValueError(f"action of {agent} must be 4 numbers (hip, knee, ankle, turn), got {np.size(a)}")
-    try:
-        a = np.asarray(a, dtype=float).ravel()
-    except (TypeError, ValueError):
-        raise ValueError(f"action of {agent} must be 4 numbers, got {a!r}") from None
-    if not np.isfinite(a).all():
-        raise ValueError(f"action of {agent} must be finite, got {a.tolist()}")
+    if not (isinstance(a, np.ndarray) and a.shape == (4,) and a.dtype.kind == "f"):  # (the usual: checked fast)
+        if np.size(a) != 4:
+            raise ValueError(f"action of {agent} must be 4 numbers (hip, knee, ankle, turn), got {np.size(a)}")
+        try:
+            a = np.asarray(a, dtype=float).ravel()
+        except (TypeError, ValueError):
+            raise ValueError(f"action of {agent} must be 4 numbers, got {a!r}") from None
+    if not math.isfinite(a.sum()) and not np.isfinite(a).all():
+        raise ValueError(f"action of {agent} must be finite, got {a.astype(float).tolist()}")
     return a
 
 

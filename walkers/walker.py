@@ -429,7 +429,8 @@ class Batch:
         n = int(round(duration / dt))
         start = step.copy()
         # each walker's cuts, as offsets from its start
-        if not any(w.pushes or w.schedule for w in walkers):  # every walker: every chunk, and the end
+        shared = not any(w.pushes or w.schedule for w in walkers)
+        if shared:  # every walker: every chunk, and the end
             offsets = [[*range(per_chunk, n, per_chunk), n] if n > 0 else []] * nw
         elif shared_cuts:  # every walker's cuts, counted from each one's own start (clocks may differ)
             stop = start + n
@@ -437,11 +438,12 @@ class Batch:
                                             for w, s, e in zip(walkers, start.tolist(), stop.tolist()))))] * nw
         else:
             offsets = [[c - s for c in _cuts(w, s, s + n, per_chunk)] for w, s in zip(walkers, start.tolist())]
-        n_cuts = np.array([len(o) for o in offsets])
+        n_cuts = np.full(nw, len(offsets[0])) if shared else np.array([len(o) for o in offsets])
         nxt = np.zeros(nw, dtype=np.int64)  # index of each walker's next cut
         todo = np.flatnonzero((status == RUNNING) & (n_cuts > 0))
         self._refresh(todo)
-        end[todo] = start[todo] + [offsets[i][0] for i in todo.tolist()]
+        if len(todo):
+            end[todo] = start[todo] + (offsets[0][0] if shared else [offsets[i][0] for i in todo.tolist()])
         while len(todo):
             self._room(int((end[todo] - step[todo]).max()))
             self._simulate(self.opts, st, self.floors, self.rec, self.work)
