@@ -276,8 +276,8 @@ class CoupledSystem:
         self.batch().run(duration, progress)
 
     def batch(self, floor=None) -> "CoupledBatch":
-        """This system's own batch, kept across runs (``floor``: see ``run_together``)."""
-        if self._own is None:
+        """This system's own batch, kept across runs (``floor``: see ``CoupledBatch``)."""
+        if self._own is None or self._own.floor is not floor:
             self._own = CoupledBatch([self], floor)
         return self._own
 

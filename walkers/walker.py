@@ -1,6 +1,8 @@
 """``Walker``: one body + CPG instance with its own parameters, state and contact anchors,
 advanced by the batch engine; ``run_batch`` advances many independent walkers in one kernel
-call per chunk, ``run_lockstep`` walkers that share a clock (one walker is a batch of one)."""
+call per chunk, ``run_lockstep`` walkers that share a clock (one walker is a batch of one);
+``Batch`` is the machinery of both, and keeps its arrays across runs for who runs often
+(a coupled system, an environment step)."""
 
 from __future__ import annotations
 
