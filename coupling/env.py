@@ -58,13 +58,13 @@ from pathlib import Path
 
 from entrain.walkers import Start, Walker, WalkerParams
 from entrain.walkers import terrain
-from entrain.walkers.jitcache import drop_stale
+from entrain.walkers import jitcache
 from entrain.walkers.layout import HIP_VX, HIP_X, HIP_Y, NNEURON, RUNNING, STATUS_NAMES, THIGH_R, THIGH_R_RATE, U
 from entrain.walkers.terrain import Flat, terrain_height
 
 from .system import CoupledBatch, CoupledSystem, Coupling
 
-drop_stale(__file__, terrain.__file__)
+jitcache.watch(__file__, terrain.__file__)
 
 N_OBS = 33
 OBS_NAMES = (("R thigh angle", "L thigh angle", "R shank angle", "L shank angle")  # x5, x8, x11, x14 − π/2 (rad)

@@ -11,7 +11,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from . import batch, kernel
+from . import batch, jitcache, kernel
 from .batch import Floors, Options, Recorder, State
 from .layout import (DIVERGED, GILL, IN_ACT, IN_ANC, IN_DRIVE, IN_EXT, IN_P, LANES, NAUX, NEVCOL, NIN,
                      NPARAM, NRECCOL, NSTATE, RK4, RUNNING)
@@ -421,6 +421,7 @@ class Batch:
         and ``run_lockstep``: shared_cuts=True)."""
         if not duration >= 0:
             raise ParameterError(f"parameter duration must be >= 0, got {duration!r}")
+        jitcache.refresh()  # before the first call into compiled code: no stale machine code
         walkers, dt, st = self.walkers, self.dt, self.st
         nw = len(walkers)
         for i in [i for i, w in enumerate(walkers) if w._batch is not self]:
