@@ -449,16 +449,19 @@ _WARM = set()  # dt values whose compiled code is loaded in this process
 
 
 def _warm_up(dt: float) -> None:
-    """Load (or, the first time on a machine, compile) the coupled kernel with a 2-step run, so
-    that the first step() does not stall; say so when it compiles."""
+    """Load (or, the first time on a machine, compile) the coupled kernel and the step's own
+    compiled functions with a one-step episode of a throwaway environment, so that the
+    first step() does not stall; say so when it compiles."""
     if dt in _WARM:
         return
+    _WARM.add(dt)
     cache = Path(__file__).resolve().parent / "__pycache__"
     if not list(cache.glob("system.simulate_coupled-*.nbi")):
         print("entrain: compiling the simulation kernel (first use on this machine, ~30 s; later runs load it "
               "from the cache)", file=sys.stderr, flush=True)
-    CoupledSystem([Walker(dt=dt, name="a"), Walker(dt=dt, start=Start(x=-0.4), name="b")], Coupling(start=0.0)).run(2 * dt)
-    _WARM.add(dt)
+    env = EntrainEnv(dt=dt, control_period=dt, randomize=None)
+    env.reset()
+    env.step({a: np.zeros(4, dtype=np.float32) for a in env.possible_agents})
 
 
 def render_rgb(walkers, width=640, height=240) -> np.ndarray:
