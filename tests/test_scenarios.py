@@ -290,3 +290,16 @@ def test_progress_rate_leaves_out_the_first_report():
         time.sleep(0.01)
     lines = out.getvalue().splitlines()
     assert lines[0] == "run: 1/10 s" and all("sim-s/s  ETA" in l for l in lines[1:]) and len(lines) == 3
+
+
+def test_a_ramp_over_a_choice_is_refused_at_validation(tmp_path):
+    """A ramp moves numbers: ramping knee_stop ('a'/'b'/...) is an error naming the key, found
+    when the file is validated (it was a TypeError in the middle of the run)."""
+    f = tmp_path / "ramp_choice.yaml"
+    f.write_text("name: r\nduration: 2.0\nwalkers:\n  - name: a\n"
+                 "schedule:\n  - {walker: a, time: 1.0, set: {knee_stop: b}, ramp: 1.0}\n")
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(f)
+    assert "ramp_choice.yaml:6" in str(err.value) and "set.knee_stop" in str(err.value) and "ramp: 0" in str(err.value)
+    f.write_text(f.read_text().replace("ramp: 1.0", "ramp: 0.0"))
+    load_scenario(f)  # a switch is fine

@@ -52,7 +52,13 @@ class ParamChange:
         check(self, "schedule")
         if not isinstance(self.set, dict):
             raise ParameterError(f"schedule set must be a mapping of parameter names to values, got {self.set!r}")
-        WalkerParams().with_overrides(self.set)  # names and values checked now, not when they apply
+        defaults = WalkerParams()
+        defaults.with_overrides(self.set)  # names and values checked now, not when they apply
+        if self.ramp > 0:
+            for name, value in self.set.items():
+                if isinstance(value, (str, bool)) or isinstance(defaults.get(name), (str, bool)):
+                    raise ParameterError(f"set.{name}: a ramp moves numbers, and {name} is a choice "
+                                         f"({value!r}); switch it with ramp: 0")
 
 
 def params_at(base: WalkerParams, schedule, t: float) -> WalkerParams:
