@@ -42,15 +42,20 @@ def scenario_digest(scn: Scenario) -> str:
     return digest(scn.model_dump(mode="json"))
 
 
+def build_system(scn: Scenario):
+    """(walkers, system) of a validated scenario, ready to run: a CoupledSystem, or a
+    FloorSystem with a moving floor."""
+    walkers = build_walkers(scn)
+    if scn.floor is not None:
+        return walkers, FloorSystem(walkers, build_floor(scn.floor), build_coupling(scn))
+    return walkers, CoupledSystem(walkers, build_coupling(scn))
+
+
 def simulate_scenario(scn: Scenario, progress=None, log=None, recording=None):
     """Run a scenario without writing anything: (summary, runs, system), where runs is a list
     of (walker name, Trajectory) and system the CoupledSystem (its coupling signals).
     ``recording`` (``outputs.open_recording``) receives the samples as the run advances."""
-    walkers = build_walkers(scn)
-    if scn.floor is not None:
-        system = FloorSystem(walkers, build_floor(scn.floor), build_coupling(scn))
-    else:
-        system = CoupledSystem(walkers, build_coupling(scn))
+    walkers, system = build_system(scn)
     if recording is not None:
         shown = progress
 
@@ -59,6 +64,13 @@ def simulate_scenario(scn: Scenario, progress=None, log=None, recording=None):
             if shown is not None:
                 shown(t, t_end)
     system.run(scn.duration, progress)
+    runs = [(w.name, w.trajectory) for w in walkers]
+    return summarise(scn, walkers, system, log), runs, system
+
+
+def summarise(scn: Scenario, walkers, system, log=None) -> dict:
+    """The summary of a scenario whose walkers have run (``build_system``, then advanced by
+    ``duration``): per walker its gait (and recovery, dynamics), the floor, each pair's sync."""
     runs = [(w.name, w.trajectory) for w in walkers]
     t_end = scn.analysis.end
     summary = {"scenario": scn.name, "duration": scn.duration, "dt": scn.dt, "seed": scn.seed,
@@ -86,7 +98,7 @@ def simulate_scenario(scn: Scenario, progress=None, log=None, recording=None):
         for i, (na, ta) in enumerate(runs):
             for nb, tb in runs[i + 1:]:
                 summary["sync"][f"{na}~{nb}"] = sync.pair_sync(ta, tb, scn.analysis.start, t_end)
-    return _clean(summary), runs, system
+    return _clean(summary)
 
 
 def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print, fresh: bool = False,

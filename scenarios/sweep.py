@@ -5,8 +5,9 @@ A sweep file (``kind: sweep``) names a base scenario and the parameters to vary 
 
 - ``mode: independent``: every grid point is its own run from the start state, executed by
   ``executors.run_points`` (a pool of local processes, or Dask): the same file, no code
-  change. Each finished run is appended to rows.csv at once (flushed to disk, with its check),
-  and a rerun of the same sweep skips the rows already there. A point that cannot run is a
+  change. Points are packed into batches advanced together by the batch engine, with the
+  numbers of one run per point. Each finished run is appended to rows.csv at once (flushed
+  to disk, with its check), and a rerun of the same sweep skips the rows already there. A point that cannot run is a
   row with status ``error``; the sweep goes on.
 - ``mode: continuation``: see ``continuation``.
 
@@ -79,9 +80,11 @@ def recording_of(sw: Sweep, out_dir: Path, index: int, point) -> list[str]:
 
 
 def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: bool = False,
-              address: str | None = None, progress=None, limit: int | None = None, fresh: bool = False) -> dict:
+              address: str | None = None, progress=None, limit: int | None = None, fresh: bool = False,
+              batch: int | None = None) -> dict:
     """Run (or resume) a sweep, writing sweep.json, rows.csv and summary.json into out_dir.
-    ``limit`` stops after that many new runs (for tests of interruption)."""
+    ``limit`` stops after that many new runs (for tests of interruption); ``batch``: walkers
+    per batch job of an independent sweep (``executors.run_points``; 1: one run per point)."""
     out_dir = Path(out_dir)
     what = sweep_digest(sw)
     claim(out_dir, "sweep", what, fresh)
@@ -117,7 +120,7 @@ def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: boo
             results = ((i, failed) for i in todo)
         else:
             results = run_points([(i, sw.base, assignment(sw, grid[i], strides), *recording_of(sw, out_dir, i, grid[i]))
-                                  for i in todo], workers=workers, dask=dask, address=address)
+                                  for i in todo], workers=workers, dask=dask, address=address, batch=batch)
         for i, res in results:
             rows.add(i, {**dict(zip(columns, grid[i])), **res})
             done += 1

@@ -84,23 +84,26 @@ def test_relabelled_sweep_killed_early_loses_nothing(tmp_path, full):
     assert [{k: v for k, v in r.items() if k != "check"} for r in _rows(out / "rows.csv")] == renamed
 
 
-def test_a_failing_point_is_a_row_and_the_sweep_goes_on(tmp_path, monkeypatch):
-    real = executors.simulate_scenario
+@pytest.mark.parametrize("batch", [None, 1], ids=["batched", "one_run_per_point"])
+def test_a_failing_point_is_a_row_and_the_sweep_goes_on(tmp_path, monkeypatch, batch):
+    def flaky(real):
+        def run(scn, *a, **kw):  # the pool forks: the workers inherit the patch
+            if scn.walkers[0].u0 == 5.3:
+                raise RuntimeError("solver exploded\nat line two")
+            return real(scn, *a, **kw)
+        return run
 
-    def flaky(scn, *a, **kw):  # the pool forks: the workers inherit the patch
-        if scn.walkers[0].u0 == 5.3:
-            raise RuntimeError("solver exploded\nat line two")
-        return real(scn, *a, **kw)
-
-    monkeypatch.setattr(executors, "simulate_scenario", flaky)
-    ref = run_sweep(_parse(_sweep()), tmp_path / "ref", workers=2)
+    # a point alone fails in its simulation, a point of a batch in its own analysis
+    monkeypatch.setattr(executors, "simulate_scenario", flaky(executors.simulate_scenario))
+    monkeypatch.setattr(executors, "summarise", flaky(executors.summarise))
+    ref = run_sweep(_parse(_sweep()), tmp_path / "ref", workers=2, batch=batch)
     assert ref["complete"] and ref["n_failed"] == 1 and ref["status_counts"]["error"] == 1
     rows = _rows(tmp_path / "ref" / "rows.csv")
     bad = [r for r in rows if r["status"] == "error"]
     assert len(bad) == 1 and bad[0]["walkers.0.u0"] == "5.3" and "solver exploded at line two" in bad[0]["error"]
     assert all(r["status"] == "ok" and not r["error"] for r in rows if r is not bad[0])
-    run_sweep(_parse(_sweep()), tmp_path / "part", workers=2, limit=2)
-    again = run_sweep(_parse(_sweep()), tmp_path / "part", workers=2)
+    run_sweep(_parse(_sweep()), tmp_path / "part", workers=2, limit=2, batch=batch)
+    again = run_sweep(_parse(_sweep()), tmp_path / "part", workers=2, batch=batch)
     assert again["complete"] and _rows(tmp_path / "part" / "rows.csv") == rows
 
 
