@@ -35,10 +35,15 @@ from .results import error_row, result_columns, result_row
 from .run import build_system, simulate_scenario, summarise
 from .spec import Scenario
 
-# walkers per batch job and thread: one block of LANES. One block gives the vector units'
-# whole speed-up (2.1 ms of CPU per walker-sim-second on one thread for jobs of 16, 32, 64 or
-# 128 walkers alike); a larger job only delays its rows and loses more when a sweep is killed.
-BATCH_WALKERS = LANES
+# walkers per batch job and thread: two blocks of LANES. One block gives the vector units'
+# whole speed-up for single walkers (2.1 ms of CPU per walker-sim-second on one thread for
+# jobs of 16, 32, 64 or 128 walkers alike); coupled systems gain from more per call
+# (entrainment_map: 18.5 CPU-s in jobs of 10 pairs, 21.6 in jobs of 5, 30.2 one at a time).
+# A larger job delays its rows and loses more when a sweep is killed.
+BATCH_WALKERS = 2 * LANES
+# recorded samples a job may hold (59 floats each, ~0.5 GB): long runs share smaller batches
+# (a 10 s walk at the default 100 samples/s is 1,000; a run alone may record up to 1e7)
+MAX_JOB_SAMPLES = 1_000_000
 # assignment paths (first part) whose values decide whether two points can share a batch:
 # their run's length and sampling, and, for coupled systems, the coupling rules and the
 # times at which inputs change (kernel calls end there for the whole batch)
@@ -139,20 +144,27 @@ def pack(tasks: list, workers: int, batch: int = BATCH_WALKERS) -> list[list]:
         if id(base) not in bases:
             try:
                 scn = Scenario.model_validate(base)
-                bases[id(base)] = (len(scn.walkers), scn.coupling is None and len(scn.walkers) == 1) \
-                    if batchable(scn) else None
+                bases[id(base)] = scn if batchable(scn) else None
             except Exception:
                 bases[id(base)] = None  # its points say why, one by one
-        kind = bases[id(base)]
-        if len(task) > 3 or kind is None or batch <= 1:
+        scn = bases[id(base)]
+        if len(task) > 3 or scn is None or batch <= 1:
             jobs.append([task])
             continue
-        shared = _SHARED if kind[1] else _SHARED_COUPLED
+        single = scn.coupling is None and len(scn.walkers) == 1
+        shared = _SHARED if single else _SHARED_COUPLED
         key = (id(base), json.dumps({p: v for p, v in assignment.items() if p.split(".")[0] in shared},
                                     sort_keys=True, default=repr))
-        groups.setdefault(key, (kind[0], []))[1].append(task)
-    for n_walkers, group in groups.values():
-        per_job = max(1, batch // n_walkers)
+        if key not in groups:  # the points of a group have the same duration and sampling
+            try:
+                samples = len(scn.walkers) * float(assignment.get("duration", scn.duration)) \
+                    * float(assignment.get("output.log_rate", scn.output.log_rate))
+                per_job = max(1, min(batch // len(scn.walkers), int(MAX_JOB_SAMPLES // max(samples, 1.0))))
+            except (TypeError, ValueError):
+                per_job = 1  # a value the point itself will refuse
+            groups[key] = (per_job, [])
+        groups[key][1].append(task)
+    for per_job, group in groups.values():
         n = math.ceil(len(group) / per_job)
         jobs += [group[k * len(group) // n:(k + 1) * len(group) // n] for k in range(n)]
     while len(jobs) < workers and max(map(len, jobs)) > 1:  # every worker busy

@@ -110,6 +110,8 @@ def test_pack_groups_points_that_share_batches():
     assert [len(j) for j in jobs] == [10, 10] and sorted(t[0] for j in jobs for t in j) == list(range(20))
     assert len(executors.pack(single[:3], workers=4, batch=16)) == 3  # every worker busy
     assert all(len(j) == 1 for j in executors.pack(single, workers=2, batch=1))
+    long = {**SINGLE["base"], "duration": 4000.0}  # 400,000 samples a walker (100 per s): 2 per job
+    assert [len(j) for j in executors.pack([(i, long, a) for i, _, a in single[:6]], workers=2)] == [2, 2, 2]
     recorded = [(*t, f"/tmp/{t[0]}.rrd") for t in single[:4]]  # a recording needs its run: alone
     assert all(len(j) == 1 for j in executors.pack(recorded, workers=2, batch=16))
     floor = {**SINGLE["base"], "floor": {"type": "platform",
