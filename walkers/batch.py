@@ -31,14 +31,13 @@ from collections import namedtuple
 import numpy as np
 from numba import njit, prange
 
-from . import kernel, terrain, trig
-from .jitcache import drop_stale
+from . import jitcache, kernel, terrain, trig
 from .layout import (DIVERGED, EV_FOOT, EV_KIND, EV_STATE, EV_T, EV_X, EV_Y, FELL, HIP_X, HIP_Y, IN_ACT, NEVCOL,
                      IN_ANC, IN_DRIVE, LANES, LIFTOFF, NAUX, NIN, NNEURON, NSTATE, REC_AUX, REC_DRIVE,
                      REC_STATE, REC_T, RK4, RUNNING, TOUCHDOWN)
 from .terrain import floor_height
 
-drop_stale(__file__, kernel.__file__, terrain.__file__, trig.__file__)
+jitcache.watch(__file__, kernel.__file__, terrain.__file__, trig.__file__)
 
 W = LANES
 PADDING = -1  # status of the unused lanes of the last block
@@ -124,7 +123,7 @@ def rk_step(n, h, method, y, x, k, tmp, y1, s0):
 # per lane: floor, contacts, events, checks
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def floor_at(xa, f, fl):
     """Height of floor f at x. (The per-lane code below takes the floors as a tuple of
     arrays, unpacked once per step: reading a named tuple's field in a loop costs numba a
@@ -133,7 +132,7 @@ def floor_at(xa, f, fl):
     return floor_height(xa, code[f], tp, 4 * f, px, py, offset[f], offset[f + 1])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _gap(S, l, foot, x, f, fl):
     """Ankle height above floor f (negative: below) of lane l of the state S."""
     xa, ya, _, _ = kernel.ankle_lane(S, l, foot, x)
@@ -145,7 +144,7 @@ def _changed(g, on):
     return (on == 0.0 and g < 0.0) or (on != 0.0 and g > 0.0)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _first_contact_change(y, y1, l, x, f, fl):
     """The foot whose contact changes first between y and y1 (-1 if none) and the fraction of
     the step at which it does (linear interpolation of the gap; 0 if already due)."""
@@ -189,6 +188,13 @@ def _toggle(y, l, foot, t, x, f, fl, events, n_ev):
     return n_ev + 1
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def contact_due(y, l, x, f, fl):
+    """Whether a foot of lane l of y is below the floor without its anchor, or above it with one."""
+    return (_changed(_gap(y, l, 0, x, f, fl), x[IN_ACT * W + l])
+            or _changed(_gap(y, l, 1, x, f, fl), x[(IN_ACT + 1) * W + l]))
+
+
 @njit(cache=True, error_model="numpy")
 def update_contacts(y, l, t, x, f, fl, events, n_ev):
     """At a step boundary: set the anchor of every foot that went below the floor, clear it for
@@ -200,6 +206,18 @@ def update_contacts(y, l, t, x, f, fl, events, n_ev):
 
 
 @njit(cache=True, error_model="numpy")
+def record_sample(row, t, y, aux, x, l):
+    """Write lane l's sample (time, state, ground forces and torques, drive) into a record row."""
+    row[REC_T] = t
+    for i in range(NSTATE):
+        row[REC_STATE + i] = y[i * W + l]
+    for i in range(NAUX):
+        row[REC_AUX + i] = aux[(NSTATE + i) * W + l]
+    for i in range(NNEURON):
+        row[REC_DRIVE + i] = x[(IN_DRIVE + i) * W + l]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _copy_lane(dst, src, l):
     for i in range(NSTATE):
         dst[i * W + l] = src[i * W + l]
@@ -264,7 +282,7 @@ def _located(y, x, k, tmp, y1, t, dt, method, f, fl, events, n_ev):
     return update_contacts(y, 0, tt + remaining, x, f, fl, events, n_ev)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def check(y, l, fall_height, f, fl):
     """RUNNING, FELL (hip lower than fall_height above the floor) or DIVERGED (non-finite)."""
     s = 0.0
@@ -327,14 +345,7 @@ def step_block(b, opts, st, fl, rec, work, solo):
             continue
         r = n_rows[l]
         if step[l] % every == 0 and r < rows.shape[1]:  # a sample of the state before the step
-            row = rows[l, r]
-            row[REC_T] = step[l] * dt
-            for i in range(NSTATE):
-                row[REC_STATE + i] = y[i * W + l]
-            for i in range(NAUX):
-                row[REC_AUX + i] = aux[(NSTATE + i) * W + l]
-            for i in range(NNEURON):
-                row[REC_DRIVE + i] = x[(IN_DRIVE + i) * W + l]
+            record_sample(rows[l, r], step[l] * dt, y, aux, x, l)
             n_rows[l] = r + 1
         t = step[l] * dt  # from the lane's step count: the same whatever the chunking
         f = floor[l]
@@ -348,7 +359,8 @@ def step_block(b, opts, st, fl, rec, work, solo):
                 _swap_lane(y, x, y1, l, solo, False)
         else:
             _copy_lane(y, y1, l)
-            n_events[l] = update_contacts(y, l, t + dt, x, f, floors, events[l], n_events[l])
+            if contact_due(y, l, x, f, floors):  # (rare: the call and its view of events[l] are not)
+                n_events[l] = update_contacts(y, l, t + dt, x, f, floors, events[l], n_events[l])
         step[l] += 1
         status[l] = check(y, l, fall[l], f, floors)
     return n
@@ -393,6 +405,7 @@ def new_work(n_blocks: int) -> Work:
 def update_contacts_one(y, t, anchors, active, p, terrain) -> None:
     """``update_contacts`` for one walker given as vectors: y (NSTATE), anchors (4) and active
     (2, updated in place), packed parameters p, on a Terrain (the reference formulation's step)."""
+    jitcache.refresh()
     code, tp, px, py = terrain.packed()
     tp4 = np.zeros(4)
     tp4[:len(tp)] = tp
