@@ -36,7 +36,7 @@ from .run import build_system, simulate_scenario, summarise
 from .spec import Scenario
 
 # walkers per batch job and thread: two blocks of LANES. One block gives the vector units'
-# whole speed-up for single walkers (1.7 ms of CPU per walker-sim-second on one thread for
+# whole speed-up for single walkers (1.1 ms of CPU per walker-sim-second on one thread for
 # jobs of 16, 32, 64 or 128 walkers alike); coupled systems gain from more per call
 # (entrainment_map: jobs of 5 pairs took 1.17x the CPU of jobs of 10, one pair at a time 1.6x).
 # A larger job delays its rows and loses more when a sweep is killed.
