@@ -232,8 +232,10 @@ def _children(pid):
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 def test_ctrl_c_ends_with_one_line_and_130_and_workers_die_with_their_parent(tmp_path):
     sweep = tmp_path / "long.yaml"
-    sweep.write_text(yaml.safe_dump({**_sweep(values=[5.0 + 0.01 * i for i in range(40)]),
-                                     "base": {**BASE, "duration": 20.0}}))
+    # enough work that both workers are still busy when the signal comes (batched, 40 points of
+    # 20 s were done in a few seconds)
+    sweep.write_text(yaml.safe_dump({**_sweep(values=[5.0 + 0.002 * i for i in range(200)]),
+                                     "base": {**BASE, "duration": 60.0}}))
     proc = subprocess.Popen([sys.executable, "-m", "entrain", "run", str(sweep), "--out", str(tmp_path / "o"),
                              "--workers", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 120
@@ -249,7 +251,7 @@ def test_ctrl_c_ends_with_one_line_and_130_and_workers_die_with_their_parent(tmp
     time.sleep(0.5)
     assert not [w for w in workers if Path(f"/proc/{w}").exists()]
     # killed outright (no chance to clean up): the workers still die with it
-    proc = subprocess.Popen([sys.executable, "-m", "entrain", "run", str(sweep), "--out", str(tmp_path / "o"),
+    proc = subprocess.Popen([sys.executable, "-m", "entrain", "run", str(sweep), "--out", str(tmp_path / "o2"),
                              "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
     while time.time() < deadline and len(_children(proc.pid)) < 2:
