@@ -37,7 +37,7 @@ the physics by ``control_period`` (default 10 ms = 40 RK4 steps); the built-in c
   ``rerun run-*.rrd``); ``recorder`` takes any callable (episode number, [(agent, Trajectory)],
   terrain, coupling signals) instead. ``render_fps`` is the control rate (100 at 10 ms).
 **First use**: the first ``reset()`` compiles the simulation kernel when it is not cached yet
-  (~30 s, said on stderr), so that no ``step()`` stalls.
+  (up to a minute, said on stderr), so that no ``step()`` stalls.
 """
 
 from __future__ import annotations
@@ -457,7 +457,7 @@ def _warm_up(dt: float) -> None:
     _WARM.add(dt)
     cache = Path(__file__).resolve().parent / "__pycache__"
     if not list(cache.glob("system.simulate_coupled-*.nbi")):
-        print("entrain: compiling the simulation kernel (first use on this machine, ~30 s; later runs load it "
+        print("entrain: compiling the simulation kernel (first use on this machine, up to a minute; later runs load it "
               "from the cache)", file=sys.stderr, flush=True)
     env = EntrainEnv(dt=dt, control_period=dt, randomize=None)
     env.reset()

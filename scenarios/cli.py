@@ -28,7 +28,7 @@ def _note_first_compile(module: str = "entrain.walkers", function: str = "batch.
     cache = Path(importlib.util.find_spec(module).origin).parent / "__pycache__"
     if not list(cache.glob(f"{function}-*.nbi")):
         print("entrain: compiling the simulation kernel — the first run on this machine takes "
-              "10-20 s; later runs load it in under a second", file=sys.stderr, flush=True)
+              "up to a minute; later runs load it in about a second", file=sys.stderr, flush=True)
 
 
 def _walk(args) -> int:
