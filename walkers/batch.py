@@ -81,7 +81,7 @@ def rk_step(n, h, method, y, x, k, tmp, y1, s0):
     for s in range(s0, 4):
         src = y
         if s > 0:
-            _combine(n, (s if method == RK4 or s == 1 else s + 2), h, y, k, tmp)
+            _combine(n, (s if method == RK4 or s == 1 else GILL_STAGE_2 + s - 2), h, y, k, tmp)
             src = tmp
         d = k[s]
         for l in range(n):
@@ -89,9 +89,9 @@ def rk_step(n, h, method, y, x, k, tmp, y1, s0):
     _combine(n, (RK4_RESULT if method == RK4 else GILL_RESULT), h, y, k, y1)
 
 
-# what _combine computes: the input of stage 1, 2 or 3 (Runge–Kutta: y + c·h·k[s-1]; Gill's
-# stages 2 and 3 are 4 and 5), or the step's result
-RK4_RESULT, GILL_RESULT = 6, 7
+# what _combine computes: the input of stage 1, 2 or 3 (kind = the stage: Runge–Kutta's
+# y + c·h·k[s-1], also Gill's first), Gill's own stage 2 or 3, or the step's result
+GILL_STAGE_2, GILL_STAGE_3, RK4_RESULT, GILL_RESULT = 4, 5, 6, 7
 
 
 @lane_code
@@ -116,9 +116,9 @@ def _combine(n, kind, h, y, k, dst):
 def _combine_at(j, kind, h, y, k, dst):
     if kind <= 3:  # Runge–Kutta stage input (and Gill's first)
         dst[j] = y[j] + ((1.0 if kind == 3 else 0.5) * h) * k[kind - 1, j]
-    elif kind == 4:  # Gill, stage 2
+    elif kind == GILL_STAGE_2:
         dst[j] = y[j] + h * ((_GILL_R - 0.5) * k[0, j] + (1.0 - _GILL_R) * k[1, j])
-    elif kind == 5:  # Gill, stage 3
+    elif kind == GILL_STAGE_3:
         dst[j] = y[j] + h * (-_GILL_R * k[1, j] + (1.0 + _GILL_R) * k[2, j])
     elif kind == RK4_RESULT:
         dst[j] = y[j] + h * (k[0, j] + 2.0 * (k[1, j] + k[2, j]) + k[3, j]) / 6.0
