@@ -17,8 +17,10 @@ from numba import njit, prange
 from entrain.walkers import batch, floor_kernel, kernel, layout, noise, terrain, trig
 from entrain.walkers.fields import ParameterError, check_argument, param
 from entrain.walkers import jitcache
-from entrain.walkers.layout import (EV_FOOT, EV_KIND, EV_T, HIP_VX, HIP_X, IN_DRIVE, IN_NZ_COEF, IN_NZ_X, LANES, NNEURON,
-                                   NZ_SEED, RUNNING, TOUCHDOWN)
+from entrain.walkers.layout import (C_AMP, C_DUR, C_KV, C_KX, C_LAT, C_PULSE_ON, C_RAMP, C_SHAPE, C_START,
+                                   C_TARGET_ALL, C_TAU_V, C_TONIC_ON, C_U0_MAX, C_U0_MIN, CREC_T, CREC_SIG, EV_FOOT,
+                                   EV_KIND, EV_T, HIP_VX, HIP_X, IN_DRIVE, IN_NZ_COEF, IN_NZ_X, LANES, NCPARAM, NCSIG,
+                                   NNEURON, NZ_SEED, RUNNING, TOUCHDOWN)
 from entrain.walkers.trajectory import joined
 from entrain.walkers.walker import Batch, Walker
 
@@ -29,12 +31,6 @@ from .rules import RECT, SHAPES, PulseRule, TonicRule, pulse_value, ramp_factor
 jitcache.watch(__file__, batch.__file__, floor_kernel.__file__, kernel.__file__, terrain.__file__, trig.__file__,
               rules.__file__, layout.__file__, noise.__file__)
 
-NCSIG = 3  # coupling signals recorded per walker: pulse input, u0 adjustment, smoothed speed
-
-# packed coupling parameters
-(C_START, C_PULSE_ON, C_AMP, C_LAT, C_DUR, C_SHAPE, C_TONIC_ON, C_KX, C_KV, C_TAU_V, C_RAMP,
- C_U0_MIN, C_U0_MAX, C_TARGET_ALL) = range(14)
-NCPARAM = 14
 
 
 @dataclass(frozen=True)
@@ -167,9 +163,9 @@ def _run_coupled(opts, st, fl, rec, work, w0, w1, e0, e1, listener, source, puls
             before_ev[w - w0] = rec.n_events[b, l]
             if (st.status[b, l] == RUNNING and st.step[b, l] < st.end[b, l] and st.step[b, l] % opts.record_every == 0
                     and n_crec[w] < CREC.shape[1]):
-                CREC[w, n_crec[w], 0] = st.step[b, l] * opts.dt  # from the step count: the same whatever the chunking
+                CREC[w, n_crec[w], CREC_T] = st.step[b, l] * opts.dt  # from the step count: the same whatever the chunking
                 for c in range(NCSIG):
-                    CREC[w, n_crec[w], 1 + c] = sig[w, c]
+                    CREC[w, n_crec[w], CREC_SIG + c] = sig[w, c]
                 n_crec[w] += 1
         if floor is None:
             for b in range(b0, b1):

@@ -118,6 +118,15 @@ IN_OU = IN_NZ_X + 1  # the OU states (NOU), at IN_OU + OU_*
 IN_NZ_COEF = IN_OU + NOU  # the noise coefficients (NNZCOEF), at IN_NZ_COEF + NZ_*
 NIN = IN_NZ_COEF + NNZCOEF
 
+# --- coupling (coupling.system) -----------------------------------------------------------------
+# packed coupling parameters (Coupling.packed): shared by all walkers of a coupled batch
+(C_START, C_PULSE_ON, C_AMP, C_LAT, C_DUR, C_SHAPE, C_TONIC_ON, C_KX, C_KV, C_TAU_V, C_RAMP,
+ C_U0_MIN, C_U0_MAX, C_TARGET_ALL) = range(14)
+NCPARAM = 14
+# coupling record rows (per walker, on its record steps): time, then the NCSIG signals
+NCSIG = 3  # pulse input, u0 adjustment, smoothed speed
+CREC_T, CREC_SIG = 0, 1
+
 # --- enums ------------------------------------------------------------------------------------------
 RUNNING, FELL, DIVERGED = 0, 1, 2  # lane status
 STATUS_NAMES = ("ok", "fell", "diverged")
