@@ -33,7 +33,7 @@ from numba import njit, prange
 
 from . import jitcache, kernel, layout, noise, terrain, trig
 from .layout import (DIVERGED, EV_FOOT, EV_KIND, EV_STATE, EV_T, EV_X, EV_Y, FELL, HIP_X, HIP_Y, IN_ACT, NEVCOL,
-                     IN_ANC, IN_DRIVE, LANES, LIFTOFF, NAUX, NIN, NNEURON, NSTATE, REC_AUX, REC_DRIVE,
+                     IN_ANC, IN_DRIVE, LANES, LIFTOFF, NAUX, NIN, NNEURON, NSTATE, NTERRAIN_PARAM, REC_AUX, REC_DRIVE,
                      REC_STATE, REC_T, RK4, RUNNING, TOUCHDOWN)
 from .terrain import floor_height
 
@@ -54,7 +54,7 @@ EVENT_MARGIN = 4  # a lane pauses when its event buffer has fewer free rows than
 #   steps of dt), end (step to stop at), fall (fall height): (blocks, W) each.
 State = namedtuple("State", ["y", "x", "status", "step", "end", "fall"])
 # floors: per lane (blocks, W) the index of its floor; per floor f its terrain code, its
-#   parameters tp[4f:4f + 4] and its profile px, py[offset[f]:offset[f + 1]].
+#   parameters tp[NTERRAIN_PARAM f:NTERRAIN_PARAM (f + 1)] and its profile px, py[offset[f]:offset[f + 1]].
 Floors = namedtuple("Floors", ["index", "code", "tp", "px", "py", "offset"])
 # recorder: events (blocks, W, rows, NEVCOL) and samples (blocks, W, rows, NRECCOL), with counts.
 Recorder = namedtuple("Recorder", ["events", "n_events", "rows", "n_rows"])
@@ -137,7 +137,7 @@ def floor_at(xa, f, fl):
     arrays, unpacked once per step: reading a named tuple's field in a loop costs numba a
     reference-count update per array, ~0.3 µs a step per lane.)"""
     code, tp, px, py, offset = fl
-    return floor_height(xa, code[f], tp, 4 * f, px, py, offset[f], offset[f + 1])
+    return floor_height(xa, code[f], tp, NTERRAIN_PARAM * f, px, py, offset[f], offset[f + 1])
 
 
 @lane_code
@@ -437,7 +437,7 @@ def update_contacts_one(y, t, anchors, active, p, terrain) -> None:
     (2, updated in place), packed parameters p, on a Terrain (the reference formulation's step)."""
     jitcache.refresh()
     code, tp, px, py = terrain.packed()
-    tp4 = np.zeros(4)
+    tp4 = np.zeros(NTERRAIN_PARAM)
     tp4[:len(tp)] = tp
     floors = (np.array([code], dtype=np.int64), tp4, px, py, np.array([0, len(px)], dtype=np.int64))
     x = kernel.lane_inputs(p, np.zeros(NNEURON), np.zeros(10), anchors, active)

@@ -127,6 +127,11 @@ NCPARAM = 14
 NCSIG = 3  # pulse input, u0 adjustment, smoothed speed
 CREC_T, CREC_SIG = 0, 1
 
+# --- floors (batch engine) ---------------------------------------------------------------------
+# a batch keeps all its lanes' floors in shared arrays: floor f's parameters at
+# tp[NTERRAIN_PARAM * f:NTERRAIN_PARAM * (f + 1)] (a terrain declares at most this many)
+NTERRAIN_PARAM = 4
+
 # --- enums ------------------------------------------------------------------------------------------
 RUNNING, FELL, DIVERGED = 0, 1, 2  # lane status
 STATUS_NAMES = ("ok", "fell", "diverged")

@@ -15,7 +15,7 @@ import numpy as np
 from . import batch, jitcache, kernel, noise
 from .batch import Floors, Options, Recorder, State
 from .layout import (DIVERGED, EV_FOOT, EV_KIND, EV_T, GILL, IN_ACT, IN_ANC, IN_DRIVE, IN_EXT, IN_P, LANES, NAUX,
-                     NEVCOL, NIN, NPARAM, NRECCOL, NSTATE, RK4, RUNNING)
+                     NEVCOL, NIN, NPARAM, NRECCOL, NSTATE, NTERRAIN_PARAM, RK4, RUNNING)
 from .fields import check_argument
 from .inputs import ParamChange, Push, breakpoints, check_input_changes, params_at, push_forces
 from .kinematics import ankles
@@ -250,15 +250,15 @@ def run_lockstep(walkers: Sequence[Walker], duration: float, progress: Callable 
 
 def _floors(walkers):
     """The kernel's floors of the walkers' terrains (each distinct terrain packed once): each
-    walker's floor index, and per floor its code, parameters (4 each) and profile points."""
+    walker's floor index, and per floor its code, parameters (NTERRAIN_PARAM each) and profile points."""
     index, found = [], {}
     for w in walkers:
         index.append(found.setdefault(w.terrain, len(found)))
     packed = [t.packed() for t in found]
     offset = np.cumsum([0] + [len(px) for _, _, px, _ in packed])
-    tp = np.zeros(4 * len(packed))
+    tp = np.zeros(NTERRAIN_PARAM * len(packed))
     for f, (_, p, _, _) in enumerate(packed):
-        tp[4 * f:4 * f + len(p)] = p
+        tp[NTERRAIN_PARAM * f:NTERRAIN_PARAM * f + len(p)] = p
     return (np.array(index, dtype=np.int64), np.array([c for c, _, _, _ in packed], dtype=np.int64), tp,
             np.concatenate([px for _, _, px, _ in packed]), np.concatenate([py for _, _, _, py in packed]),
             offset.astype(np.int64))
