@@ -8,6 +8,7 @@ drive before each step (``simulate_coupled`` steps them with the batch engine's 
 
 from __future__ import annotations
 
+from collections import namedtuple
 from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
@@ -71,14 +72,24 @@ class Coupling:
         return c
 
 
+# The coupling data of a batch of N walkers (one tuple argument of the compiled loop): per edge
+# its listener and source (walker indices), pulse and tonic gains and position offset; the rules
+# (the pulse's target neurons (2, 2) and the packed parameters cp, ``layout.C_*``); the coupling
+# state (each walker's last touchdown of each foot, last_td (N, 2), and smoothed speed vs (N,));
+# and the coupling record crec (N, rows, CREC_SIG + NCSIG) with its counts n_crec (N,).
+CouplingArgs = namedtuple("CouplingArgs", ["listener", "source", "pulse_gain", "tonic_gain", "offset", "targets", "cp",
+                                           "last_td", "vs", "crec", "n_crec"])
+
+
 @njit(cache=True, error_model="numpy")
-def _coupling_inputs(dt, st, w0, w1, e0, e1, BASE, LAST_TD, VS, listener, source, pulse_gain, tonic_gain, offset,
-                     targets, cp, sig):
+def _coupling_inputs(dt, st, ca, w0, w1, e0, e1, BASE, sig):
     """Write the drive for this step of walkers w0..w1-1 (listeners of edges e0..e1-1) into
     their lane inputs: base u0, tonic adjustment (clamped), pulses, at the walker's own time
     (coupled walkers share a clock; independent groups in one batch need not). sig (N, NCSIG)
     receives the pulse input and the u0 adjustment. Walker w is lane w % LANES of block
     w // LANES."""
+    listener, source, pulse_gain, tonic_gain, offset = ca.listener, ca.source, ca.pulse_gain, ca.tonic_gain, ca.offset
+    targets, cp, LAST_TD, VS = ca.targets, ca.cp, ca.last_td, ca.vs
     for w in range(w0, w1):
         b, l = w // LANES, w % LANES
         for i in range(NNEURON):
@@ -132,37 +143,35 @@ def _coupling_inputs(dt, st, w0, w1, e0, e1, BASE, LAST_TD, VS, listener, source
 
 
 @njit(cache=True, error_model="numpy")
-def _run_coupled(opts, st, fl, rec, work, w0, w1, e0, e1, listener, source, pulse_gain, tonic_gain, offset,
-                 targets, cp, LAST_TD, VS, CREC, n_crec, BASE, sig, floor):
+def _run_coupled(opts, st, fl, rec, work, ca, w0, w1, e0, e1, BASE, sig, floor):
     """The coupled loop of walkers w0..w1-1 (whole blocks; their coupling edges e0..e1-1 and
     the sources these name are among them): until none is live, or an event buffer is nearly
     full (all stop after the same step), every step: drives, coupling record, the step (of
     their blocks, or of every walker and the floor), touchdowns and speed estimates."""
+    LAST_TD, VS, CREC, n_crec = ca.last_td, ca.vs, ca.crec, ca.n_crec
     before = np.zeros(w1 - w0, dtype=np.int64)  # each walker's step and event count before the step
     before_ev = np.zeros(w1 - w0, dtype=np.int64)
-    alpha = opts.dt / cp[C_TAU_V] if cp[C_TAU_V] > 0.0 else 1.0
+    alpha = opts.dt / ca.cp[C_TAU_V] if ca.cp[C_TAU_V] > 0.0 else 1.0
     solo = batch.new_solo()
     ev_cap = rec.events.shape[2] - batch.EVENT_MARGIN
     b0, b1 = w0 // LANES, (w1 - 1) // LANES + 1
     while True:
-        live = False
+        live = full = False
         for w in range(w0, w1):
             b, l = w // LANES, w % LANES
-            if st.status[b, l] == RUNNING and st.step[b, l] < st.end[b, l]:
+            if batch.live(st.status[b], st.step[b], st.end[b], rec.n_events[b], l, ev_cap):
                 live = True
-                if rec.n_events[b, l] >= ev_cap:
-                    live = False  # return; the caller empties the buffers and calls again
-                    break
-        if not live:
+            elif st.status[b, l] == RUNNING and st.step[b, l] < st.end[b, l]:
+                full = True  # its event buffer: return; the caller empties the buffers and calls again
+        if full or not live:
             break
-        _coupling_inputs(opts.dt, st, w0, w1, e0, e1, BASE, LAST_TD, VS, listener, source, pulse_gain, tonic_gain,
-                         offset, targets, cp, sig)
+        _coupling_inputs(opts.dt, st, ca, w0, w1, e0, e1, BASE, sig)
         for w in range(w0, w1):
             b, l = w // LANES, w % LANES
             before[w - w0] = st.step[b, l]
             before_ev[w - w0] = rec.n_events[b, l]
-            if (st.status[b, l] == RUNNING and st.step[b, l] < st.end[b, l] and st.step[b, l] % opts.record_every == 0
-                    and n_crec[w] < CREC.shape[1]):
+            if (batch.live(st.status[b], st.step[b], st.end[b], rec.n_events[b], l, ev_cap)
+                    and st.step[b, l] % opts.record_every == 0 and n_crec[w] < CREC.shape[1]):
                 CREC[w, n_crec[w], CREC_T] = st.step[b, l] * opts.dt  # from the step count: the same whatever the chunking
                 for c in range(NCSIG):
                     CREC[w, n_crec[w], CREC_SIG + c] = sig[w, c]
@@ -202,33 +211,33 @@ def _restore_drive(st, BASE):
 
 
 @njit(cache=True, error_model="numpy")
-def simulate_coupled(opts, st, fl, rec, work, nw, listener, source, pulse_gain, tonic_gain, offset,
-                     targets, cp, LAST_TD, VS, CREC, n_crec, floor=None):
-    """``batch.simulate`` for nw walkers with coupling: before each step every walker's drive
-    is computed from the partners' states; after it, touchdowns update LAST_TD (N, 2) and the
-    speed estimates VS (N,). CREC (N, rows, 1 + NCSIG) records time and the coupling signals on
-    the walkers' record steps. The drive rows hold the base drive on entry and are restored on
-    return. Stops early (all walkers after the same step) when an event buffer is nearly full."""
+def simulate_coupled(opts, st, fl, rec, work, ca, floor=None):
+    """``batch.simulate`` for the N walkers of the coupling data ``ca`` (``CouplingArgs``):
+    before each step every walker's drive is computed from the partners' states; after it,
+    touchdowns update ca.last_td and the speed estimates ca.vs; ca.crec records time and the
+    coupling signals on the walkers' record steps. The drive rows hold the base drive on entry
+    and are restored on return. Stops early (all walkers after the same step) when an event
+    buffer is nearly full. ``floor``: a moving floor's ``floor_kernel.FloorArgs``, stepped with
+    the walkers."""
+    nw = ca.vs.shape[0]
     BASE = _base_drive(st, nw)
     sig = np.zeros((nw, NCSIG))
-    _run_coupled(opts, st, fl, rec, work, 0, nw, 0, listener.shape[0], listener, source, pulse_gain, tonic_gain,
-                 offset, targets, cp, LAST_TD, VS, CREC, n_crec, BASE, sig, floor)
+    _run_coupled(opts, st, fl, rec, work, ca, 0, nw, 0, ca.listener.shape[0], BASE, sig, floor)
     _restore_drive(st, BASE)
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
-def simulate_coupled_threads(opts, st, fl, rec, work, nw, block_edges, listener, source, pulse_gain, tonic_gain,
-                             offset, targets, cp, LAST_TD, VS, CREC, n_crec):
+def simulate_coupled_threads(opts, st, fl, rec, work, ca, block_edges):
     """``simulate_coupled`` with each block of lanes on a thread of its own (``prange``; count:
     ``numba.set_num_threads``), for coupling that stays within blocks: the edges of block b are
     block_edges[b]..block_edges[b + 1] - 1 and name only its walkers. The same numbers (a block
     stops on its own when one of its event buffers is nearly full)."""
+    nw = ca.vs.shape[0]
     BASE = _base_drive(st, nw)
     sig = np.zeros((nw, NCSIG))
     for b in prange(st.y.shape[0]):
-        _run_coupled(opts, st, fl, rec, work, b * LANES, min(nw, (b + 1) * LANES), block_edges[b], block_edges[b + 1],
-                     listener, source, pulse_gain, tonic_gain, offset, targets, cp, LAST_TD, VS, CREC, n_crec, BASE,
-                     sig, None)
+        _run_coupled(opts, st, fl, rec, work, ca, b * LANES, min(nw, (b + 1) * LANES), block_edges[b],
+                     block_edges[b + 1], BASE, sig, None)
     _restore_drive(st, BASE)
 
 
@@ -277,7 +286,7 @@ class CoupledSystem:
         """Coupling signals per walker (chunks joined on first use: appending is O(1))."""
         if self._owner is not None:
             self._owner.sync()
-        return {n: joined(chunks, 1 + NCSIG) for n, chunks in self._signal_chunks.items()}
+        return {n: joined(chunks, CREC_SIG + NCSIG) for n, chunks in self._signal_chunks.items()}
 
     @property
     def names(self):
@@ -296,7 +305,7 @@ class CoupledSystem:
         return self._own
 
 
-class CoupledBatch:
+class CoupledBatch(batch.Stepper):
     """Coupled systems (each its own walkers, edges and coupling state, e.g. the pairs of a
     vector environment) as one batch kept across runs (``walkers.walker.Batch``): one kernel
     call per chunk for all, with the coupling computed at every step (``simulate_coupled``).
@@ -404,21 +413,20 @@ class CoupledBatch:
     def __call__(self, opts, st, fl, rec, work):
         rows = rec.rows.shape[2]
         if self.CREC is None or self.CREC.shape[1] != rows:  # (the batch syncs before a new recorder)
-            self.CREC = np.empty((len(self.vs), rows, 1 + NCSIG))
+            self.CREC = np.empty((len(self.vs), rows, CREC_SIG + NCSIG))
+        ca = CouplingArgs(self.listener, self.source, self.pulse_gain, self.tonic_gain, self.offset, self.targets,
+                          self.cp, self.last_td, self.vs, self.CREC, self.n_crec)
         if self.block_edges is not None:
-            simulate_coupled_threads(
-                opts, st, fl, rec, work, len(self.vs), self.block_edges, self.listener, self.source, self.pulse_gain,
-                self.tonic_gain, self.offset, self.targets, self.cp, self.last_td, self.vs, self.CREC, self.n_crec)
+            simulate_coupled_threads(opts, st, fl, rec, work, ca, self.block_edges)
             return
         fa = None if self.floor is None else self.floor.floor_args(rows)
-        simulate_coupled(opts, st, fl, rec, work, len(self.vs), self.listener, self.source, self.pulse_gain,
-                         self.tonic_gain, self.offset, self.targets, self.cp, self.last_td, self.vs, self.CREC,
-                         self.n_crec, fa)
+        simulate_coupled(opts, st, fl, rec, work, ca, fa)
         if self.floor is not None:
             self.floor.keep_floor_record(fa)
 
     def flush(self) -> None:
-        """(Called by the batch's sync.) Coupling signals and state out to the systems."""
+        """(``batch.Stepper``: called by the batch's sync.) Coupling signals and state out to the
+        systems."""
         for k, s in enumerate(self.systems):
             if s._owner is not self:
                 continue

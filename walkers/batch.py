@@ -31,15 +31,17 @@ from collections import namedtuple
 import numpy as np
 from numba import njit, prange
 
-from . import jitcache, kernel, layout, noise, terrain, trig
+from . import integrators, jitcache, kernel, layout, noise, terrain, trig
+from .integrators import FUSED_GILL, FUSED_RK4, NSTAGE, TAB_A, TAB_B
 from .layout import (DIVERGED, EV_FOOT, EV_KIND, EV_STATE, EV_T, EV_X, EV_Y, FELL, HIP_X, HIP_Y, IN_ACT, NEVCOL,
                      IN_ANC, IN_DRIVE, LANES, LIFTOFF, NAUX, NIN, NNEURON, NSTATE, NTERRAIN_PARAM, REC_AUX, REC_DRIVE,
-                     REC_STATE, REC_T, RK4, RUNNING, TOUCHDOWN)
+                     REC_STATE, REC_T, RUNNING, TOUCHDOWN)
 from .terrain import floor_height
 
 lane_code = kernel.lane_code
 
-jitcache.watch(__file__, kernel.__file__, terrain.__file__, trig.__file__, layout.__file__, noise.__file__)
+jitcache.watch(__file__, kernel.__file__, terrain.__file__, trig.__file__, layout.__file__, noise.__file__,
+              integrators.__file__)
 
 W = LANES
 PADDING = -1  # status of the unused lanes of the last block
@@ -61,8 +63,10 @@ Recorder = namedtuple("Recorder", ["events", "n_events", "rows", "n_rows"])
 # work: scratch rows per block: k (blocks, 4, (NSTATE + NAUX) * W) the stages' derivatives and
 #   aux, tmp a stage's input state, y1 the step's result (blocks, NSTATE * W).
 Work = namedtuple("Work", ["k", "tmp", "y1"])
-# options shared by all lanes: step, method (RK4/GILL), event location, steps between samples.
-Options = namedtuple("Options", ["dt", "method", "locate", "record_every"])
+# options shared by all lanes: step, the integrator (how its tableau is evaluated:
+# integrators.GENERIC or a fused form, and the packed tableau (NTAB, NSTAGE)), event location,
+# steps between samples.
+Options = namedtuple("Options", ["dt", "method", "tableau", "locate", "record_every"])
 
 _GILL_R = 1.0 / math.sqrt(2.0)
 
@@ -72,30 +76,49 @@ _GILL_R = 1.0 / math.sqrt(2.0)
 
 
 @njit(cache=True, error_model="numpy")
-def rk_step(n, h, method, y, x, k, tmp, y1, s0):
-    """One Runge–Kutta step of size h of lanes 0..n-1 from y into y1. k (4, (NSTATE + NAUX) * W):
-    each stage's derivative rows, then its aux rows (stage 0's are the ground forces and
-    torques at y); tmp: a stage's input state. s0 = 1: stage 0 is already in k (same y and
-    contacts). The stage loop around the lane loop also lets the compiler vectorise the
-    latter (alone in a function it did not)."""
-    for s in range(s0, 4):
+def rk_step(n, h, method, tab, y, x, k, tmp, y1, s0):
+    """One Runge–Kutta step of size h of lanes 0..n-1 from y into y1 by the integrator
+    (method, tab: ``Options``). k (4, (NSTATE + NAUX) * W): each stage's derivative rows, then
+    its aux rows (stage 0's are the ground forces and torques at y); tmp: a stage's input
+    state. s0 = 1: stage 0 is already in k (same y and contacts). The stage loop around the
+    lane loop also lets the compiler vectorise the latter (alone in a function it did not)."""
+    for s in range(s0, NSTAGE):
         src = y
         if s > 0:
-            _combine(n, (s if method == RK4 or s == 1 else GILL_STAGE_2 + s - 2), h, y, k, tmp)
+            combine(n, stage_kind(method, s), h, y, k, tmp, tab)
             src = tmp
         d = k[s]
         for l in range(n):
             kernel.rhs_lane(src, x, d, l)
-    _combine(n, (RK4_RESULT if method == RK4 else GILL_RESULT), h, y, k, y1)
+    combine(n, result_kind(method), h, y, k, y1, tab)
 
 
-# what _combine computes: the input of stage 1, 2 or 3 (kind = the stage: Runge–Kutta's
-# y + c·h·k[s-1], also Gill's first), Gill's own stage 2 or 3, or the step's result
+# what combine computes: the input of stage 1, 2 or 3 (kind = the stage: Runge–Kutta's
+# y + c·h·k[s-1], also Gill's first), Gill's own stage 2 or 3, the step's result of the fused
+# forms; or, from the packed tableau, stage s's input (GENERIC_STAGE + s) or the result
 GILL_STAGE_2, GILL_STAGE_3, RK4_RESULT, GILL_RESULT = 4, 5, 6, 7
+GENERIC_STAGE = GILL_RESULT  # the generic kinds follow: GENERIC_STAGE + s, s = 1..3
+GENERIC_RESULT = GENERIC_STAGE + NSTAGE
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def stage_kind(method, s):
+    """The ``combine`` kind of the input of stage s (1..3) of an integrator."""
+    if method == FUSED_RK4 or (method == FUSED_GILL and s == 1):
+        return s
+    if method == FUSED_GILL:
+        return GILL_STAGE_2 + s - 2
+    return GENERIC_STAGE + s
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def result_kind(method):
+    """The ``combine`` kind of an integrator's step result."""
+    return RK4_RESULT if method == FUSED_RK4 else (GILL_RESULT if method == FUSED_GILL else GENERIC_RESULT)
 
 
 @lane_code
-def _combine(n, kind, h, y, k, dst):
+def combine(n, kind, h, y, k, dst, tab):
     """dst = y + h·(the weighted stage derivatives k that ``kind`` names), on the state rows of
     lanes 0..n-1: row by row over the lanes when most of the block runs (contiguous:
     vectorised), else lane by lane over its rows (a loop over one or two lanes per row cost
@@ -105,26 +128,35 @@ def _combine(n, kind, h, y, k, dst):
     if n > W // 2:
         for i in range(NSTATE):
             for l in range(n):
-                _combine_at(i * W + l, kind, h, y, k, dst)
+                dst[i * W + l] = combine_value(i * W + l, kind, h, y, k, tab)
     else:
         for l in range(n):
             for i in range(NSTATE):
-                _combine_at(i * W + l, kind, h, y, k, dst)
+                dst[i * W + l] = combine_value(i * W + l, kind, h, y, k, tab)
 
 
 @lane_code
-def _combine_at(j, kind, h, y, k, dst):
+def combine_value(j, kind, h, y, k, tab):
+    """Element j of ``combine``: the one place a Runge–Kutta combination is written (the
+    fused forms, then any tableau's; a generic stage s sums the weights of k[0..s-1] only, so
+    rows a lane has not yet computed this step never enter)."""
     if kind <= 3:  # Runge–Kutta stage input (and Gill's first)
-        dst[j] = y[j] + ((1.0 if kind == 3 else 0.5) * h) * k[kind - 1, j]
-    elif kind == GILL_STAGE_2:
-        dst[j] = y[j] + h * ((_GILL_R - 0.5) * k[0, j] + (1.0 - _GILL_R) * k[1, j])
-    elif kind == GILL_STAGE_3:
-        dst[j] = y[j] + h * (-_GILL_R * k[1, j] + (1.0 + _GILL_R) * k[2, j])
-    elif kind == RK4_RESULT:
-        dst[j] = y[j] + h * (k[0, j] + 2.0 * (k[1, j] + k[2, j]) + k[3, j]) / 6.0
-    else:
-        dst[j] = y[j] + h * (k[0, j] + 2.0 * (1.0 - _GILL_R) * k[1, j] + 2.0 * (1.0 + _GILL_R) * k[2, j]
-                             + k[3, j]) / 6.0
+        return y[j] + ((1.0 if kind == 3 else 0.5) * h) * k[kind - 1, j]
+    if kind == GILL_STAGE_2:
+        return y[j] + h * ((_GILL_R - 0.5) * k[0, j] + (1.0 - _GILL_R) * k[1, j])
+    if kind == GILL_STAGE_3:
+        return y[j] + h * (-_GILL_R * k[1, j] + (1.0 + _GILL_R) * k[2, j])
+    if kind == RK4_RESULT:
+        return y[j] + h * (k[0, j] + 2.0 * (k[1, j] + k[2, j]) + k[3, j]) / 6.0
+    if kind == GILL_RESULT:
+        return y[j] + h * (k[0, j] + 2.0 * (1.0 - _GILL_R) * k[1, j] + 2.0 * (1.0 + _GILL_R) * k[2, j]
+                           + k[3, j]) / 6.0
+    s = kind - GENERIC_STAGE
+    r = TAB_B if s == NSTAGE else TAB_A + s
+    acc = tab[r, 0] * k[0, j]
+    for i in range(1, s):
+        acc += tab[r, i] * k[i, j]
+    return y[j] + h * acc
 
 
 # ---------------------------------------------------------------------------------------
@@ -148,7 +180,14 @@ def _gap(S, l, foot, x, f, fl):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _changed(g, on):
+def live(status, step, end, n_events, l, ev_cap):
+    """Whether lane l (of a block's rows) takes the next step: running, before its end, and
+    with room for events (``EVENT_MARGIN``): the one test every stepper makes."""
+    return status[l] == RUNNING and step[l] < end[l] and n_events[l] < ev_cap
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def changed(g, on):
     return (on == 0.0 and g < 0.0) or (on != 0.0 and g > 0.0)
 
 
@@ -160,7 +199,7 @@ def _first_contact_change(y, y1, l, x, f, fl):
     best_frac = 2.0
     for foot in range(2):
         g1 = _gap(y1, l, foot, x, f, fl)
-        if _changed(g1, x[(IN_ACT + foot) * W + l]):
+        if changed(g1, x[(IN_ACT + foot) * W + l]):
             g0 = _gap(y, l, foot, x, f, fl)
             frac = g0 / (g0 - g1) if g0 * g1 < 0.0 else 0.0
             if frac < best_frac:
@@ -170,7 +209,7 @@ def _first_contact_change(y, y1, l, x, f, fl):
 
 
 @njit(cache=True, error_model="numpy")
-def _toggle(y, l, foot, t, x, f, fl, events, n_ev):
+def toggle(y, l, foot, t, x, f, fl, events, n_ev):
     """Set or clear a foot's anchor and log the event (if there is room). Returns the new
     event count."""
     xa, ya, _, _ = kernel.ankle_lane(y, l, foot, x)
@@ -214,7 +253,7 @@ def contact_due(A, l, x, f, fl):
     without its anchor, or above it with one."""
     for foot in range(2):  # (a loop, not the literals 0 and 1: see LIT)
         gap = A[(2 * foot + 1) * W + l] - floor_at(A[2 * foot * W + l], f, fl)
-        if _changed(gap, x[(IN_ACT + foot) * W + l]):
+        if changed(gap, x[(IN_ACT + foot) * W + l]):
             return True
     return False
 
@@ -224,8 +263,8 @@ def update_contacts(y, l, t, x, f, fl, events, n_ev):
     """At a step boundary: set the anchor of every foot that went below the floor, clear it for
     every foot that rose above. Returns the new event count."""
     for foot in range(2):
-        if _changed(_gap(y, l, foot, x, f, fl), x[(IN_ACT + foot) * W + l]):
-            n_ev = _toggle(y, l, foot, t, x, f, fl, events, n_ev)
+        if changed(_gap(y, l, foot, x, f, fl), x[(IN_ACT + foot) * W + l]):
+            n_ev = toggle(y, l, foot, t, x, f, fl, events, n_ev)
     return n_ev
 
 
@@ -242,13 +281,13 @@ def record_sample(row, t, y, aux, x, l):
 
 
 @lane_code
-def _copy_lane(dst, src, l):
+def copy_lane(dst, src, l):
     for i in range(NSTATE):
         dst[i * W + l] = src[i * W + l]
 
 
 @njit(cache=True, error_model="numpy")
-def _located(y, x, k, tmp, y1, t, dt, method, f, fl, events, n_ev):
+def _located(y, x, k, tmp, y1, t, dt, method, tab, f, fl, events, n_ev):
     """Advance lane 0 of a one-lane block by dt, y1 already holding its unsplit step,
     splitting the step where an ankle crosses the floor; returns the event count.
 
@@ -266,12 +305,12 @@ def _located(y, x, k, tmp, y1, t, dt, method, f, fl, events, n_ev):
     s0 = np.int64(0)  # 1: stage 0 at y (with the current contacts) is in k
     for _ in range(MAX_SPLITS):
         if not fresh:
-            rk_step(ONE, remaining, method, y, x, k, tmp, y1, s0)
+            rk_step(ONE, remaining, method, tab, y, x, k, tmp, y1, s0)
             s0 = 1
         fresh = False
         which, frac = _first_contact_change(y, y1, LANE0, x, f, fl)
         if which < 0:
-            _copy_lane(y, y1, LANE0)
+            copy_lane(y, y1, LANE0)
             return n_ev
         if frac == 0.0:
             h = 0.0  # already across at the start (a contact due now)
@@ -284,7 +323,7 @@ def _located(y, x, k, tmp, y1, t, dt, method, f, fl, events, n_ev):
                 h = hb - g_b * (hb - ha) / (g_b - g_a) if g_b != g_a else 0.5 * (ha + hb)
                 if not (min(ha, hb) < h < max(ha, hb)):
                     h = 0.5 * (ha + hb)
-                rk_step(ONE, h, method, y, x, k, tmp, y1, s0)
+                rk_step(ONE, h, method, tab, y, x, k, tmp, y1, s0)
                 s0 = 1
                 g_h = _gap(y1, LANE0, which, x, f, fl)
                 if g_h * g_b < 0.0:
@@ -295,16 +334,16 @@ def _located(y, x, k, tmp, y1, t, dt, method, f, fl, events, n_ev):
                 if abs(hb - ha) < 1e-12 or (abs(g_b) < 1e-12 and g_b * far >= 0.0):
                     break
             h = hb if g_b * far >= 0.0 else ha  # the bracket end past the surface
-            rk_step(ONE, h, method, y, x, k, tmp, y1, s0)
-            _copy_lane(y, y1, LANE0)
+            rk_step(ONE, h, method, tab, y, x, k, tmp, y1, s0)
+            copy_lane(y, y1, LANE0)
         tt += h
         remaining -= h
-        n_ev = _toggle(y, LANE0, which, tt, x, f, fl, events, n_ev)
+        n_ev = toggle(y, LANE0, which, tt, x, f, fl, events, n_ev)
         s0 = 0  # a new state or new contacts
         if remaining <= 1e-9 * dt:
             return n_ev
-    rk_step(ONE, remaining, method, y, x, k, tmp, y1, s0)
-    _copy_lane(y, y1, LANE0)
+    rk_step(ONE, remaining, method, tab, y, x, k, tmp, y1, s0)
+    copy_lane(y, y1, LANE0)
     return update_contacts(y, LANE0, tt + remaining, x, f, fl, events, n_ev)
 
 
@@ -359,19 +398,19 @@ def step_block(b, opts, st, fl, rec, work, solo):
     ev_cap = events.shape[1] - EVENT_MARGIN
     n = np.int64(0)  # (not the literal 0: see LIT)
     for l in range(W):
-        if status[l] == RUNNING and step[l] < end[l] and n_events[l] < ev_cap:  # live
+        if live(status, step, end, n_events, l, ev_cap):
             n = l + 1
             noise.advance_due(x, l, step[l])  # a new noise interval begins now (walkers.noise)
     if n == 0:
         return 0
-    dt, method, every = opts.dt, opts.method, opts.record_every
-    rk_step(n, dt, method, y, x, k, tmp, y1, np.int64(0))
+    dt, method, tab, every = opts.dt, opts.method, opts.tableau, opts.record_every
+    rk_step(n, dt, method, tab, y, x, k, tmp, y1, np.int64(0))
     aux = k[0]
     ankles = tmp  # (free once the step is taken)
     if not opts.locate:
         ankle_rows(n, y1, x, ankles)
     for l in range(n):
-        if not (status[l] == RUNNING and step[l] < end[l] and n_events[l] < ev_cap):
+        if not live(status, step, end, n_events, l, ev_cap):
             continue
         r = n_rows[l]
         if step[l] % every == 0 and r < rows.shape[1]:  # a sample of the state before the step
@@ -381,14 +420,14 @@ def step_block(b, opts, st, fl, rec, work, solo):
         f = floor[l]
         if opts.locate:
             if _first_contact_change(y, y1, l, x, f, floors)[0] < 0:
-                _copy_lane(y, y1, l)
+                copy_lane(y, y1, l)
             else:
                 _swap_lane(y, x, y1, l, solo, True)
-                n_events[l] = _located(solo[0], solo[1], solo[2], solo[3], solo[4], t, dt, method,
+                n_events[l] = _located(solo[0], solo[1], solo[2], solo[3], solo[4], t, dt, method, tab,
                                        f, floors, events[l], n_events[l])
                 _swap_lane(y, x, y1, l, solo, False)
         else:
-            _copy_lane(y, y1, l)
+            copy_lane(y, y1, l)
             if contact_due(ankles, l, x, f, floors):  # (rare: the call and its view of events[l] are not)
                 n_events[l] = update_contacts(y, l, t + dt, x, f, floors, events[l], n_events[l])
         step[l] += 1
@@ -424,6 +463,32 @@ def simulate_threads(opts, st, fl, rec, work):
     """``simulate`` with the blocks spread over numba's threads (``numba.set_num_threads``)."""
     for b in prange(st.y.shape[0]):
         run_block(b, opts, st, fl, rec, work)
+
+
+class Stepper:
+    """What advances a batch's lanes in one kernel call (``walker.Batch(walkers, stepper)``):
+    ``stepper(opts, st, fl, rec, work)`` must advance every lane to its end, fall, divergence
+    or nearly full event buffer, as ``simulate`` does (the coupling layer's computes coupling
+    inputs at every step, and can step a moving floor with the walkers). ``flush()`` is called
+    whenever the batch copies its lanes and rows out (``Batch.sync``): a stepper that records
+    rows of its own across calls (as many as the recorder's) hands them on there."""
+
+    def __call__(self, opts: Options, st: State, fl: Floors, rec: Recorder, work: Work) -> None:
+        raise NotImplementedError
+
+    def flush(self) -> None:
+        """Rows and state kept across calls copied out (nothing, for a stepper without any)."""
+
+
+class Simulate(Stepper):
+    """The engine's own stepper: the blocks one after the other (``simulate``) or on numba's
+    threads (``simulate_threads``)."""
+
+    def __init__(self, threads: bool):
+        self.threads = bool(threads)
+
+    def __call__(self, opts, st, fl, rec, work):
+        (simulate_threads if self.threads else simulate)(opts, st, fl, rec, work)
 
 
 def new_work(n_blocks: int) -> Work:

@@ -21,12 +21,13 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from . import batch, floor, jitcache, kernel, layout, noise, terrain, trig
+from . import batch, floor, integrators, jitcache, kernel, layout, noise, terrain, trig
 from .floor import BRIDGE, floor_shape, prescribed_motion
+from .integrators import TAB_C
 from .layout import (EV_Y, FELL, HIP_X, HIP_Y, IN_ACT, IN_ANC, IN_ANC_RATE, LANES, NSTATE, RUNNING)
 
 jitcache.watch(__file__, kernel.__file__, batch.__file__, terrain.__file__, trig.__file__, floor.__file__,
-              layout.__file__, noise.__file__)
+              layout.__file__, noise.__file__, integrators.__file__)
 
 W = LANES
 NFLOORREC = 3  # per degree of freedom: z, z', z''
@@ -61,23 +62,18 @@ def _moving_height(x, f, fl, shape, zv):
     return h
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _live(st, b, l, ev_cap, n_events):
-    return st.status[b, l] == RUNNING and st.step[b, l] < st.end[b, l] and n_events[b, l] < ev_cap
-
-
 @njit(cache=True, error_model="numpy")
-def _stage(s, h, t, st, fl, work, nlive, live, fa):
+def _stage(s, h, t, opts, st, fl, work, nlive, live, fa):
     """Runge–Kutta stage s of every live lane and of the floor at the stage time t + c h: the
     stage input states, the anchors and their rates from the floor there, the lanes'
     derivatives (work.k[b, s]) and the bridge's (fa.KF[s])."""
-    c = 0.0 if s == 0 else (0.5 if s < 3 else 1.0)
+    method, tab = opts.method, opts.tableau
     FS, FSS, KF, zv, BASE, WT = fa.FS, fa.FSS, fa.KF, fa.zv, fa.BASE, fa.WT
     nd = FS.shape[1]
-    for a in range(2):
-        for j in range(nd):
-            FSS[a, j] = FS[a, j] + (c * h * KF[s - 1, a, j] if s > 0 else 0.0)
-    floor_values(t + c * h, fa.kind, FSS, fa.mcode, fa.mp, fa.mt, fa.mz, fa.ms, zv)
+    fs, fss, kf = FS.reshape(2 * nd), FSS.reshape(2 * nd), KF.reshape(4, 2 * nd)
+    for j in range(2 * nd):  # the floor's stage input, by the walkers' integrator
+        fss[j] = fs[j] if s == 0 else batch.combine_value(j, batch.stage_kind(method, s), h, fs, kf, tab)
+    floor_values(t + tab[TAB_C, s] * h, fa.kind, FSS, fa.mcode, fa.mp, fa.mt, fa.mz, fa.ms, zv)
     for j in range(nd):
         KF[s, 0, j] = 0.0  # the modal forces, accumulated
     for b in range(st.y.shape[0]):
@@ -87,10 +83,7 @@ def _stage(s, h, t, st, fl, work, nlive, live, fa):
         y, x, k, tmp = st.y[b], st.x[b], work.k[b], work.tmp[b]
         src = y
         if s > 0:
-            ch = c * h
-            kp = k[s - 1]
-            for i in range(NSTATE * W):
-                tmp[i] = y[i] + ch * kp[i]
+            batch.combine(n, batch.stage_kind(method, s), h, y, k, tmp, tab)
             src = tmp
         for l in range(n):
             if not live[b, l]:
@@ -130,14 +123,14 @@ def _stage(s, h, t, st, fl, work, nlive, live, fa):
 
 @njit(cache=True, error_model="numpy")
 def _contacts(y, l, t, x, f, fl, shape, zv, events, n_ev):
-    """Set or clear lane l's anchors against the moving floor at zv (``batch._toggle``, the
+    """Set or clear lane l's anchors against the moving floor at zv (``batch.toggle``, the
     anchor then put on the moving floor's height); keep every anchor on the floor's height now."""
     for foot in range(2):
         xa, ya, _, _ = kernel.ankle_lane(y, l, foot, x)
         hf = _moving_height(xa, f, fl, shape, zv)
         a = (IN_ANC + 2 * foot) * W + l
-        if batch._changed(ya - hf, x[(IN_ACT + foot) * W + l]):
-            n_ev = batch._toggle(y, l, foot, t, x, f, fl, events, n_ev)
+        if batch.changed(ya - hf, x[(IN_ACT + foot) * W + l]):
+            n_ev = batch.toggle(y, l, foot, t, x, f, fl, events, n_ev)
             if x[(IN_ACT + foot) * W + l] != 0.0 and n_ev <= events.shape[0]:
                 events[n_ev - 1, EV_Y] = hf  # a touchdown lands on the moving floor
         if x[(IN_ACT + foot) * W + l] != 0.0:
@@ -147,7 +140,7 @@ def _contacts(y, l, t, x, f, fl, shape, zv, events, n_ev):
 
 @njit(cache=True, error_model="numpy")
 def floor_step(opts, st, fl, rec, work, fa):
-    """One RK4 step of every live lane (running, before its end, with room for events) and of
+    """One Runge–Kutta step (the walkers' integrator) of every live lane (running, before its end, with room for events) and of
     the floor, from the clock of the first live lane (the walkers on a floor share one): record
     what is due, the four stages, contacts against the moving floor, the checks. Returns the
     number of live lanes."""
@@ -161,7 +154,7 @@ def floor_step(opts, st, fl, rec, work, fa):
     step0 = -1
     for b in range(nb):
         for l in range(W):
-            if _live(st, b, l, ev_cap, n_events):
+            if batch.live(st.status[b], st.step[b], st.end[b], n_events[b], l, ev_cap):
                 live[b, l] = True
                 nlive[b] = l + 1
                 count += 1
@@ -185,34 +178,33 @@ def floor_step(opts, st, fl, rec, work, fa):
                 for j in range(nd):
                     WT[w, f, j] = floor_shape(x0, shape, j) if on else 0.0
     for s in range(4):
-        _stage(s, dt, t, st, fl, work, nlive, live, fa)
+        _stage(s, dt, t, opts, st, fl, work, nlive, live, fa)
         if s == 0 and step0 % every == 0 and fa.n_frec[0] < fa.FREC.shape[0]:
             row = fa.FREC[fa.n_frec[0]]  # the floor at t (z'' from stage 0: the forces at t)
             row[0] = t
             for j in range(nd):
                 row[1 + j], row[1 + nd + j], row[1 + 2 * nd + j] = zv[0, j], zv[1, j], zv[2, j]
             fa.n_frec[0] += 1
-    KF, FS = fa.KF, fa.FS
-    if fa.kind == BRIDGE:
-        for a in range(2):
-            for j in range(nd):
-                FS[a, j] += dt * (KF[0, a, j] + 2.0 * (KF[1, a, j] + KF[2, a, j]) + KF[3, a, j]) / 6.0
+    if fa.kind == BRIDGE:  # the bridge's step, by the walkers' integrator
+        fs, kf, result = fa.FS.reshape(2 * nd), fa.KF.reshape(4, 2 * nd), batch.result_kind(opts.method)
+        for j in range(2 * nd):
+            fs[j] = batch.combine_value(j, result, dt, fs, kf, opts.tableau)
+    FS = fa.FS
     t1 = t + dt
     floor_values(t1, fa.kind, FS, fa.mcode, fa.mp, fa.mt, fa.mz, fa.ms, zv)
     for b in range(nb):
         y, x, k, y1 = st.y[b], st.x[b], work.k[b], work.y1[b]
-        k0, k1, k2, k3 = k[0], k[1], k[2], k[3]
         events, rows = rec.events[b], rec.rows[b]
+        if nlive[b]:
+            batch.combine(nlive[b], batch.result_kind(opts.method), dt, y, k, y1, opts.tableau)
         for l in range(nlive[b]):
             if not live[b, l]:
                 continue
             r = n_rows[b, l]
             if st.step[b, l] % every == 0 and r < rows.shape[1]:  # the state before the step
-                batch.record_sample(rows[l, r], t, y, k0, x, l)
+                batch.record_sample(rows[l, r], t, y, k[0], x, l)
                 n_rows[b, l] = r + 1
-            for i in range(NSTATE):
-                j = i * W + l
-                y[j] = y[j] + dt * (k0[j] + 2.0 * (k1[j] + k2[j]) + k3[j]) / 6.0
+            batch.copy_lane(y, y1, l)
             f = fl.index[b, l]
             n_events[b, l] = _contacts(y, l, t1, x, f, floors, shape, zv, events[l], n_events[b, l])
             st.step[b, l] += 1

@@ -135,5 +135,4 @@ NTERRAIN_PARAM = 4
 # --- enums ------------------------------------------------------------------------------------------
 RUNNING, FELL, DIVERGED = 0, 1, 2  # lane status
 STATUS_NAMES = ("ok", "fell", "diverged")
-RK4, GILL = 0, 1  # integration method
 

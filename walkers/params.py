@@ -12,6 +12,7 @@ import inspect
 from dataclasses import dataclass, field, fields
 
 from .fields import ParameterError, check, param, rule_of
+from .integrators import INTEGRATORS
 from .layout import MAX_DRIVE_OCTAVES
 
 KNEE_STOP_READINGS = ("b", "a", "printed")
@@ -300,7 +301,7 @@ class Integration:
 
     dt: float = param(2.5e-4, gt=0, le=MAX_STABLE_DT, hint="coarser steps are not stable; 2.5e-4 recommended",
                       doc="RK step (s)")
-    method: str = param("rk4", choices=("rk4", "gill"), doc="Runge-Kutta method")
+    method: str = param("rk4", choices=tuple(INTEGRATORS), doc="Runge-Kutta method (walkers.integrators)")
     locate_events: bool = param(False, doc="split steps at contact changes (exact event times)")
     fall_height: float = param(0.6, doc="hip height above the floor (m) below which a walker has fallen")
 

@@ -14,9 +14,10 @@ import numpy as np
 
 from . import batch, jitcache, kernel, noise
 from .batch import Floors, Options, Recorder, State
-from .layout import (DIVERGED, EV_FOOT, EV_KIND, EV_T, GILL, IN_ACT, IN_ANC, IN_DRIVE, IN_EXT, IN_P, LANES, NAUX,
-                     NEVCOL, NIN, NPARAM, NRECCOL, NSTATE, NTERRAIN_PARAM, RK4, RUNNING)
+from .layout import (DIVERGED, EV_FOOT, EV_KIND, EV_T, IN_ACT, IN_ANC, IN_DRIVE, IN_EXT, IN_P, LANES, NAUX,
+                     NEVCOL, NIN, NPARAM, NRECCOL, NSTATE, NTERRAIN_PARAM, RUNNING)
 from .fields import check_argument
+from .integrators import INTEGRATORS
 from .inputs import ParamChange, Push, breakpoints, check_input_changes, params_at, push_forces
 from .kinematics import ankles
 from .params import MAX_STABLE_DT, Integration, ParameterError, WalkerParams, check_run_size
@@ -24,15 +25,14 @@ from .start import Start, WalkerState, initial
 from .terrain import Flat, Terrain
 from .trajectory import Trajectory
 
-METHODS = {"rk4": RK4, "gill": GILL}
 
 
 class Walker:
     """One walker.
 
     params: WalkerParams (published values by default); terrain: a Terrain; start: a Start.
-    dt: RK step (s); method: "rk4" or "gill"; locate_events: split steps at contact changes
-    so event times are exact; fall_height: hip height above the floor (m) below which the
+    dt: RK step (s); method: an integrator of ``integrators.INTEGRATORS`` ("rk4", "gill", ...);
+    locate_events: split steps at contact changes so event times are exact; fall_height: hip height above the floor (m) below which the
     walker has fallen; record_interval: sampling of the trajectory (s).
     """
 
@@ -235,14 +235,13 @@ def run_batch(walkers: Sequence[Walker], duration: float, progress: Callable | N
 
 
 def run_lockstep(walkers: Sequence[Walker], duration: float, progress: Callable | None = None,
-                 chunk: float = 1.0, stepper: Callable | None = None, threads: bool | None = None) -> None:
+                 chunk: float = 1.0, stepper: batch.Stepper | None = None, threads: bool | None = None) -> None:
     """Advance walkers together: one batch whose kernel calls end, for all, at every walker's
     input changes (pushes, schedules; counted from each walker's own start) and at most every
     ``chunk`` seconds.
 
-    They share dt, method, event location and sampling. ``stepper(opts, state, floors,
-    recorder, work)`` replaces ``batch.simulate``: the coupling layer passes one that computes
-    coupling inputs at every step (it must advance every lane to its end, as simulate does).
+    They share dt, method, event location and sampling. ``stepper``: a ``batch.Stepper`` in
+    place of the engine's own (the coupling layer's computes coupling inputs at every step).
     Walkers that have stopped stay in the arrays with their status, so that indices are stable.
     """
     Batch(walkers, stepper, threads).run(duration, progress, chunk).close()
@@ -284,18 +283,20 @@ class Batch:
     The lanes hold the walkers' latest state. Each walker's ``state`` and ``trajectory`` are
     brought up to date when they are read (``sync``: the lanes and the recorded rows are copied
     out), so a sequence of runs copies nothing until someone looks. A walker that was run or
-    given a new state elsewhere meanwhile is reloaded at the next run. ``stepper``: see
-    ``run_lockstep``; if it has a ``flush()`` method, ``sync`` calls it (it may keep its own
-    rows across calls, as many as the recorder's).
+    given a new state elsewhere meanwhile is reloaded at the next run. ``stepper``: a
+    ``batch.Stepper`` (default: the engine's own, ``batch.Simulate``, threaded for more than
+    one block unless ``threads`` says otherwise); ``sync`` calls its ``flush()``.
     """
 
-    def __init__(self, walkers: Sequence[Walker], stepper: Callable | None = None, threads: bool | None = None):
+    def __init__(self, walkers: Sequence[Walker], stepper: batch.Stepper | None = None,
+                 threads: bool | None = None):
         for attr in ("dt", "method", "locate_events", "record_every"):
             _same(walkers, attr)
         self.walkers = list(walkers)
         w0 = self.walkers[0]
         self.dt, self.every = w0.dt, w0.record_every
-        self.opts = Options(w0.dt, METHODS[w0.method], w0.locate_events, w0.record_every)
+        tableau = INTEGRATORS[w0.method]
+        self.opts = Options(w0.dt, tableau.fused, tableau.packed(), w0.locate_events, w0.record_every)
         nw = len(self.walkers)
         nb = -(-nw // LANES)
         self.st = State(np.zeros((nb, NSTATE * LANES)), np.zeros((nb, NIN * LANES)),
@@ -306,9 +307,9 @@ class Batch:
         self.block, self.lane = np.divmod(np.arange(nw), LANES)
         self.work = batch.new_work(nb)
         self.rec: Recorder | None = None
-        self.stepper = stepper
-        self._simulate = stepper or (batch.simulate_threads if (threads if threads is not None else nb > 1)
-                                     else batch.simulate)
+        if stepper is not None and not isinstance(stepper, batch.Stepper):
+            raise ParameterError(f"argument stepper must be a walkers.batch.Stepper or None, got {stepper!r}")
+        self.stepper = stepper or batch.Simulate(threads if threads is not None else nb > 1)
         self._pending = False  # lanes or recorded rows not yet copied out to the walkers
         self._params = [None] * nw  # the WalkerParams whose packed vector is in each lane
         self._u0 = np.zeros(nw)  # u0 of those parameters (the drive is u0 + supraspinal)
@@ -426,9 +427,7 @@ class Batch:
                                    else self._noise_state[i])
         rec.n_rows[:] = 0
         rec.n_events[:] = 0
-        flush = getattr(self.stepper, "flush", None)
-        if flush is not None:
-            flush()
+        self.stepper.flush()
 
     def close(self) -> "Batch":
         """Sync and let the walkers go (a batch made for one run)."""
@@ -509,7 +508,7 @@ class Batch:
             end[todo] = start[todo] + (offsets[0][0] if shared else [offsets[i][0] for i in todo.tolist()])
         while len(todo):
             self._room(int((end[todo] - step[todo]).max()))
-            self._simulate(self.opts, st, self.floors, self.rec, self.work)
+            self.stepper(self.opts, st, self.floors, self.rec, self.work)
             self._pending = True
             down = todo[status[todo] != RUNNING]
             if len(down):
