@@ -3,19 +3,33 @@
 Each terrain is a frozen dataclass that packs itself into a (code, params, profile) triple
 for the compiled kernel; ``height`` and ``slope`` evaluate the very same compiled function,
 so Python and the kernel never disagree about the floor.
+
+A terrain declares the kernel parameter slots its code reads (``SLOTS``, names in slot order):
+a batch keeps ``layout.NTERRAIN_PARAM`` slots per floor, so a class that declares more is
+refused when it is defined, and a pack that gives other than its declared slots is refused
+when it is packed. What analyses ask of a floor they ask through its capabilities
+(``period``, ``phase``, ``translation_invariant``), never by its class.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import ClassVar
 
 import numpy as np
 from numba import njit
 
 from .fields import ParameterError, check, param
+from .layout import NTERRAIN_PARAM
 
-SLOPE, SINUSOID, PROFILE = 0, 1, 2
+SLOPE, SINUSOID, PROFILE = 0, 1, 2  # the kernel's floor codes
+# the parameter slots each code reads, tp[t0 + slot]
+SLOPE_SLOTS = ("grade", "start", "flat_before", "entry")
+SINUSOID_SLOTS = ("amplitude", "wavelength", "start", "flat_before")
+PROFILE_SLOTS = ()
+SL_GRADE, SL_START, SL_FLAT, SL_ENTRY = range(len(SLOPE_SLOTS))
+SN_AMP, SN_LENGTH, SN_START, SN_FLAT = range(len(SINUSOID_SLOTS))
 MAX_TERRAIN_SAMPLES = 1_000_000  # floor points the kernel holds (16 per bump); 16 MB of arrays
 
 
@@ -37,16 +51,17 @@ def floor_height(x, code, tp, t0, px, py, lo, hi):
     """Floor height at x of a floor given by its code, its parameters tp[t0:] and its profile
     points px[lo:hi], py[lo:hi] (the batch engine keeps all its floors in shared arrays)."""
     if code == SLOPE:
-        d = x - tp[t0 + 1]
-        if tp[t0 + 2] == 0.0:
-            return tp[t0] * d
+        d = x - tp[t0 + SL_START]
+        if tp[t0 + SL_FLAT] == 0.0:
+            return tp[t0 + SL_GRADE] * d
         if d < 0.0:
             return 0.0
-        L = tp[t0 + 3]  # the entry's length: the grade grows linearly over it (a parabola)
-        return tp[t0] * d * d / (2.0 * L) if d < L else tp[t0] * (d - 0.5 * L)
+        L = tp[t0 + SL_ENTRY]  # the entry's length: the grade grows linearly over it (a parabola)
+        return tp[t0 + SL_GRADE] * d * d / (2.0 * L) if d < L else tp[t0 + SL_GRADE] * (d - 0.5 * L)
     if code == SINUSOID:
-        d = x - tp[t0 + 2]
-        return 0.0 if (d < 0.0 and tp[t0 + 3] != 0.0) else tp[t0] * math.sin(2.0 * math.pi * d / tp[t0 + 1])
+        d = x - tp[t0 + SN_START]
+        return 0.0 if (d < 0.0 and tp[t0 + SN_FLAT] != 0.0) else \
+            tp[t0 + SN_AMP] * math.sin(2.0 * math.pi * d / tp[t0 + SN_LENGTH])
     if x <= px[lo]:
         return py[lo]
     if x >= px[hi - 1]:
@@ -58,9 +73,9 @@ def floor_height(x, code, tp, t0, px, py, lo, hi):
 
 @njit(cache=True, inline="always")
 def terrain_height(x, code, tp, px, py):
-    """Floor height at x. code SLOPE: tp = (grade, start, flat_before, entry); SINUSOID: tp =
-    (amplitude, wavelength, start, flat_before); the shape is measured from x = start and, if
-    flat_before is 1, the floor is flat (y = 0) before it (a slope's grade then grows linearly
+    """Floor height at x. code SLOPE: tp = SLOPE_SLOTS (grade, start, flat_before, entry);
+    SINUSOID: tp = SINUSOID_SLOTS (amplitude, wavelength, start, flat_before); the shape is
+    measured from x = start and, if flat_before is 1, the floor is flat (y = 0) before it (a slope's grade then grows linearly
     from 0 over its first ``entry`` metres). PROFILE: piecewise linear through
     (px, py), flat beyond the ends."""
     return floor_height(x, code, tp, 0, px, py, 0, px.shape[0])
@@ -76,15 +91,20 @@ def _heights(xs, code, tp, px, py):
 
 class PackedOnce:
     """Base of the frozen dataclasses that hand the kernel a (code, arrays...) tuple: subclasses
-    define ``_pack()``; ``packed()`` computes it once and makes the arrays read-only."""
+    define ``_pack()``; ``packed()`` computes it once, checks it (``_check_pack``) and makes
+    the arrays read-only."""
 
     def _pack(self):
         raise NotImplementedError
+
+    def _check_pack(self, packed) -> None:
+        """Raise if a pack breaks the class's contract (nothing to check here)."""
 
     def packed(self):
         cached = self.__dict__.get("_packed")
         if cached is None:
             cached = self._pack()
+            self._check_pack(cached)
             for a in cached[1:]:
                 a.flags.writeable = False
             self.__dict__["_packed"] = cached  # frozen dataclass: bypass __setattr__
@@ -92,7 +112,36 @@ class PackedOnce:
 
 
 class Terrain(PackedOnce):
-    """Base class: subclasses define ``_pack()`` → (code, tp, px, py) for the kernel."""
+    """Base class: subclasses declare ``SLOTS`` (the names of the kernel parameter slots their
+    code reads, at most ``NTERRAIN_PARAM``) and define ``_pack()`` → (code, tp, px, py) with
+    tp holding exactly those slots; they answer ``period`` / ``phase`` and
+    ``translation_invariant`` where the default (not periodic, not invariant) is wrong."""
+
+    SLOTS: ClassVar[tuple[str, ...]] = ()
+    # the floor is the same seen from every x (a gait's hip x is then not part of its state)
+    translation_invariant: ClassVar[bool] = False
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        if len(cls.SLOTS) > NTERRAIN_PARAM:
+            raise TypeError(f"terrain {cls.__name__} declares {len(cls.SLOTS)} kernel parameter slots "
+                            f"{cls.SLOTS}; a batch keeps {NTERRAIN_PARAM} per floor (layout.NTERRAIN_PARAM): "
+                            "a fifth would overwrite the next floor's")
+
+    def _check_pack(self, packed) -> None:
+        tp = packed[1]
+        if tp.shape != (len(self.SLOTS),):
+            raise ValueError(f"terrain {type(self).__name__} packs {tp.size} kernel parameters but declares "
+                             f"{len(self.SLOTS)} slots {self.SLOTS}: its pack and its SLOTS must agree")
+
+    @property
+    def period(self) -> float | None:
+        """The floor's spatial period (m) where it repeats, or None: it is not periodic."""
+        return None
+
+    def phase(self, x):
+        """The floor phase at x (fraction of a period, in [0, 1)) of a periodic floor."""
+        raise ValueError(f"terrain {type(self).__name__} is not periodic: it has no floor phase")
 
     def height(self, x):
         """y_g(x) for a scalar or an array of x (m)."""
@@ -125,8 +174,11 @@ class Terrain(PackedOnce):
 class Flat(Terrain):
     """Level floor at y = 0."""
 
+    SLOTS = SLOPE_SLOTS  # a slope of grade 0 everywhere
+    translation_invariant = True
+
     def _pack(self):
-        return SLOPE, np.array([0.0, 0.0, 0.0]), np.zeros(2), np.zeros(2)
+        return SLOPE, np.zeros(len(SLOPE_SLOTS)), np.zeros(2), np.zeros(2)
 
 
 @dataclass(frozen=True)
@@ -144,6 +196,8 @@ class Slope(Terrain):
     start: float | None = param(None, doc="x (m) where the slope begins; none: everywhere")
     entry: float = param(0.0, ge=0.0, le=1000.0, hint="1 km",
                          doc="m over which the grade grows from 0 to its value after start; 0: a corner")
+
+    SLOTS = SLOPE_SLOTS
 
     def __post_init__(self):
         check(self, "terrain")
@@ -164,8 +218,19 @@ class Sinusoid(Terrain):
     wavelength: float = param(gt=0, doc="m")
     start: float | None = param(None, doc="x (m) where the waves begin; none: everywhere")
 
+    SLOTS = SINUSOID_SLOTS
+
     def __post_init__(self):
         check(self, "terrain")
+
+    @property
+    def period(self) -> float:
+        return self.wavelength
+
+    def phase(self, x):
+        """(x − start)/wavelength mod 1: 0 where a wave begins (flat floor before start is
+        given the phase it would have)."""
+        return ((x - (self.start or 0.0)) / self.wavelength) % 1.0
 
     def _pack(self):
         flat_before = 0.0 if self.start is None else 1.0
@@ -186,6 +251,8 @@ class Profile(Terrain):
 
     points: tuple[tuple[float, float], ...] = param(doc="[[x, y], ...], x increasing (m)")
 
+    SLOTS = PROFILE_SLOTS
+
     def __post_init__(self):
         check(self, "terrain")
         pts = np.asarray(self.points, dtype=float)
@@ -200,7 +267,7 @@ class Profile(Terrain):
 
     def _pack(self):
         pts = np.asarray(self.points, dtype=float)
-        return PROFILE, np.zeros(1), np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
+        return PROFILE, np.zeros(len(PROFILE_SLOTS)), np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
 
 
 @dataclass(frozen=True)
@@ -213,6 +280,8 @@ class Bumps(Terrain):
     seed: int = param(0, ge=0, le=2**63 - 1, doc="of the random heights")
     start: float = param(1.0, doc="x (m) where the bumps begin")
     length: float = param(400.0, gt=0, doc="m of bumpy floor")
+
+    SLOTS = PROFILE_SLOTS
 
     def __post_init__(self):
         check(self, "terrain")
@@ -229,7 +298,7 @@ class Bumps(Terrain):
         k = np.minimum((s).astype(int), n - 1)
         y = amps[k] * 0.5 * (1.0 - np.cos(2.0 * np.pi * (s - k)))
         x = self.start + s * self.width
-        return PROFILE, np.zeros(1), np.ascontiguousarray(x), np.ascontiguousarray(y)
+        return PROFILE, np.zeros(len(PROFILE_SLOTS)), np.ascontiguousarray(x), np.ascontiguousarray(y)
 
 
 BUMP_SAMPLES = 16  # floor points per bump
@@ -248,6 +317,8 @@ class Steps(Terrain):
     start: float = param(1.0, doc="x (m) where the first riser ends (the first tread begins)")
     edge: float = param(0.01, gt=0, doc="horizontal length of each riser (m)")
 
+    SLOTS = PROFILE_SLOTS
+
     def __post_init__(self):
         check(self, "terrain")
         if not self.edge < self.run:
@@ -258,7 +329,7 @@ class Steps(Terrain):
         top = self.start + k * self.run
         x = np.column_stack([top - self.edge, top]).ravel()
         y = np.column_stack([k * self.rise, (k + 1) * self.rise]).ravel()
-        return PROFILE, np.zeros(1), x, y
+        return PROFILE, np.zeros(len(PROFILE_SLOTS)), x, y
 
 # The terrains a scenario can name (``terrain: {type: NAME, ...}``): a new terrain is a class
 # above and an entry here; the scenario schema follows from its fields.
