@@ -13,24 +13,28 @@ import math
 
 import numpy as np
 
-from entrain.walkers import kernel
+from entrain.walkers.kinematics import ankles
+from entrain.walkers.layout import (EV_FOOT, EV_KIND, EV_STATE, EV_T, EV_X, EV_Y, HIP_X, HIP_Y, LEFT, NSTATE, Q_SLOTS,
+                                    RIGHT, THIGH_R, THIGH_R_RATE, TOUCHDOWN)
 from entrain.walkers.start import WalkerState
 
 
 # --- observables -----------------------------------------------------------------------------
 OBSERVABLES = ("time", "stride_length", "stride_period", "hip_height", "thigh_angle", "thigh_rate", "touchdown_x")
+OB_TIME, OB_LENGTH, OB_PERIOD, OB_HIP_Y, OB_THIGH, OB_THIGH_RATE, OB_TOUCHDOWN_X = range(len(OBSERVABLES))
 
 
 def stride_observables(tr):
     """(n, 7) per right touchdown (columns OBSERVABLES): time, stride length (to the next),
     stride period, hip height, right thigh angle x5 and its rate, and where the foot landed —
     from event-located touchdowns."""
-    e = tr.events("touchdown", 0)
+    e = tr.events("touchdown", RIGHT)
     if len(e) < 2:
-        return np.zeros((0, 7))
-    t, ax = e[:, 0], e[:, 3]
-    st = e[:, 5:]
-    return np.column_stack([t[:-1], np.diff(ax), np.diff(t), st[:-1, 1], st[:-1, 2], st[:-1, 8], ax[:-1]])
+        return np.zeros((0, len(OBSERVABLES)))
+    t, ax = e[:, EV_T], e[:, EV_X]
+    st = e[:, EV_STATE:]
+    return np.column_stack([t[:-1], np.diff(ax), np.diff(t), st[:-1, HIP_Y], st[:-1, THIGH_R], st[:-1, THIGH_R_RATE],
+                            ax[:-1]])
 
 
 def _repeats(s, k, rtol):
@@ -50,16 +54,12 @@ def recurrence_period(series, rtol=2e-3, max_period=16):
 def gait_period(obs, terrain, rtol=2e-3, max_period=16):
     """The gait's period in strides from its stride observables (``stride_observables`` rows):
     the smallest k with which the stride length and the stride period both repeat, and on a
-    sinusoidal floor the floor phase at touchdown too (within rtol of a wavelength) — a gait
+    periodic floor the floor phase at touchdown too (within rtol of a wavelength) — a gait
     sliding slowly along the floor is not periodic even where its stride lengths barely change.
     (The thigh rate at touchdown is left out: it changes fast at impact, so a converged
     period-2 gait still scatters it by 0.25%.) None if no k up to max_period does."""
-    from entrain.walkers.terrain import Sinusoid
-
-    series = [np.asarray(obs[:, c], dtype=float) for c in (1, 2)]
-    phase = None
-    if isinstance(terrain, Sinusoid):
-        phase = ((obs[:, 6] - (terrain.start or 0.0)) / terrain.wavelength) % 1.0
+    series = [np.asarray(obs[:, c], dtype=float) for c in (OB_LENGTH, OB_PERIOD)]
+    phase = terrain.phase(obs[:, OB_TOUCHDOWN_X]) if terrain.period is not None else None
 
     def phase_repeats(k):
         if phase is None:
@@ -71,26 +71,27 @@ def gait_period(obs, terrain, rtol=2e-3, max_period=16):
 
 
 # --- section states ----------------------------------------------------------------------------
-NSEC = kernel.NSTATE + 2  # hip x, the rest of the state, left anchor (x rel. hip, y); then the flag
+# the section vector: the state, the left anchor (x relative to hip x, y), then its contact flag
+SEC_LEFT_X, SEC_LEFT_Y = NSTATE, NSTATE + 1
+NSEC = NSTATE + 2  # the continuous coordinates (the flag at NSEC)
+SEC_FLAG = NSEC
 
 
 def section_state(y, anchors, active):
     """The 39-vector of the section: the state, the left anchor relative to the hip (x, y) and
     its active flag."""
     out = np.empty(NSEC + 1)
-    out[:kernel.NSTATE] = y
-    out[kernel.NSTATE] = anchors[2] - y[0]
-    out[kernel.NSTATE + 1] = anchors[3]
-    out[NSEC] = active[1]
+    out[:NSTATE] = y
+    out[SEC_LEFT_X] = anchors[2 * LEFT] - y[HIP_X]
+    out[SEC_LEFT_Y] = anchors[2 * LEFT + 1]
+    out[SEC_FLAG] = active[LEFT]
     return out
 
 
 def continuous_coordinates(walker):
     """Indices of the section coordinates that are compared and perturbed: all but the
-    contact flag, and on flat ground not hip x either (the floor is translation invariant)."""
-    from entrain.walkers.terrain import Flat
-
-    first = 1 if isinstance(walker.terrain, Flat) else 0
+    contact flag, and on a translation-invariant floor (flat ground) not hip x either."""
+    first = HIP_X + 1 if walker.terrain.translation_invariant else HIP_X
     return np.arange(first, NSEC)
 
 
@@ -98,23 +99,19 @@ SECTION_DEPTH = 1e-10  # m below the floor: in contact for the first step withou
 
 
 def _walker_state(z, walker):
-    """Back from a section vector to a WalkerState, the right foot just down (on flat ground
-    at hip x = 0)."""
-    from entrain.walkers.terrain import Flat
-
-    y = np.array(z[:kernel.NSTATE], dtype=float)
-    if isinstance(walker.terrain, Flat):
-        y[0] = 0.0
-    from entrain.walkers.kinematics import ankles
-
-    feet = ankles(y[:6], walker.params.body)
-    xr = feet[0, 0]
+    """Back from a section vector to a WalkerState, the right foot just down (on a
+    translation-invariant floor at hip x = 0)."""
+    y = np.array(z[:NSTATE], dtype=float)
+    if walker.terrain.translation_invariant:
+        y[HIP_X] = 0.0
+    feet = ankles(y[Q_SLOTS], walker.params.body)
+    xr = feet[RIGHT, 0]
     # on the section: the right ankle a hair below the floor, as a located touchdown leaves it.
     # Exactly on it, rounding decides whether the first RK stage feels the ground's damping
     # (~300 N), which made the stride map jump by ~5e-4 at random (the old Lyapunov bias).
-    y[1] -= feet[0, 1] - walker.terrain.height(xr) + SECTION_DEPTH
-    anchors = np.array([xr, walker.terrain.height(xr), y[0] + z[kernel.NSTATE], z[kernel.NSTATE + 1]])
-    active = np.array([1, int(round(z[NSEC]))], dtype=np.int64)
+    y[HIP_Y] -= feet[RIGHT, 1] - walker.terrain.height(xr) + SECTION_DEPTH
+    anchors = np.array([xr, walker.terrain.height(xr), y[HIP_X] + z[SEC_LEFT_X], z[SEC_LEFT_Y]])
+    active = np.array([1, int(round(z[SEC_FLAG]))], dtype=np.int64)
     return WalkerState(y, anchors, active, 0.0)
 
 
@@ -129,26 +126,27 @@ def _next_section(walker, state, k=1, horizon=3.0):
     t_limit = horizon * k
     while len(found) < k and w.running and w.state.t < t_limit:
         w.run(0.25)
-        ev = w.trajectory.events("touchdown", 0)
-        found = ev[ev[:, 0] > MIN_STRIDE]
+        ev = w.trajectory.events("touchdown", RIGHT)
+        found = ev[ev[:, EV_T] > MIN_STRIDE]
     if len(found) < k:
         return None, None
-    return _section_at(w.trajectory.event_rows, found[k - 1]), float(found[k - 1][0])
+    return _section_at(w.trajectory.event_rows, found[k - 1]), float(found[k - 1][EV_T])
 
 
 def _section_at(event_rows, row):
     """Section vector at the right touchdown ``row``; the left foot's contact and anchor come
     from its last event before it."""
-    left = event_rows[(event_rows[:, 1] == 1) & (event_rows[:, 0] <= row[0])]
-    active_l = 1 if len(left) and left[-1, 2] == 1.0 else 0
-    anchors = np.array([row[3], row[4], left[-1, 3] if len(left) else 0.0, left[-1, 4] if len(left) else 0.0])
-    return section_state(row[5:], anchors, [1, active_l])
+    left = event_rows[(event_rows[:, EV_FOOT] == LEFT) & (event_rows[:, EV_T] <= row[EV_T])]
+    active_l = 1 if len(left) and left[-1, EV_KIND] == TOUCHDOWN else 0
+    anchors = np.array([row[EV_X], row[EV_Y], left[-1, EV_X] if len(left) else 0.0,
+                        left[-1, EV_Y] if len(left) else 0.0])
+    return section_state(row[EV_STATE:], anchors, [1, active_l])
 
 
 def section_at_last_touchdown(tr):
     """Section vector at the trajectory's last right touchdown (time along the stride map then
     starts from 0 there)."""
-    return _section_at(tr.event_rows, tr.events("touchdown", 0)[-1])
+    return _section_at(tr.event_rows, tr.events("touchdown", RIGHT)[-1])
 
 
 ANALYSIS_DT = 1e-4  # s; the copies that measure the dynamics run at this step, events located
@@ -167,7 +165,7 @@ def floquet_multipliers(walker, z0, k=1, eps=FD_EPS):
     idx = continuous_coordinates(walker)
     J = np.zeros((len(idx), len(idx)))
     for col, j in enumerate(idx):
-        h = eps * max(1.0, abs(z0[j])) if j else eps
+        h = eps * max(1.0, abs(z0[j])) if j != HIP_X else eps
         zp, zm = z0.copy(), z0.copy()
         zp[j] += h
         zm[j] -= h
@@ -280,7 +278,7 @@ def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAP
     return {"status": "ok", "gait_class": cls, "period": period,
             "floquet_multipliers": [[float(m.real), float(m.imag)] for m in mu[:8]],
             "lyapunov_per_s": float(lam), "signals_agree": agree, "n_strides": int(len(obs)),
-            "stride_length_range": [float(obs[:, 1].min()), float(obs[:, 1].max())],
+            "stride_length_range": [float(obs[:, OB_LENGTH].min()), float(obs[:, OB_LENGTH].max())],
             "observables": obs}
 
 

@@ -409,14 +409,15 @@ def convergence(name, tr, path):
     return _save(fig, path)
 
 
-def return_map(name, obs, path, title="", wavelength=None, start=0.0):
+def return_map(name, obs, path, title="", terrain=None):
     """Stride-to-stride return map L(n+1) against L(n), the right thigh's angle and rate at
-    each touchdown, and on a periodic floor L against the floor phase at touchdown (obs from
-    analysis.chaos.stride_observables)."""
-    fig = Figure(figsize=(16 if wavelength else 11, 4.5))
-    axes = fig.subplots(1, 3 if wavelength else 2)
-    if wavelength:
-        phase = ((obs[:, 6] - start) / wavelength) % 1.0
+    each touchdown, and on a periodic ``terrain`` L against the floor phase at touchdown (obs
+    from analysis.chaos.stride_observables)."""
+    periodic = terrain is not None and terrain.period is not None
+    fig = Figure(figsize=(16 if periodic else 11, 4.5))
+    axes = fig.subplots(1, 3 if periodic else 2)
+    if periodic:
+        phase = terrain.phase(obs[:, 6])
         axes[2].plot(phase, obs[:, 1], ".", ms=4, color=LEFT)
         axes[2].set_xlabel("floor phase at touchdown (wavelengths)")
         axes[2].set_ylabel("stride length (m)")

@@ -26,7 +26,7 @@ from entrain.walkers.walker import Batch, Walker
 
 from . import rules
 from .graph import Edge, mutual
-from .rules import RECT, SHAPES, PulseRule, TonicRule, pulse_value, ramp_factor
+from .rules import COUPLING_RULES, RECT, PulseRule, TonicRule, pulse_value, ramp_factor
 
 jitcache.watch(__file__, batch.__file__, floor_kernel.__file__, kernel.__file__, terrain.__file__, trig.__file__,
               rules.__file__, layout.__file__, noise.__file__)
@@ -37,6 +37,8 @@ jitcache.watch(__file__, batch.__file__, floor_kernel.__file__, kernel.__file__,
 class Coupling:
     """Coupling switched on at ``start`` (s): a contact pulse rule and/or a tonic rule (None
     = that mechanism off), applied along ``edges`` (default: everyone listens to everyone).
+    There is one rule field per entry of ``rules.COUPLING_RULES``, named by it; each rule packs
+    itself into its own slots of ``packed()``.
 
     The default start, 3 s, is after the start transient: with both mechanisms on from t = 0,
     two identical walkers 0.4 m apart make one of them fall at 2.1 s (either alone is fine).
@@ -48,8 +50,8 @@ class Coupling:
     start: float = param(3.0, ge=0, doc="s at which the coupling is switched on (after the start transient)")
 
     def __post_init__(self):
-        check_argument("pulse", self.pulse, PulseRule, optional=True)
-        check_argument("tonic", self.tonic, TonicRule, optional=True)
+        for name, rule in COUPLING_RULES.items():
+            check_argument(name, getattr(self, name), rule, optional=True)
         if self.edges is not None:
             object.__setattr__(self, "edges", check_argument("edges", self.edges, "sequence", items=Edge))
         try:
@@ -59,15 +61,14 @@ class Coupling:
         object.__setattr__(self, "start", start)
 
     def packed(self) -> np.ndarray:
+        """The packed coupling parameters (layout.C_*): the start, then each rule present in its
+        own slots (a rule that is off leaves its slots, its on-flag among them, at 0)."""
         c = np.zeros(NCPARAM)
         c[C_START] = self.start
-        if self.pulse is not None:
-            p = self.pulse
-            c[[C_PULSE_ON, C_AMP, C_LAT, C_DUR, C_SHAPE]] = 1.0, p.amplitude, p.latency, p.duration, SHAPES.index(p.shape)
-        if self.tonic is not None:
-            r = self.tonic
-            c[[C_TONIC_ON, C_KX, C_KV, C_TAU_V, C_RAMP, C_U0_MIN, C_U0_MAX, C_TARGET_ALL]] = (
-                1.0, r.kx, r.kv, r.speed_tau, r.ramp, r.u0_min, r.u0_max, 1.0 if r.target == "all" else 0.0)
+        for name in COUPLING_RULES:
+            rule = getattr(self, name)
+            if rule is not None:
+                rule.pack_into(c)
         return c
 
 

@@ -200,9 +200,7 @@ class Figures:
             files[f"steps_{name}"] = f.name
             obs = run.summary["walkers"][name].get("dynamics", {}).get("stride_observables")
             if obs and len(obs) > 2:
-                wave = scn.terrain.wavelength if scn.terrain.type == "sinusoid" else None
-                f = figures.return_map(name, np.array(obs), folder / f"return_map_{name}.png",
-                                       wavelength=wave, start=getattr(scn.terrain, "start", None) or 0.0)
+                f = figures.return_map(name, np.array(obs), folder / f"return_map_{name}.png", terrain=terrain)
                 files[f"return_map_{name}"] = f.name
         return files
 

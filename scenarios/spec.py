@@ -25,7 +25,8 @@ from pydantic import (AfterValidator, BaseModel, BeforeValidator, ConfigDict, Fi
                       model_validator)
 from pydantic import Strict as StrictMode
 
-from entrain.coupling import Edge, PulseRule, TonicRule
+from entrain.coupling import Edge
+from entrain.coupling.rules import COUPLING_RULES
 from entrain.coupling.system import Coupling
 from entrain.walkers import ParameterError, Push, Start, WalkerParams
 from entrain.walkers.fields import Rule, field_types, rule_of
@@ -299,16 +300,24 @@ FLOOR_TAGS = ("platform", "bridge", "sine", "table")  # union members' names in 
 
 
 # --- coupling -------------------------------------------------------------------------------------
-PulseSpec = model_of(PulseRule, "PulseSpec", "Contact pulse: a partner's touchdown excites one's hip neurons.")
-TonicSpec = model_of(TonicRule, "TonicSpec", "Tonic u0 adjustment toward the partner's position and speed.")
+# one block per coupling rule of the registry (coupling.rules.COUPLING_RULES): its model, named
+# <Name>Spec, from the rule's fields; null turns the rule off
+RULE_MODELS = {name: model_of(rule, f"{name.capitalize()}Spec", rule.SUMMARY) for name, rule in COUPLING_RULES.items()}
 EdgeSpec = model_of(Edge, "EdgeSpec", "listener <- source, with its own gains.")
 TOPOLOGIES = ("mutual", "leader_follower", "chain", "chain_one_way")
 
 
-class CouplingSpec(Strict):
+class _CouplingStart(Strict):
     start: field_of(Coupling, "start")[0] = field_of(Coupling, "start")[1]  # type: ignore[valid-type]
-    pulse: PulseSpec | None = Field(default_factory=PulseSpec, description="null: no contact pulse")  # type: ignore
-    tonic: TonicSpec | None = Field(default_factory=TonicSpec, description="null: no tonic adjustment")  # type: ignore
+
+
+_CouplingRules = create_model(
+    "_CouplingRules", __base__=_CouplingStart,
+    **{name: (Union[model, None], Field(default_factory=model, description=f"null: no {COUPLING_RULES[name].TITLE}"))
+       for name, model in RULE_MODELS.items()})
+
+
+class CouplingSpec(_CouplingRules):
     topology: Literal[TOPOLOGIES] = Field("mutual", description="who listens to whom: mutual (every pair, "  # type: ignore
                                           "both ways), leader_follower (all listen to the leader), chain "
                                           "(neighbours in the list, both ways), chain_one_way (each to the one "
@@ -321,6 +330,13 @@ class CouplingSpec(Strict):
         if self.topology == "leader_follower" and self.leader is None and self.edges is None:
             raise ValueError("topology leader_follower needs a leader")
         return self
+
+
+def coupling_rules(block: CouplingSpec) -> dict:
+    """The rule objects of a validated coupling block, by registry name (None: that rule off),
+    as ``Coupling``'s keyword arguments."""
+    return {name: None if getattr(block, name) is None else rule(**domain_kwargs(getattr(block, name), rule))
+            for name, rule in COUPLING_RULES.items()}
 
 
 # --- scenario -------------------------------------------------------------------------------------
@@ -702,7 +718,6 @@ def parameter_reference() -> list[tuple[str, str, list[dict]]]:
     out.append(("walker: start", "walkers[].start.NAME", [row(Start, f) for f in dataclasses.fields(Start)]))
     out.append(("integration", "dt (top level), integration.NAME",
                 [row(IntegrationRules, f) for f in dataclasses.fields(IntegrationRules)]))
-    for cls, title, where in ((PulseRule, "coupling: contact pulse", "coupling.pulse.NAME"),
-                              (TonicRule, "coupling: tonic drive", "coupling.tonic.NAME")):
-        out.append((title, where, [row(cls, f) for f in dataclasses.fields(cls)]))
+    for name, rule in COUPLING_RULES.items():
+        out.append((f"coupling: {rule.TITLE}", f"coupling.{name}.NAME", [row(rule, f) for f in dataclasses.fields(rule)]))
     return out
