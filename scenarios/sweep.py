@@ -11,6 +11,9 @@ A sweep file (``kind: sweep``) names a base scenario and the parameters to vary 
   row with status ``error``; the sweep goes on.
 - ``mode: continuation``: see ``continuation``.
 
+A complete independent sweep draws one figure: the first of ``sweep_figures.SWEEP_FIGURES``
+that applies to it.
+
 The folder's ``sweep.json`` records the digest of the resolved sweep; a different sweep is
 refused (``folders.FolderInUse``) unless ``fresh`` moves the old folder aside. A sweep holds
 the folder's lock (``folders.locked``) from start to end: a second sweep or a second copy of
@@ -23,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from entrain.analysis import figures, gait
+from entrain.analysis import gait
 from entrain.recording.files import atomic_write_json, real_folder
 
 from .continuation import continuation_header, run_continuation
@@ -34,6 +37,7 @@ from .grid import assignment, completed, continuation_values, points
 from .results import RowsFile, encode, error_row, result_columns, status_counts
 from .run import simulate_scenario
 from .spec import Scenario, StridePhase, Sweep
+from .sweep_figures import SweepResult, sweep_figure
 
 
 def header_of(sw: Sweep) -> list[str]:
@@ -169,8 +173,8 @@ def _run_sweep_in(sw: Sweep, out_dir: Path, what: str, *, workers, dask, address
     if groups:
         summary["cohort" if len(groups) == 1 else "cohort_groups"] = groups[0] if len(groups) == 1 else groups
     if summary["complete"] and records:
-        summary["figure"] = (cohort_figure(sw, columns, cohort_axes[0], header, records, groups, out_dir)
-                             if cohort_axes else sweep_figure(sw, columns, header, records, out_dir))
+        summary["figure"] = sweep_figure(SweepResult(sw.name, columns, header, records,
+                                                     cohort_axes[0] if cohort_axes else None, groups), out_dir)
     atomic_write_json(out_dir / "summary.json", summary)
     write_manifest(out_dir, "sweep", sw.name, what, "complete" if summary["complete"] else "incomplete",
                    n_grid=len(grid), n_rows=len(records), n_failed=summary["n_failed"])
@@ -202,59 +206,3 @@ def cohort_summaries(records, columns, cohort_axis: int, header) -> list[dict]:
             n[col] = len(vals)
         out.append({**dict(zip(others, key)), "n_members": len(members), "mean": mean, "sd": sd, "n": n})
     return out
-
-
-COHORT_KEYS = ("sync.percent_synchronized", "floor.percent_synchronized", "stride_time_cv", "dfa_alpha",
-               "sync.mean_bout_steps", "floor.mean_bout_steps", "speed")
-
-
-def cohort_figure(sw, columns, cohort_axis, header, records, groups, out_dir):
-    """A cohort against the sweep's other axis (the first if several; none: the members alone):
-    each figure of COHORT_KEYS the rows have (a walker's own keys for the first walker); with two
-    other axes, a map of the cohort's means (``groups``: ``cohort_summaries``)."""
-    others = [c for i, c in enumerate(columns) if i != cohort_axis]
-    x = others[0] if others else columns[cohort_axis]
-    keys = [c for k in COHORT_KEYS for c in header if c == k or c.endswith("." + k) and c.count(".") == 1]
-    keys = list(dict.fromkeys(keys))[:4]
-    if not keys:
-        return None
-    if len(others) >= 2:  # a map of the cohort's mean over the first two other axes
-        agg = [{others[0]: g[others[0]], others[1]: g[others[1]], keys[0]: g["mean"].get(keys[0]),
-                "status": "ok" if g["n"].get(keys[0]) else "fell"} for g in groups]
-        percent = keys[0].endswith("percent_synchronized")
-        figures.outcome_map(agg, others[0], others[1], keys[0], out_dir / "cohort_map.png", sw.name,
-                            f"cohort mean of {keys[0]}", *((0, 100) if percent else (None, None)))
-        return "cohort_map.png"
-    drawn = figures.cohort_profile([r for r in records if not r.get("error")], x, keys, out_dir / "cohort.png",
-                                   sw.name, members_only=not others)
-    return "cohort.png" if drawn else None
-
-
-def sweep_figure(sw, columns, header, records, out_dir):
-    """The study's figure: a map for two axes, a profile for one."""
-    records = [r for r in records if not r.get("error")]
-    if not records:
-        return None
-    if len(columns) == 2:
-        if "floor.plv" in header:
-            key, label, lim, mark = "floor.plv", "PLV of steps with the floor", (0, 1), "floor.locked"
-        elif "sync.plv" in header:
-            key, label, lim, mark = "sync.plv", "phase-locking value", (0, 1), ("sync.in_step", "sync.locked")
-        elif "recovery_time" in header:
-            key, label, lim, mark = "recovery_time", "recovery time (s)", (None, None), None
-        else:
-            key, label, lim, mark = "speed", "speed (m/s)", (None, None), None
-        figures.outcome_map(records, columns[0], columns[1], key, out_dir / "map.png", sw.name, label, *lim, mark)
-        return "map.png"
-    if len(columns) == 3:
-        figures.survival_map(records, columns[0], columns[1], columns[2], out_dir / "map.png", sw.name)
-        return "map.png"
-    if len(columns) == 1:  # the first figure whose column the rows have
-        for column, draw, name in (("sync.relative_phase_deg", figures.sync_profile, "sync_profile.png"),
-                                   ("lyapunov_per_s", figures.dynamics_profile, "dynamics.png"),
-                                   ("steps_after", figures.recovery_plot, "recovery.png"),
-                                   ("speed", figures.sweep_profile, "profile.png")):
-            if column in header:
-                draw(records, columns[0], out_dir / name, sw.name)
-                return name
-    return None
