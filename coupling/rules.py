@@ -1,5 +1,5 @@
-"""The two coupling mechanisms of the paper's §6-6, as parameter dataclasses and the pure
-compiled rules the lockstep system applies at every step.
+"""The coupling rules (the paper's §6-6 mechanisms), as parameter dataclasses registered in
+``COUPLING_RULES``, and the pure compiled functions the lockstep system applies at every step.
 
 1. Contact pulse (``PulseRule``): when a partner's foot touches down, a pulse is added to the
    input of one's own hip neurons, to pull one's leg phase toward the partner's. For in-phase

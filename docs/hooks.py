@@ -6,6 +6,10 @@ cannot drift from it. A page asks for one with a marker line, e.g. ``<!-- entrai
 - ``observations`` / ``actions`` / ``rewards`` / ``env_options`` / ``tasks``: the environment's
   spaces, reward terms, options and task suite, from its bounds, weights, docstrings and tables;
 - ``outputs``: the files a run writes, from the output classes;
+- ``terrains`` / ``coupling_rules`` / ``output_classes`` / ``sweep_figures``: the registries'
+  entries (``TERRAINS``, ``COUPLING_RULES``, ``OUTPUTS``, ``SWEEP_FIGURES``), each with what
+  its registry's contract asks of it;
+- ``modules``: every module of every layer with the first sentence of its docstring;
 - ``parameters``: every walker parameter by name, with its group and published default;
 - ``examples``: the shipped scenarios with the first sentence of each one's comment;
 - ``cli``: the ``entrain`` command's help, from its argument parser.
@@ -253,6 +257,82 @@ def _outputs() -> str:
     return "\n".join(lines)
 
 
+def _doc(obj) -> str:
+    return " ".join((obj.__doc__ or "").split())
+
+
+def _first_sentence(text: str) -> str:
+    """A docstring's first sentence: its first paragraph up to a full stop followed by a capital,
+    a quote or a parenthesis."""
+    para = " ".join(text.strip().split("\n\n")[0].split())
+    return re.split(r"(?<=[^.]\.)\s+(?=[A-Z`(\"])", para, maxsplit=1)[0]
+
+
+def _terrains() -> str:
+    from entrain.walkers.terrain import TERRAINS, Terrain
+
+    lines = ["| `type` | class | kernel slots | capabilities | the floor |", "|---|---|---|---|---|"]
+    for tag, cls in TERRAINS.items():
+        caps = [c for c, on in (("periodic (`period`, `phase`)", cls.period is not Terrain.period),
+                                ("translation invariant", cls.translation_invariant)) if on]
+        slots = ", ".join(f"`{s}`" for s in cls.SLOTS) or "— (a profile)"
+        lines.append(f"| `{tag}` | `{cls.__name__}` | {slots} | {', '.join(caps) or '—'} | "
+                     f"{_cell(_first_sentence(cls.__doc__ or ''))} |")
+    return "\n".join(lines)
+
+
+def _coupling_rules() -> str:
+    import dataclasses
+
+    from entrain.coupling.rules import COUPLING_RULES
+    from entrain.scenarios.spec import key_of
+    from entrain.walkers import layout
+
+    slot_name = {v: k for k, v in vars(layout).items() if k.startswith("C_") and isinstance(v, int)}
+    lines = ["| key (`coupling.KEY`) | class | packed slots (`layout`) | parameters | the rule |",
+             "|---|---|---|---|---|"]
+    for key, rule in COUPLING_RULES.items():
+        params = ", ".join(f"`{key_of(rule, f.name)}`" for f in dataclasses.fields(rule))
+        slots = ", ".join(f"`{slot_name[s]}`" for s in rule.SLOTS)
+        lines.append(f"| `{key}` | `{rule.__name__}` | {slots} | {params} | {_cell(rule.SUMMARY)} |")
+    return "\n".join(lines)
+
+
+def _output_classes() -> str:
+    from entrain.scenarios import outputs
+
+    lines = ["| class | writes |", "|---|---|"]
+    for out in outputs.OUTPUTS:
+        lines.append(f"| `{type(out).__name__}` | {_cell(_first_sentence(type(out).__doc__ or ''))} |")
+    return "\n".join(lines)
+
+
+def _sweep_figures() -> str:
+    from entrain.scenarios.sweep_figures import SWEEP_FIGURES
+
+    lines = ["| order | file | class | the sweeps it draws |", "|---|---|---|---|"]
+    for i, fig in enumerate(SWEEP_FIGURES, 1):
+        what = getattr(fig, "what", None) or _doc(type(fig)).partition(": ")[2] or _doc(type(fig))
+        lines.append(f"| {i} | `{fig.name}` | `{type(fig).__name__}` | {_cell(what)} |")
+    return "\n".join(lines)
+
+
+def _modules() -> str:
+    """Every module of every layer (LAYERS, the order imports point down), read from its
+    source (nothing is imported): its path and the first sentence of its docstring."""
+    import ast
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    lines = ["| module | what it is |", "|---|---|"]
+    for layer in LAYERS:
+        for f in sorted((root / layer).glob("*.py"), key=lambda f: (f.name != "__init__.py", f.name)):
+            doc = ast.get_docstring(ast.parse(f.read_text())) or ""
+            name = f"**`entrain.{layer}`**" if f.name == "__init__.py" else f"`{layer}/{f.name}`"
+            lines.append(f"| {name} | {_cell(_first_sentence(doc))} |")
+    return "\n".join(lines)
+
+
 def _generate(what: str) -> str:
     if what in ("scenario", "sweep"):
         scenario, sweep = _scenario_models()
@@ -260,7 +340,8 @@ def _generate(what: str) -> str:
         return schema_tables(model.model_json_schema(), what,
                              elsewhere={"WalkerParameters": "#walker-parameters-walkersparams"})
     return {"parameters": _parameters, "outputs": _outputs, "observations": _observations, "actions": _actions, "rewards": _rewards,
-            "env_options": _env_options, "tasks": _tasks,
+            "env_options": _env_options, "tasks": _tasks, "terrains": _terrains, "coupling_rules": _coupling_rules,
+            "output_classes": _output_classes, "sweep_figures": _sweep_figures, "modules": _modules,
             "examples": _examples, "cli": _cli}[what]()
 
 

@@ -125,11 +125,12 @@ class SurvivalMap:
 @dataclass(frozen=True)
 class Profile:
     """A one-axis sweep against its parameter, when the rows have ``column``: ``plot(records,
-    x, path, title)`` draws it into ``name``."""
+    x, path, title)`` draws it into ``name``; ``what`` says what it shows."""
 
     name: str
     column: str
     plot: Callable
+    what: str
 
     def applies(self, res: SweepResult) -> bool:
         return res.cohort_axis is None and len(res.columns) == 1 and self.column in res.header and bool(res.ok)
@@ -142,10 +143,14 @@ class Profile:
 # The sweep figures, first match wins: a one-axis sweep of a pair gets its relative phase, a
 # classified one its dynamics, a push its recovery, any other its speed.
 SWEEP_FIGURES = [CohortMap(), CohortProfile(), OutcomeMap(), SurvivalMap(),
-                 Profile("sync_profile.png", "sync.relative_phase_deg", figures.sync_profile),
-                 Profile("dynamics.png", "lyapunov_per_s", figures.dynamics_profile),
-                 Profile("recovery.png", "steps_after", figures.recovery_plot),
-                 Profile("profile.png", "speed", figures.sweep_profile)]
+                 Profile("sync_profile.png", "sync.relative_phase_deg", figures.sync_profile,
+                         "one axis of a pair: the relative phase and the late |Δx| against it, filled where locked"),
+                 Profile("dynamics.png", "lyapunov_per_s", figures.dynamics_profile,
+                         "one axis with analysis.dynamics: the Lyapunov exponent and gait class against it"),
+                 Profile("recovery.png", "steps_after", figures.recovery_plot,
+                         "one axis of pushes: the step lengths after the push, one line per run"),
+                 Profile("profile.png", "speed", figures.sweep_profile,
+                         "one axis: speed, stride length and period against it, falls marked")]
 
 
 def sweep_figure(res: SweepResult, folder: Path) -> str | None:

@@ -83,3 +83,28 @@ def test_no_page_points_outside_the_repository():
     for page in [*DOCS.rglob("*.md"), ROOT / "README.md"]:
         text = page.read_text()
         assert "../shared" not in text and "MODEL.md" not in text, page
+
+
+def test_contributing_is_generated_from_the_registries_and_the_modules():
+    """docs/contributing.md asks for the registries' and the modules' tables, and they hold
+    every entry and every module there is."""
+    from entrain.coupling.rules import COUPLING_RULES
+    from entrain.scenarios.outputs import OUTPUTS
+    from entrain.scenarios.sweep_figures import SWEEP_FIGURES
+    from entrain.walkers.terrain import TERRAINS
+
+    hooks = _hooks()
+    page = (DOCS / "contributing.md").read_text()
+    wanted = {"modules": [f"`{layer}/{f.name}`" for layer in hooks.LAYERS for f in (ROOT / layer).glob("*.py")
+                          if f.name != "__init__.py"] + [f"`entrain.{layer}`" for layer in hooks.LAYERS],
+              "terrains": [f"| `{k}` | `{c.__name__}` |" for k, c in TERRAINS.items()],
+              "coupling_rules": [f"| `{k}` | `{c.__name__}` |" for k, c in COUPLING_RULES.items()],
+              "output_classes": [f"| `{type(o).__name__}` |" for o in OUTPUTS],
+              "sweep_figures": [f"| `{f.name}` | `{type(f).__name__}` |" for f in SWEEP_FIGURES]}
+    for marker, rows in wanted.items():
+        assert f"<!-- entrain:{marker} -->" in page, marker
+        table = hooks._generate(marker)
+        for row in rows:
+            assert row in table, (marker, row)
+    body = hooks.on_page_markdown(page, None, None, None)
+    assert not hooks.MARKER.search(body)
