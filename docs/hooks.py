@@ -6,8 +6,8 @@ cannot drift from it. A page asks for one with a marker line, e.g. ``<!-- entrai
 - ``observations`` / ``actions`` / ``rewards`` / ``env_options`` / ``tasks``: the environment's
   spaces, reward terms, options and task suite, from its bounds, weights, docstrings and tables;
 - ``outputs``: the files a run writes, from the output classes;
-- ``terrains`` / ``coupling_rules`` / ``output_classes`` / ``sweep_figures``: the registries'
-  entries (``TERRAINS``, ``COUPLING_RULES``, ``OUTPUTS``, ``SWEEP_FIGURES``), each with what
+- ``terrains`` / ``coupling_rules`` / ``output_classes`` / ``sweep_figures`` / ``integrators``: the registries'
+  entries (``TERRAINS``, ``COUPLING_RULES``, ``OUTPUTS``, ``SWEEP_FIGURES``, ``INTEGRATORS``), each with what
   its registry's contract asks of it;
 - ``modules``: every module of every layer with the first sentence of its docstring;
 - ``parameters``: every walker parameter by name, with its group and published default;
@@ -317,6 +317,17 @@ def _sweep_figures() -> str:
     return "\n".join(lines)
 
 
+def _integrators() -> str:
+    from entrain.walkers.integrators import INTEGRATORS
+
+    lines = ["| method | order | stage weights a | result weights b | what it is |", "|---|---|---|---|---|"]
+    for name, t in INTEGRATORS.items():
+        a = "; ".join(", ".join(f"{v:.6g}" for v in row) for row in t.a)
+        b = ", ".join(f"{v:.6g}" for v in t.b)
+        lines.append(f"| `{name}` | {t.order} | {a} | {b} | {_cell(t.doc)} |")
+    return "\n".join(lines)
+
+
 def _modules() -> str:
     """Every module of every layer (LAYERS, the order imports point down), read from its
     source (nothing is imported): its path and the first sentence of its docstring."""
@@ -341,7 +352,8 @@ def _generate(what: str) -> str:
                              elsewhere={"WalkerParameters": "#walker-parameters-walkersparams"})
     return {"parameters": _parameters, "outputs": _outputs, "observations": _observations, "actions": _actions, "rewards": _rewards,
             "env_options": _env_options, "tasks": _tasks, "terrains": _terrains, "coupling_rules": _coupling_rules,
-            "output_classes": _output_classes, "sweep_figures": _sweep_figures, "modules": _modules,
+            "output_classes": _output_classes, "sweep_figures": _sweep_figures, "integrators": _integrators,
+            "modules": _modules,
             "examples": _examples, "cli": _cli}[what]()
 
 

@@ -91,6 +91,7 @@ def test_contributing_is_generated_from_the_registries_and_the_modules():
     from entrain.coupling.rules import COUPLING_RULES
     from entrain.scenarios.outputs import OUTPUTS
     from entrain.scenarios.sweep_figures import SWEEP_FIGURES
+    from entrain.walkers.integrators import INTEGRATORS
     from entrain.walkers.terrain import TERRAINS
 
     hooks = _hooks()
@@ -100,7 +101,8 @@ def test_contributing_is_generated_from_the_registries_and_the_modules():
               "terrains": [f"| `{k}` | `{c.__name__}` |" for k, c in TERRAINS.items()],
               "coupling_rules": [f"| `{k}` | `{c.__name__}` |" for k, c in COUPLING_RULES.items()],
               "output_classes": [f"| `{type(o).__name__}` |" for o in OUTPUTS],
-              "sweep_figures": [f"| `{f.name}` | `{type(f).__name__}` |" for f in SWEEP_FIGURES]}
+              "sweep_figures": [f"| `{f.name}` | `{type(f).__name__}` |" for f in SWEEP_FIGURES],
+              "integrators": [f"| `{k}` | {t.order} |" for k, t in INTEGRATORS.items()]}
     for marker, rows in wanted.items():
         assert f"<!-- entrain:{marker} -->" in page, marker
         table = hooks._generate(marker)

@@ -4,7 +4,7 @@ A registry is one line of ``REGISTRIES`` (where it lives and the contract its en
 ``test_entry_keeps_its_registry_contract`` runs that contract over every entry it holds when
 the tests run, so a new terrain, coupling rule, output or sweep figure is tested by adding it
 to its registry (diffrax's test/helpers.py + test_integrate.py pattern). A registry still to
-come (walkers' integrators, the env's reward terms) is one more line here and a ``contract_*``
+come (the env's reward terms) is one more line here and a ``contract_*``
 function below.
 """
 
@@ -18,12 +18,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from entrain.walkers import batch
+from entrain.walkers.integrators import GENERIC, NSTAGE, NTAB, TAB_A, TAB_B, TAB_C, Tableau
+from entrain.walkers.layout import LANES, NAUX, NSTATE
+
 # name -> (module, attribute, the contract function below that each entry keeps)
 REGISTRIES = {
     "TERRAINS": ("entrain.walkers.terrain", "TERRAINS", "contract_terrain"),
     "COUPLING_RULES": ("entrain.coupling.rules", "COUPLING_RULES", "contract_coupling_rule"),
     "OUTPUTS": ("entrain.scenarios.outputs", "OUTPUTS", "contract_output"),
     "SWEEP_FIGURES": ("entrain.scenarios.sweep_figures", "SWEEP_FIGURES", "contract_sweep_figure"),
+    "INTEGRATORS": ("entrain.walkers.integrators", "INTEGRATORS", "contract_integrator"),
 }
 
 
@@ -357,3 +362,97 @@ def test_a_sweep_without_rows_that_ran_has_no_figure(tmp_path):
     failed = SweepResult(res.name, res.columns, res.header, [{**r, "error": "boom"} for r in res.records])
     assert sweep_figure(failed, tmp_path) is None and not list(tmp_path.iterdir())
     assert sweep_figure(_fake_sweep(("a", "b", "c", "d"), ("speed",), n=2), tmp_path) is None
+
+
+# --- integrators ------------------------------------------------------------------------------------
+# the order conditions of an explicit Runge–Kutta method (Butcher), up to order 4
+W = LANES  # row stride of the kernel arrays (layout)
+CONDITIONS = {
+    1: [lambda a, b, c: b.sum() - 1.0],
+    2: [lambda a, b, c: b @ c - 1 / 2],
+    3: [lambda a, b, c: b @ c ** 2 - 1 / 3, lambda a, b, c: b @ (a @ c) - 1 / 6],
+    4: [lambda a, b, c: b @ c ** 3 - 1 / 4, lambda a, b, c: (b * c) @ (a @ c) - 1 / 8,
+        lambda a, b, c: b @ (a @ c ** 2) - 1 / 12, lambda a, b, c: b @ (a @ (a @ c)) - 1 / 24],
+}
+
+
+def _matrices(t: Tableau):
+    p = t.packed()
+    return p[TAB_A:TAB_A + NSTAGE], p[TAB_B], p[TAB_C]
+
+
+def contract_integrator(name, t, tmp_path, request):
+    """Its tableau meets the order conditions of its order; the engine combines the stages as
+    the tableau says; the engine's steps converge at that order."""
+    assert t.name == name and 1 <= t.order <= 4 and t.doc
+    a, b, c = _matrices(t)
+    assert t.packed().shape == (NTAB, NSTAGE)
+    assert np.allclose(a.sum(axis=1), c, atol=1e-15)  # stage times are the row sums
+    assert np.all(np.triu(a) == 0.0)  # explicit
+    for order in range(1, t.order + 1):
+        for cond in CONDITIONS[order]:
+            assert abs(cond(a, b, c)) < 1e-14, (name, order)
+    _combines_as_the_tableau_says(name, t)
+    _converges_at_its_order(name, t)
+
+
+def _combination(t, rng):
+    """The engine's combine of random stage rows, and the tableau's weighted sum, for each stage
+    input and the result."""
+    tab = t.packed()
+    y = rng.normal(size=NSTATE * W)
+    k = rng.normal(size=(NSTAGE, (NSTATE + NAUX) * W))
+    h = 2.5e-4
+    out = []
+    for s, weights in [(s, tab[TAB_A + s]) for s in range(1, NSTAGE)] + [(NSTAGE, tab[TAB_B])]:
+        kind = batch.result_kind(t.fused) if s == NSTAGE else batch.stage_kind(t.fused, s)
+        got = np.empty(NSTATE * W)
+        batch.combine(W, kind, h, y, k, got, tab)
+        want = y + h * (weights[:min(s, NSTAGE)] @ k[:min(s, NSTAGE), :NSTATE * W])
+        out.append((s, got, want, y))
+    return out
+
+
+def _combines_as_the_tableau_says(name, t):
+    for s, got, want, y in _combination(t, np.random.default_rng(3)):
+        # the fused forms sum in another order: a few ulp of the increment h·sum, no more
+        assert np.allclose(got - y, want - y, rtol=1e-13, atol=0.0), (name, s)
+        if t.fused == GENERIC:
+            assert np.array_equal(got, want), (name, s)  # generic: the tableau's sum, left to right
+
+
+def _linear_steps(t, A, y0, h, n):
+    """n steps of y' = A y by the engine's combine (one lane: the ODE on the state rows of lane 0)."""
+    tab = t.packed()
+    y = np.zeros(NSTATE * W)
+    y[0:NSTATE * W:W] = y0
+    k = np.zeros((NSTAGE, (NSTATE + NAUX) * W))
+    src, y1 = np.zeros(NSTATE * W), np.zeros(NSTATE * W)
+    for _ in range(n):
+        for s in range(NSTAGE):
+            if s == 0:
+                src[:] = y
+            else:
+                batch.combine(1, batch.stage_kind(t.fused, s), h, y, k, src, tab)
+            k[s, 0:NSTATE * W:W] = A @ src[0:NSTATE * W:W]
+        batch.combine(1, batch.result_kind(t.fused), h, y, k, y1, tab)
+        y[:] = y1
+    return y[0:NSTATE * W:W]
+
+
+def _converges_at_its_order(name, t):
+    """A damped oscillator in every state slot (smooth: the walker's contacts and max(0, u) are not,
+    and limit the order measured on a walk), integrated to t = 1 at h and h/2."""
+    rng = np.random.default_rng(0)
+    omega = rng.uniform(2.0, 6.0, NSTATE // 2)
+    A = np.zeros((NSTATE, NSTATE))
+    for i, w in enumerate(omega):
+        A[2 * i, 2 * i + 1] = 1.0
+        A[2 * i + 1, 2 * i] = -w * w
+        A[2 * i + 1, 2 * i + 1] = -0.2
+    y0 = rng.normal(size=NSTATE)
+    lam, V = np.linalg.eig(A)
+    exact = (V @ (np.exp(lam) * np.linalg.solve(V, y0))).real
+    errs = [np.abs(_linear_steps(t, A, y0, 1.0 / n, n) - exact).max() for n in (40, 80)]
+    order = math.log2(errs[0] / errs[1])
+    assert t.order - 0.2 < order < t.order + 0.6, (name, errs, order)
