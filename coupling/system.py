@@ -15,7 +15,7 @@ from typing import Callable, Sequence
 import numpy as np
 from numba import njit, prange
 
-from entrain.walkers import batch, floor_kernel, kernel, layout, noise, terrain, trig
+from entrain.walkers import batch, floor_kernel, kernel, lanes, layout, noise, terrain, trig
 from entrain.walkers.fields import ParameterError, check_argument, param
 from entrain.walkers import jitcache
 from entrain.walkers.layout import (C_AMP, C_DUR, C_KV, C_KX, C_LAT, C_PULSE_ON, C_RAMP, C_SHAPE, C_START,
@@ -160,7 +160,7 @@ def _run_coupled(opts, st, fl, rec, work, ca, w0, w1, e0, e1, BASE, sig, floor):
         live = full = False
         for w in range(w0, w1):
             b, l = w // LANES, w % LANES
-            if batch.live(st.status[b], st.step[b], st.end[b], rec.n_events[b], l, ev_cap):
+            if lanes.live(st.status[b], st.step[b], st.end[b], rec.n_events[b], l, ev_cap):
                 live = True
             elif st.status[b, l] == RUNNING and st.step[b, l] < st.end[b, l]:
                 full = True  # its event buffer: return; the caller empties the buffers and calls again
@@ -171,17 +171,13 @@ def _run_coupled(opts, st, fl, rec, work, ca, w0, w1, e0, e1, BASE, sig, floor):
             b, l = w // LANES, w % LANES
             before[w - w0] = st.step[b, l]
             before_ev[w - w0] = rec.n_events[b, l]
-            if (batch.live(st.status[b], st.step[b], st.end[b], rec.n_events[b], l, ev_cap)
+            if (lanes.live(st.status[b], st.step[b], st.end[b], rec.n_events[b], l, ev_cap)
                     and st.step[b, l] % opts.record_every == 0 and n_crec[w] < CREC.shape[1]):
                 CREC[w, n_crec[w], CREC_T] = st.step[b, l] * opts.dt  # from the step count: the same whatever the chunking
                 for c in range(NCSIG):
                     CREC[w, n_crec[w], CREC_SIG + c] = sig[w, c]
                 n_crec[w] += 1
-        if floor is None:
-            for b in range(b0, b1):
-                batch.step_block(b, opts, st, fl, rec, work, solo)
-        else:  # walkers and their moving floor in one step (floor_kernel.FloorArgs)
-            floor_kernel.floor_step(opts, st, fl, rec, work, floor)
+        batch.step(opts, st, fl, rec, work, solo, b0, b1, floor)  # (with a floor: every block, and the floor)
         for w in range(w0, w1):
             b, l = w // LANES, w % LANES
             if st.step[b, l] == before[w - w0]:

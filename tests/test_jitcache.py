@@ -58,3 +58,15 @@ def test_a_run_checks_every_watched_module_before_it_compiles():
     assert all(f"'{m}'" in first for m in ("batch.py", "kernel.py", "floor_kernel.py", "system.py", "noise.py"))
     seen, distinct, watched = map(int, counts.split())
     assert seen == distinct == watched  # every watched module, once per module and process
+
+
+def test_a_module_is_refreshed_when_a_file_its_callees_call_into_changes():
+    """The coupling layer's compiled loop calls the engine, which calls the per-lane code and the
+    floor's stage: a change to any of them drops the coupling layer's cached code too."""
+    from entrain.coupling import system
+    from entrain.walkers import floor, integrators, jitcache, lanes, noise
+
+    deps = set(jitcache.closure(system.__file__))
+    for module in (lanes, floor, integrators, noise):
+        assert module.__file__ in deps, module.__name__
+    assert system.__file__ not in deps

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from entrain.walkers import batch
+from entrain.walkers import lanes
 from entrain.walkers.integrators import GENERIC, NSTAGE, NTAB, TAB_A, TAB_B, TAB_C, Tableau
 from entrain.walkers.layout import LANES, NAUX, NSTATE
 
@@ -405,9 +405,9 @@ def _combination(t, rng):
     h = 2.5e-4
     out = []
     for s, weights in [(s, tab[TAB_A + s]) for s in range(1, NSTAGE)] + [(NSTAGE, tab[TAB_B])]:
-        kind = batch.result_kind(t.fused) if s == NSTAGE else batch.stage_kind(t.fused, s)
+        kind = lanes.result_kind(t.fused) if s == NSTAGE else lanes.stage_kind(t.fused, s)
         got = np.empty(NSTATE * W)
-        batch.combine(W, kind, h, y, k, got, tab)
+        lanes.combine(W, kind, h, y, k, got, tab)
         want = y + h * (weights[:min(s, NSTAGE)] @ k[:min(s, NSTAGE), :NSTATE * W])
         out.append((s, got, want, y))
     return out
@@ -433,9 +433,9 @@ def _linear_steps(t, A, y0, h, n):
             if s == 0:
                 src[:] = y
             else:
-                batch.combine(1, batch.stage_kind(t.fused, s), h, y, k, src, tab)
+                lanes.combine(1, lanes.stage_kind(t.fused, s), h, y, k, src, tab)
             k[s, 0:NSTATE * W:W] = A @ src[0:NSTATE * W:W]
-        batch.combine(1, batch.result_kind(t.fused), h, y, k, y1, tab)
+        lanes.combine(1, lanes.result_kind(t.fused), h, y, k, y1, tab)
         y[:] = y1
     return y[0:NSTATE * W:W]
 

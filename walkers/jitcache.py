@@ -3,8 +3,9 @@ calls jitted code from another file keeps the old machine code when that file ch
 developer would silently run the old physics).
 
 Each module with cached functions declares the files it calls into with ``watch`` (no I/O: a
-name in a table). ``refresh`` — called by the Python entry points into compiled code
-(``walker._run``, ``kernel.rhs``, …) before their first call — deletes the cached entries of
+name in a table); the files those call into are followed from there (``closure``).
+``refresh`` — called by the Python entry points into compiled code (``Batch.run``,
+``kernel.rhs``, …) before their first call — deletes the cached entries of
 every watched module whose dependencies changed since they were written, once per module and
 process. So importing a module changes nothing on disk."""
 
@@ -27,8 +28,21 @@ def refresh() -> None:
     """``drop_stale`` for every watched module not yet checked in this process (cheap after
     the first call: a set difference)."""
     for module_file in _watched.keys() - _fresh:
-        drop_stale(module_file, *_watched[module_file])
+        drop_stale(module_file, *closure(module_file))
         _fresh.add(module_file)
+
+
+def closure(module_file: str) -> tuple[str, ...]:
+    """The files module_file's compiled code calls into, directly or through the watched files
+    it calls (a module declares only the files it calls itself)."""
+    seen: dict[str, None] = {}
+    todo = list(_watched.get(module_file, ()))
+    while todo:
+        f = todo.pop(0)
+        if f not in seen and f != module_file:
+            seen[f] = None
+            todo.extend(_watched.get(f, ()))
+    return tuple(seen)
 
 
 def drop_stale(module_file: str, *dependencies: str) -> None:
