@@ -11,6 +11,7 @@ import numpy as np
 from entrain.walkers import floor_kernel
 from entrain.walkers.floor import Bridge, Floor
 from entrain.walkers.layout import LANES
+from entrain.walkers.snapshot import Snapshot
 from entrain.walkers.trajectory import joined
 from entrain.walkers.walker import Walker
 
@@ -59,6 +60,18 @@ class FloorSystem(CoupledSystem):
     def keep_floor_record(self, fa: floor_kernel.FloorArgs) -> None:
         if fa.n_frec[0]:
             self._floor_chunks.append(fa.FREC[:fa.n_frec[0]].copy())
+
+    def snapshot(self) -> Snapshot:
+        """The system's snapshot (``CoupledSystem.snapshot``) and the floor's state (its degrees
+        of freedom and their velocities; a platform's motion is a function of time)."""
+        snap = super().snapshot()
+        return Snapshot({**snap.arrays, "floor_state": self.floor_state.copy()}, snap.meta)
+
+    def restore(self, snap: Snapshot) -> None:
+        """Go on from ``snap``; the floor record starts anew, like the walkers' trajectories."""
+        super().restore(snap)  # (checks that every array fits, the floor's included)
+        self.floor_state[:] = snap.arrays["floor_state"]
+        self._floor_chunks = []
 
     def run(self, duration: float, progress: Callable | None = None) -> None:
         """Advance walkers and floor by ``duration`` s (the run ends early when every walker has

@@ -22,6 +22,7 @@ from entrain.walkers.layout import (C_AMP, C_DUR, C_KV, C_KX, C_LAT, C_PULSE_ON,
                                    EV_KIND, EV_T, HIP_VX, HIP_X, IN_DRIVE, IN_NZ_COEF, IN_NZ_X, LANES, NCPARAM, NCSIG,
                                    NNEURON, NZ_SEED, RUNNING, TOUCHDOWN)
 from entrain.walkers.trajectory import joined
+from entrain.walkers.snapshot import Snapshot
 from entrain.walkers.walker import Batch, Walker
 
 from . import rules
@@ -294,6 +295,34 @@ class CoupledSystem:
         if self._own is None or self._own.floor is not floor:
             self._own = CoupledBatch([self], floor)
         return self._own
+
+    def snapshot(self) -> Snapshot:
+        """What the system's run goes on from (copies): each walker's (``Walker.snapshot``,
+        arrays under ``w<i>_``) and the coupling state: the partners' last touchdowns and the
+        smoothed speed estimates."""
+        if self._owner is not None:
+            self._owner.sync()
+        parts = {f"w{i}_": w.snapshot() for i, w in enumerate(self.walkers)}
+        return Snapshot.of_parts(parts, {"last_td": self._last_td.copy(), "vs": self._vs.copy()},
+                                 {"walkers": [p.meta for p in parts.values()]})
+
+    def restore(self, snap: Snapshot) -> None:
+        """Go on from ``snap`` (of this system or one built the same way); the walkers'
+        trajectories and the coupling signals start anew. One that does not fit raises ValueError
+        (or KeyError, TypeError): before anything is changed when its arrays do not fit, else
+        perhaps with some walkers restored (build the system again)."""
+        snap.check_fits(self.snapshot(), "system snapshot")
+        if not isinstance(snap.meta.get("walkers"), list) or len(snap.meta["walkers"]) != len(self.walkers):
+            raise ValueError(f"system snapshot: its walkers are not this system's {len(self.walkers)}")
+        parts = [snap.part(f"w{i}_", "walkers", i) for i in range(len(self.walkers))]
+        for w, p in zip(self.walkers, parts):
+            p.check_fits(w.snapshot(), f"walker {w.name!r}")
+        for w, p in zip(self.walkers, parts):
+            w.restore(p)
+        self._last_td[:] = snap.arrays["last_td"]
+        self._vs[:] = snap.arrays["vs"]
+        self._signal_chunks = {n: [] for n in self._signal_chunks}
+        self._owner = None  # the batch takes the coupling state from the system at its next run
 
 
 class CoupledBatch:

@@ -7,6 +7,7 @@ call per chunk, ``run_lockstep`` walkers that share a clock (one walker is a bat
 from __future__ import annotations
 
 import bisect
+import dataclasses
 import operator
 from typing import Callable, Sequence
 
@@ -15,13 +16,14 @@ import numpy as np
 from . import batch, jitcache, kernel, noise
 from .batch import Floors, Options, Recorder, State
 from .layout import (DIVERGED, EV_FOOT, EV_KIND, EV_T, GILL, IN_ACT, IN_ANC, IN_DRIVE, IN_EXT, IN_P, LANES, NAUX,
-                     NEVCOL, NIN, NPARAM, NRECCOL, NSTATE, NTERRAIN_PARAM, RK4, RUNNING)
+                     NEVCOL, NIN, NOU, NPARAM, NRECCOL, NSTATE, NTERRAIN_PARAM, RK4, RUNNING)
 from .fields import check_argument
 from .inputs import ParamChange, Push, breakpoints, check_input_changes, params_at, push_forces
 from .kinematics import ankles
 from .params import MAX_STABLE_DT, Integration, ParameterError, WalkerParams, check_run_size
+from .snapshot import Snapshot
 from .start import Start, WalkerState, initial
-from .terrain import Flat, Terrain
+from .terrain import TERRAINS, Flat, Terrain
 from .trajectory import Trajectory
 
 METHODS = {"rk4": RK4, "gill": GILL}
@@ -194,6 +196,49 @@ class Walker:
         w.supraspinal = self.supraspinal.copy()
         return w
 
+    # --- snapshot / restore ---------------------------------------------------------------------
+    def snapshot(self) -> Snapshot:
+        """What this walker's run goes on from (copies): state, anchors, contacts, clock, noise
+        states, status, parameters, terrain, supraspinal input, the onsets of its gait-started
+        pushes and the trajectory's status. Its pushes, schedule and integration are the
+        walker's make (a freshly built walker has them), its trajectory's rows a record."""
+        s, tr = self.state, self.trajectory
+        return Snapshot({"y": s.y.copy(), "anchors": s.anchors.copy(), "active": s.active.astype(np.int64),
+                         "noise": np.zeros(NOU) if s.noise is None else np.array(s.noise, dtype=float),
+                         "supraspinal": np.array(self.supraspinal, dtype=float)},
+                        {"t": float(s.t), "noise_started": s.noise is not None, "status": int(self._status),
+                         "params": self.params.overrides(), "terrain": terrain_record(self.terrain),
+                         "onsets": sorted([i, t] for i, t in self._onsets.items()),
+                         "swing_sides": sorted([i, side] for i, side in self._swing_sides.items()),
+                         "trajectory": [tr.status, tr.fall_time, tr.reason]})
+
+    def restore(self, snap: Snapshot) -> None:
+        """Go on from ``snap`` (of this walker or of one made the same way): its trajectory starts
+        anew (empty) with the snapshot's status. A snapshot that does not fit raises ValueError
+        (or KeyError, TypeError) before anything is changed."""
+        snap.check_fits(self.snapshot(), f"walker {self.name!r}")
+        a, m = snap.arrays, snap.meta
+        params = WalkerParams().with_overrides(m["params"])
+        terrain = terrain_from_record(m["terrain"])
+        noise_state = np.array(a["noise"], dtype=float) if m["noise_started"] else None
+        state = WalkerState(np.array(a["y"], dtype=float), np.array(a["anchors"], dtype=float),
+                            np.array(a["active"], dtype=np.int64), float(m["t"]), noise_state)
+        status = int(m["status"])
+        tr_status, fall_time, reason = m["trajectory"]
+        if tr_status not in ("ok", "fell", "diverged") or not isinstance(reason, str):
+            raise ValueError(f"walker {self.name!r}: trajectory status {tr_status!r} / reason {reason!r}")
+        onsets = {int(i): float(t) for i, t in m["onsets"]}
+        sides = {int(i): str(side) for i, side in m["swing_sides"]}
+        self._let_go()
+        self.params = params
+        if terrain != self.terrain:  # (the same terrain stays the same object: one floor in a batch)
+            self.terrain = terrain
+        self._state, self._status = state, status
+        self._trajectory = Trajectory(params, self.dt, status=tr_status,
+                                      fall_time=None if fall_time is None else float(fall_time), reason=reason)
+        self.supraspinal = np.array(a["supraspinal"], dtype=float)
+        self._onsets, self._swing_sides = onsets, sides
+
     @property
     def running(self) -> bool:
         return self._status == RUNNING
@@ -206,6 +251,21 @@ class Walker:
         check_run_size(duration, self.dt, self.record_every * self.dt)
         run_lockstep([self], duration, progress)
         return self.trajectory
+
+
+def terrain_record(terrain: Terrain) -> list:
+    """[registry tag, fields] of a terrain: JSON-able, made again by ``terrain_from_record``."""
+    tag = next(t for t, cls in TERRAINS.items() if type(terrain) is cls)
+    return [tag, dataclasses.asdict(terrain)]
+
+
+def terrain_from_record(record) -> Terrain:
+    tag, kwargs = record
+    if tag not in TERRAINS or not isinstance(kwargs, dict):
+        raise ValueError(f"terrain record: unknown terrain {tag!r} or fields not a mapping")
+    if "points" in kwargs:
+        kwargs = {**kwargs, "points": tuple(map(tuple, kwargs["points"]))}
+    return TERRAINS[tag](**kwargs)
 
 
 def _same(walkers, attr):
