@@ -1,14 +1,26 @@
 """Build the domain objects of a validated scenario: terrain, walkers (with their pushes and
-schedules) and the coupling. Field values reach the domain classes by name
-(``spec.domain_kwargs``), so a renamed or added field needs no change here."""
+schedules), the coupling, and from them the system that runs it (``build_system``: the one
+scenario -> system factory of runs, sweeps, executors and continuation). Field values reach the
+domain classes by name (``spec.domain_kwargs``), so a renamed or added field needs no change here."""
 
 from __future__ import annotations
 
-from entrain.coupling import Coupling, Edge, PulseRule, TonicRule, chain, leader_follower, mutual
+from entrain.coupling import CoupledSystem, Coupling, Edge, PulseRule, TonicRule, chain, leader_follower, mutual
+from entrain.coupling.floor import FloorSystem
 from entrain.walkers import ParamChange, Push, Start, Terrain, Walker
 from entrain.walkers.terrain import TERRAINS
 
-from .spec import Scenario, domain_kwargs
+from .spec import Scenario, build_floor, domain_kwargs
+
+
+def build_system(scn: Scenario) -> CoupledSystem:
+    """The system of a validated scenario, ready to run: its walkers (``system.walkers``) as a
+    CoupledSystem, or a FloorSystem on its moving floor. (Its state goes to a file and back with
+    ``snapshot()`` / ``restore()``.)"""
+    walkers = build_walkers(scn)
+    if scn.floor is not None:
+        return FloorSystem(walkers, build_floor(scn.floor), build_coupling(scn))
+    return CoupledSystem(walkers, build_coupling(scn))
 
 
 def build_terrain(scn: Scenario) -> Terrain:

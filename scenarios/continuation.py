@@ -1,33 +1,27 @@
 """Continuation sweeps: hold each value, start the next from the state reached; up the grid,
 then back down (for hysteresis). Figures are taken over the second half of each hold.
 
-Resumable: before each row is appended, the state after it and the row itself are written
-to ``snapshot.npz`` (plain arrays and JSON text, read with ``allow_pickle=False``: a planted
-file cannot execute code). A resumed run restores that state and adds the row if the crash
+Resumable: before each row is appended, the state after it (the system's ``snapshot()``, noise
+states, coupling and floor state included) and the row itself are written to ``snapshot.npz``
+(plain arrays and JSON text, read with ``allow_pickle=False``: a planted file cannot execute code). A resumed run restores that state and adds the row if the crash
 came between the two writes, so the rows equal those of an uninterrupted run.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import io
 import json
 import math
 import os
 from pathlib import Path
 
-import numpy as np
-
 from entrain.analysis import gait, sync
 from entrain.analysis.bifurcation import bifurcation_diagram, headline, hysteresis_plot
 from entrain.analysis.chaos import recurrence_period
-from entrain.coupling import CoupledSystem
 from entrain.recording.files import atomic_write_bytes, atomic_write_json, free_name, move_aside
-from entrain.walkers import WalkerParams, WalkerState
-from entrain.walkers.terrain import TERRAINS
+from entrain.walkers.snapshot import Snapshot
 from entrain.walkers.trajectory import Trajectory
 
-from .build import build_coupling, build_walkers
+from .build import build_system
 from .grid import continuation_values, continued_parameter
 from .results import GAIT_KEYS, SYNC_KEYS, RowsFile, encode
 from .spec import Scenario
@@ -58,65 +52,26 @@ def _set_value(system, wi, pname, value):
         system.walkers[wi].params = system.walkers[wi].params.with_overrides({pname: value})
 
 
-# --- the system's state, as arrays and JSON ------------------------------------------------------
-def _capture(system) -> dict:
-    """The state a continuation goes on from (copies)."""
-    terrain = system.walkers[0].terrain
-    tag = next(t for t, cls in TERRAINS.items() if type(terrain) is cls)
-    return {"arrays": {"last_td": system._last_td.copy(), "vs": system._vs.copy(),
-                       **{f"w{i}_{k}": v for i, w in enumerate(system.walkers)
-                          for k, v in (("y", w.state.y.copy()), ("anchors", w.state.anchors.copy()),
-                                       ("active", w.state.active.copy()))}},
-            "walkers": [{"t": w.state.t, "status": int(w.status), "params": w.params.overrides(),
-                         "trajectory": [w.trajectory.status, w.trajectory.fall_time, w.trajectory.reason]}
-                        for w in system.walkers],
-            "terrain": [tag, dataclasses.asdict(terrain)]}
-
-
-def _restore(system, snap):
-    a = snap["arrays"]
-    for i, (w, m) in enumerate(zip(system.walkers, snap["walkers"])):
-        w.state = WalkerState(a[f"w{i}_y"].copy(), a[f"w{i}_anchors"].copy(), a[f"w{i}_active"].copy(), m["t"])
-        w.status = m["status"]
-        w.params = WalkerParams().with_overrides(m["params"])
-        status, fall_time, reason = m["trajectory"]
-        w.trajectory = Trajectory(w.params, w.dt, status=status, fall_time=fall_time, reason=reason)
-    tag, kwargs = snap["terrain"]
-    if "points" in kwargs:
-        kwargs = {**kwargs, "points": tuple(map(tuple, kwargs["points"]))}
-    terrain = TERRAINS[tag](**kwargs)
-    for w in system.walkers:
-        w.terrain = terrain
-    system._last_td[:] = a["last_td"]
-    system._vs[:] = a["vs"]
-
-
-def _value_in(snap, wi, pname):
-    return float(snap["terrain"][1][pname] if wi is None else snap["walkers"][wi]["params"][pname])
+# --- the system's state, in snapshot.npz ----------------------------------------------------------
+def _value_in(snap: Snapshot, wi, pname) -> float:
+    """The continued value a snapshot was taken at: the walker's parameter, or the terrain's."""
+    w = snap.meta["walkers"][wi or 0]
+    return float(w["terrain"][1][pname] if wi is None else w["params"][pname])
 
 
 def _save(path: Path, digest: str, state: dict, index: int, row: dict) -> None:
     """The state after row ``index`` and the row, in one file (written atomically)."""
-    arrays, meta = {}, {"digest": digest, "index": index, "row": row, "falls": state["falls"], "snaps": []}
-    for j, snap in enumerate([state["last"], *state["goods"]]):
-        arrays.update({f"s{j}_{k}": v for k, v in snap["arrays"].items()})
-        meta["snaps"].append({"walkers": snap["walkers"], "terrain": snap["terrain"],
-                              "arrays": sorted(snap["arrays"])})
-    buf = io.BytesIO()
-    np.savez(buf, meta=np.array(json.dumps(meta, allow_nan=True)), **arrays)
-    atomic_write_bytes(path, buf.getvalue())
+    extra = {"digest": digest, "index": index, "row": row, "falls": state["falls"]}
+    atomic_write_bytes(path, Snapshot.to_bytes([state["last"], *state["goods"]], extra))
 
 
 def _load(path: Path, digest: str):
     """(state, index, row) from a snapshot of this sweep, or None (absent, unreadable, of
     another sweep). Never unpickles: object arrays are refused."""
     try:
-        with np.load(path, allow_pickle=False) as z:
-            meta = json.loads(str(z["meta"]))
-            if meta.get("digest") != digest:
-                return None
-            snaps = [{"walkers": s["walkers"], "terrain": s["terrain"],
-                      "arrays": {k: z[f"s{j}_{k}"] for k in s["arrays"]}} for j, s in enumerate(meta["snaps"])]
+        snaps, meta = Snapshot.from_file(path)
+        if meta.get("digest") != digest:
+            return None
         state = {"last": snaps[0], "goods": snaps[1:], "falls": int(meta["falls"])}
         index, row = int(meta["index"]), meta["row"]
         if not isinstance(row, dict) or not state["goods"] or index < 0:
@@ -150,21 +105,16 @@ def run_continuation(sw, out_dir: Path, digest: str, progress=None, limit=None, 
 
     snap_path = out_dir / SNAPSHOT
     loaded = _load(snap_path, digest) if snap_path.exists() else None
-    system = CoupledSystem(build_walkers(base), build_coupling(base))
+    system = build_system(base)
     if loaded is not None:
         try:  # a snapshot with the right digest can still be malformed (edited, planted): try it first
-            fresh = _capture(system)
             for snap in (loaded[0]["last"], *loaded[0]["goods"]):
-                if len(snap["walkers"]) != len(fresh["walkers"]) or {k: (v.shape, v.dtype.kind) for k, v in
-                                                                    snap["arrays"].items()} != \
-                        {k: (v.shape, v.dtype.kind) for k, v in fresh["arrays"].items()}:
-                    raise ValueError("the snapshot's arrays do not fit this sweep's system")
-                _restore(system, snap)
+                system.restore(snap)
                 _value_in(snap, wi, pname)
         except (IndexError, ValueError, KeyError, TypeError, AttributeError) as e:
             loaded = None
             _set_aside(out_dir, "malformed")
-            system = CoupledSystem(build_walkers(base), build_coupling(base))
+            system = build_system(base)
             if log is not None:
                 log(f"{sw.name}: {SNAPSHOT} could not be restored ({type(e).__name__}); set aside, starting anew")
     if loaded is None and (out_dir / "rows.csv").exists():  # rows without their state: set aside
@@ -181,11 +131,11 @@ def run_continuation(sw, out_dir: Path, digest: str, progress=None, limit=None, 
             del rows.rows[i]
         if index not in rows.rows:  # the crash came between the snapshot and the row
             rows.add(index, row)
-        _restore(system, state["last"])
+        system.restore(state["last"])
     else:
         rows.rows.clear()
         system.run(sw.continuation.settle)
-        state = {"last": _capture(system), "falls": 0}
+        state = {"last": system.snapshot(), "falls": 0}
         state["goods"] = [state["last"]]
     new_runs = 0
     try:
@@ -204,7 +154,7 @@ def run_continuation(sw, out_dir: Path, digest: str, progress=None, limit=None, 
                 # go on from a state that stood: the last one, or after k falls in a row the one
                 # k values back (a gait can survive a hold and still be on its way down)
                 good = goods[-min(max(state["falls"], 1), len(goods))]
-                _restore(system, good)
+                system.restore(good)
                 restarted_from = _value_in(good, wi, pname)
                 standing = True
             top_reached = _value_in(goods[-1], wi, pname)
@@ -226,7 +176,7 @@ def run_continuation(sw, out_dir: Path, digest: str, progress=None, limit=None, 
                     pair = sync.pair_sync(system.walkers[0].trajectory, system.walkers[1].trajectory,
                                           t0 + 0.5 * hold, t0 + hold)
                     row.update({f"sync.{k}": pair[k] for k in SYNC_KEYS})
-                state["last"] = _capture(system)
+                state["last"] = system.snapshot()
                 if all(w.running for w in system.walkers):
                     state["goods"] = state["goods"][-(MAX_FALLS - 1):] + [state["last"]]
                     state["falls"] = 0

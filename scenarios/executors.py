@@ -30,9 +30,10 @@ from entrain.walkers import run_batch
 from entrain.walkers.inputs import breakpoints
 from entrain.walkers.layout import LANES
 
+from .build import build_system
 from .grid import point_scenario
 from .results import error_row, result_columns, result_row
-from .run import build_system, simulate_scenario, summarise
+from .run import simulate_scenario, summarise
 from .spec import Scenario
 
 # walkers per batch job and thread: two blocks of LANES. One block gives the vector units'
@@ -113,7 +114,8 @@ def run_job(job: list, threads: int = 0) -> list[tuple[int, dict]]:
             if record or not batchable(scn):
                 rows[index] = run_point(base, assignment, *record)
                 continue
-            walkers, system = build_system(scn)
+            system = build_system(scn)
+            walkers = system.walkers
         except Exception as e:  # this point's error row; the others go on
             rows[index] = _failed(base, e)
             continue

@@ -590,11 +590,6 @@ def sweep_problems(sw: Sweep) -> list[tuple[tuple, str]]:
     if problems:
         return problems
     problems += axis_problems(sw, base)
-    if sw.mode == "continuation" and base.floor is not None:
-        # continuation.py holds one walker system value after value, without a floor: refused
-        # rather than silently run on a still floor
-        problems.append((("base", "floor"), "a continuation holds its walkers on the terrain alone: a moving floor "
-                         "is not carried through it; remove the floor, or use mode: independent"))
     if problems:
         return problems
     base_data = completed(sw.base)

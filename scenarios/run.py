@@ -19,14 +19,12 @@ from pathlib import Path
 
 from entrain.analysis import chaos, gait, perturbation, stride, sync
 from entrain.analysis import floor as floor_analysis
-from entrain.coupling import CoupledSystem
-from entrain.coupling.floor import FloorSystem
 from entrain.recording.files import atomic_write_json, free_name, move_aside
 
-from .build import build_coupling, build_walkers
+from .build import build_system
 from .folders import OutputFolderError, claim, digest, locked, output_folder, read_manifest, write_manifest
 from .outputs import OUTPUTS, Run, open_recording
-from .spec import Scenario, build_floor
+from .spec import Scenario
 
 
 def _clean(obj):
@@ -44,20 +42,12 @@ def scenario_digest(scn: Scenario) -> str:
     return digest(scn.model_dump(mode="json"))
 
 
-def build_system(scn: Scenario):
-    """(walkers, system) of a validated scenario, ready to run: a CoupledSystem, or a
-    FloorSystem with a moving floor."""
-    walkers = build_walkers(scn)
-    if scn.floor is not None:
-        return walkers, FloorSystem(walkers, build_floor(scn.floor), build_coupling(scn))
-    return walkers, CoupledSystem(walkers, build_coupling(scn))
-
-
 def simulate_scenario(scn: Scenario, progress=None, log=None, recording=None):
     """Run a scenario without writing anything: (summary, runs, system), where runs is a list
     of (walker name, Trajectory) and system the CoupledSystem (its coupling signals).
     ``recording`` (``outputs.open_recording``) receives the samples as the run advances."""
-    walkers, system = build_system(scn)
+    system = build_system(scn)
+    walkers = system.walkers
     if recording is not None:
         shown = progress
 

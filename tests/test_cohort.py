@@ -92,16 +92,6 @@ def test_a_cohort_sweep_writes_a_row_per_member_with_the_human_measures(tmp_path
     assert set(summary["cohort"]["mean"]) >= {"sync.percent_synchronized", "a.speed"}
 
 
-def test_a_continuation_over_a_moving_floor_is_refused_with_the_key():
-    """(continuation.py holds walkers without a floor: it ran a floor base on a still floor)"""
-    sw = {"name": "h", "kind": "sweep", "mode": "continuation",
-          "base": {"name": "b", "duration": 1.0, "walkers": [{"name": "a"}],
-                   "floor": {"type": "platform", "motion": {"type": "sine", "amplitude": 0.01, "frequency": 1.8}}},
-          "vary": [{"path": "walkers.0.u0", "values": [5.5, 5.6]}]}
-    with pytest.raises(ScenarioError, match=r"base\.floor: a continuation holds its walkers on the terrain alone"):
-        parse_scenario(yaml.safe_dump(sw), "h.yaml")
-
-
 def test_a_cohort_cannot_be_continued_and_a_bad_draw_is_placed_at_the_draw():
     cont = {"name": "c", "kind": "sweep", "mode": "continuation", "base": {"name": "b", "duration": 2.0,
             "walkers": [{"name": "a"}]}, "vary": [{"cohort": {"size": 3, "draw": {"walkers.0.u0": {"uniform": [5.4, 5.6]}}}}]}

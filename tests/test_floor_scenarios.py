@@ -85,3 +85,41 @@ def test_bridge_scenario_reports_the_deck_and_the_crowd(tmp_path):
     assert block["kind"] == "bridge" and block["point_x"] == 13.0
     assert block["response"]["rms_acceleration"] > 0.01
     assert set(block["walkers"]) == {"a", "b"} and "stride_order" in block["crowd"]
+
+
+BRIDGE_CONT = {"name": "c", "kind": "sweep", "mode": "continuation",
+               "base": {**PLATFORM, "name": "b", "duration": 4.0, "output": {"rerun": False, "figures": False},
+                        "floor": {"type": "bridge", "start": -2.0, "length": 30.0, "mass": 3000.0,
+                                  "frequency": 1.8, "damping_ratio": 0.01}},
+               "vary": [{"path": "walkers.0.u0", "values": [5.5, 5.7]}],
+               "continuation": {"hold": 6.0, "settle": 2.0, "down_to": 5.5}}
+
+
+def _csv(path):
+    import csv
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def test_a_continuation_holds_its_walkers_on_the_moving_floor_and_resumes_with_it(tmp_path):
+    """(It was refused: continuation built its own system without the floor.) The first hold is
+    the scenario's own run on the bridge; a run killed after a hold resumes to the same rows
+    (the deck's state is in the snapshot)."""
+    from entrain.analysis import gait
+    from entrain.scenarios.build import build_system
+    from entrain.scenarios.sweep import run_sweep
+
+    run_sweep(parse_scenario(yaml.safe_dump(BRIDGE_CONT)), tmp_path / "whole")
+    whole = _csv(tmp_path / "whole" / "rows.csv")
+    assert [r["status"] for r in whole] == ["ok"] * 3
+    on_bridge = build_system(parse_scenario(yaml.safe_dump(BRIDGE_CONT["base"])))
+    on_bridge.run(8.0)
+    first = gait.summary(on_bridge.walkers[0].trajectory, 5.0, 8.0)
+    assert float(whole[0]["speed"]) == first["speed"] and float(whole[0]["stride_length"]) == first["stride_length"]
+    assert np.abs(on_bridge.floor_record[:, 1]).max() > 1e-3  # the deck moved under it
+    still = build_system(parse_scenario(yaml.safe_dump({**BRIDGE_CONT["base"], "floor": None})))
+    still.run(8.0)
+    assert gait.summary(still.walkers[0].trajectory, 5.0, 8.0)["speed"] != first["speed"]
+    run_sweep(parse_scenario(yaml.safe_dump(BRIDGE_CONT)), tmp_path / "resumed", limit=1)
+    run_sweep(parse_scenario(yaml.safe_dump(BRIDGE_CONT)), tmp_path / "resumed")
+    assert _csv(tmp_path / "resumed" / "rows.csv") == whole

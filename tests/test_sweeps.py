@@ -162,3 +162,23 @@ def test_sweep_rows_carry_the_gait_class_and_draw_it(tmp_path):
                {"x": 4.2, "status": "fell", "gait_class": None, "lyapunov_per_s": None, "stride_length": None}]
     dynamics_profile(records, "x", tmp_path / "dynamics.png", "t")
     assert (tmp_path / "dynamics.png").stat().st_size > 1000
+
+
+NOISY_WALKER = {"name": "a", "params": {"neural_sd": 0.05, "drive_sd": 0.05, "motor_sd": 0.5, "noise_start": 0.5,
+                                        "noise_seed": 3}}
+
+
+def test_a_noisy_continuation_resumed_gives_the_uninterrupted_rows(tmp_path):
+    """The resumed run goes on from the noise states of the snapshot (they were dropped: the noise
+    started again from its seed's stationary draw, and the rows after the resumption differed)."""
+    def sweep():
+        return parse_scenario(yaml.safe_dump({**_sweep(mode="continuation",
+                                                       vary=[{"path": "walkers.0.u0", "values": [5.5, 5.7]}],
+                                                       continuation={"hold": 6.0, "settle": 2.0, "down_to": 5.5}),
+                                              "base": {**BASE, "walkers": [NOISY_WALKER]}}))
+    run_sweep(sweep(), tmp_path / "whole")
+    run_sweep(sweep(), tmp_path / "resumed", limit=1)
+    run_sweep(sweep(), tmp_path / "resumed")
+    whole = _rows(tmp_path / "whole" / "rows.csv")
+    assert len(whole) == 3 and all(r["status"] == "ok" and int(r["n_strides"]) >= 1 for r in whole)
+    assert _rows(tmp_path / "resumed" / "rows.csv") == whole
