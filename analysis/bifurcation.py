@@ -11,7 +11,9 @@ import math
 import numpy as np
 from matplotlib.figure import Figure
 
-from .figures import _save, axis_label
+from entrain.recording.files import save_figure
+
+from .figures import axis_label
 
 
 def _f(x):
@@ -96,7 +98,7 @@ def hysteresis_plot(records, pname, path, title=""):
         axes[0].legend(fontsize=8)
     axes[-1].set_xlabel(axis_label(pname) + ("  (dotted, ×: the hold fell)" if fell else ""))
     fig.suptitle(title or f"gait against {pname}")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _mark_falls(axes, records, pname) -> list:
@@ -138,4 +140,4 @@ def bifurcation_diagram(records, pname, path, title=""):
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8)
     ax.set_title(title or f"stride length against {pname}")
-    return _save(fig, path)
+    return save_figure(fig, path)

@@ -85,6 +85,14 @@ def atomic_path(path: Path):
         tmp.unlink(missing_ok=True)
 
 
+def save_figure(fig, path: Path, dpi: int = 110) -> Path:
+    """Save a matplotlib figure atomically (``atomic_path``), in the format its suffix names."""
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=dpi, bbox_inches="tight", format=path.suffix.lstrip(".") or "png")
+    return path
+
+
 def temporary_path(path: Path) -> Path:
     """A temporary sibling name, created exclusively (empty) so that no one else holds it;
     the caller renames it onto ``path`` (prefer ``atomic_path``, which also cleans up)."""

@@ -587,7 +587,7 @@ def grpc_url(address: str) -> str:
     return a
 
 
-def _listening(url: str, timeout: float) -> bool:
+def listening(url: str, timeout: float) -> bool:
     """Whether something accepts connections at a rerun+http://HOST:PORT/proxy URL."""
     import socket
     import time
@@ -605,7 +605,8 @@ def _listening(url: str, timeout: float) -> bool:
             time.sleep(0.2)
 
 
-def _free_port() -> int:
+def free_port() -> int:
+    """A TCP port on 127.0.0.1 free now (for a viewer or server this starts)."""
     import socket
 
     with socket.socket() as s:
@@ -627,20 +628,20 @@ class LiveViewers:
         self.sinks, self.notes, self._procs = [], [], []
         if connect:
             url = grpc_url(connect)
-            if not _listening(url, 3.0):
+            if not listening(url, 3.0):
                 raise ValueError(f"--connect: no Rerun viewer or server answers at {url}")
             self.sinks.append(rr.GrpcSink(url))
         if view:
-            port = _free_port()
+            port = free_port()
             # the native viewer, detached: it stays open after the run (as rerun's own spawn does)
             subprocess.Popen([sys.executable, "-m", "rerun", "--port", str(port), "--expect-data-soon"],
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
             url = f"rerun+http://127.0.0.1:{port}/proxy"
-            if not _listening(url, 20.0):
+            if not listening(url, 20.0):
                 raise RuntimeError("--view: the Rerun viewer did not start (no display here? use --web)")
             self.sinks.append(rr.GrpcSink(url))
         if web_port is not None:
-            grpc_port = _free_port()
+            grpc_port = free_port()
             proc = subprocess.Popen([sys.executable, "-m", "rerun", "--serve-web", "--bind", "127.0.0.1",
                                      "--web-viewer-port", str(web_port), "--port", str(grpc_port)],
                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)

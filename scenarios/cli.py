@@ -657,13 +657,13 @@ def _view(args) -> int:
         return 0
     from urllib.parse import quote
 
-    from entrain.recording.rerun import _free_port, _listening
+    from entrain.recording.rerun import free_port, listening
 
-    grpc_port = _free_port()
+    grpc_port = free_port()
     proc = subprocess.Popen([sys.executable, "-m", "rerun", "--serve-web", "--bind", "127.0.0.1", "--web-viewer-port",
                              str(args.web), "--port", str(grpc_port), *map(str, files)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    if not _listening(f"rerun+http://127.0.0.1:{args.web}/proxy", 20.0) or proc.poll() is not None:
+    if not listening(f"rerun+http://127.0.0.1:{args.web}/proxy", 20.0) or proc.poll() is not None:
         _end_group(proc)
         print(f"entrain view: the Rerun web viewer did not start (is port {args.web} free?)", file=sys.stderr)
         return EXIT_FAILED

@@ -536,11 +536,11 @@ class _PointChecker:
                 found += value
         if found:
             return found
-        if len(sections) > 1:  # the model's own checks over the sections together
+        if len(sections) > 1:  # the model's own checks over the sections together (its "after" validators)
             try:
-                scn._cross_references()
-            except ValueError as e:
-                return [((), str(e))]
+                Scenario.__pydantic_validator__.validate_assignment(scn, key, scn.__dict__[key])
+            except ValidationError as e:
+                return model_problems(e)
         return semantic_problems(scn)
 
 

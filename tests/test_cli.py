@@ -348,9 +348,9 @@ def test_view_without_a_display_points_to_web(tmp_path, monkeypatch, capsys):
 
 @pytest.mark.study  # ~6 s: the Rerun web viewer's start
 def test_view_web_serves_the_recording_until_interrupted(tmp_path):
-    from entrain.recording.rerun import _free_port
+    from entrain.recording.rerun import free_port
 
-    runs, port = _runs(tmp_path), _free_port()
+    runs, port = _runs(tmp_path), free_port()
     proc = subprocess.Popen([sys.executable, "-m", "entrain", "view", "new", "--runs", str(runs), "--web", str(port)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
