@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from entrain.walkers.layout import EV_FOOT, EV_KIND, EV_T, EV_X, EV_Y, HIP_X, LIFTOFF, TOUCHDOWN
+
 BOUNCE_GAP = 0.02  # s
 RUN_FLIGHT_FRACTION = 0.01  # a gait with flight phases above 1% of the stride is a run
 
@@ -23,21 +25,21 @@ def contacts(tr, foot: int, t_end: float | None = None):
     """(n, 4) array of contact intervals of a foot: touchdown time, lift-off time
     (t_end if still down), anchor x, anchor y. Bounces are merged into one contact."""
     e = tr.event_rows
-    e = e[e[:, 1] == foot]
+    e = e[e[:, EV_FOOT] == foot]
     t_end = tr.t[-1] if t_end is None else t_end
     out = []
     for row in e:
-        if row[2] == 1.0:  # touchdown
-            if out and out[-1][1] is not None and row[0] - out[-1][1] < BOUNCE_GAP:
+        if row[EV_KIND] == TOUCHDOWN:
+            if out and out[-1][1] is not None and row[EV_T] - out[-1][1] < BOUNCE_GAP:
                 out[-1][1] = None  # a bounce: the contact goes on
             else:
-                out.append([row[0], None, row[3], row[4]])
+                out.append([row[EV_T], None, row[EV_X], row[EV_Y]])
         elif out and out[-1][1] is None:
-            out[-1][1] = row[0]
+            out[-1][1] = row[EV_T]
     # contacts existing at the start (anchors set by the start state) have no touchdown event
-    first_liftoff = e[e[:, 2] == 0.0][:1]
-    if len(first_liftoff) and (not out or first_liftoff[0, 0] < out[0][0]):
-        out.insert(0, [-math.inf, first_liftoff[0, 0], first_liftoff[0, 3], math.nan])
+    first_liftoff = e[e[:, EV_KIND] == LIFTOFF][:1]
+    if len(first_liftoff) and (not out or first_liftoff[0, EV_T] < out[0][0]):
+        out.insert(0, [-math.inf, first_liftoff[0, EV_T], first_liftoff[0, EV_X], math.nan])
     return np.array([[a, t_end if b is None else b, x, y] for a, b, x, y in out]).reshape(-1, 4)
 
 
@@ -81,7 +83,7 @@ def support_fractions(tr, t_from: float, t_to: float, resolution: float = 1e-4):
 
 
 def _hip_x(tr, t):
-    return float(np.interp(t, tr.t, tr.q[:, 0]))
+    return float(np.interp(t, tr.t, tr.q[:, HIP_X]))
 
 
 def _num(v):

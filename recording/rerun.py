@@ -49,7 +49,9 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from entrain.walkers.kinematics import coordinates, joints
+from entrain.walkers.kinematics import joints
+from entrain.walkers.layout import (ANGLE_SLOTS, CREC_SIG, CREC_T, EV_FOOT, EV_KIND, EV_T, EV_X, HIP_X, RIGHT,
+                                   SHANK_L, SHANK_R, THIGH_L, THIGH_R, TOUCHDOWN)
 
 from . import palette
 from .files import temporary_path
@@ -263,13 +265,22 @@ def _held(x, start, stop):
     return part
 
 
+SIG_PULSE, SIG_U0_ADJUSTMENT = CREC_SIG, CREC_SIG + 1  # columns of CoupledSystem.signals
+U0_NEURONS = [0, 4]  # the drive shown as u0: the first hip neuron's and the first knee neuron's (4 per joint)
+
+
+def joint_angles(q) -> np.ndarray:
+    """(n, 6): the thigh and shank angles x5, x8, x11, x14 (rad), then the knee angles (right, left)."""
+    return np.c_[q[:, ANGLE_SLOTS], q[:, THIGH_R] - q[:, SHANK_R], q[:, THIGH_L] - q[:, SHANK_L]]
+
+
 def coupling_series(signals: dict) -> dict:
     """Rerun series of a CoupledSystem's coupling signals: each walker's pulse input and u0
     adjustment against time."""
     out = {}
     for name, sig in signals.items():
-        out[f"{name}/pulse"] = (sig[:, 0], sig[:, 1], ["pulse input"])  # shown in the walker's own tab
-        out[f"{name}/u0_adjustment"] = (sig[:, 0], sig[:, 2], ["u0 adjustment"])
+        out[f"{name}/pulse"] = (sig[:, CREC_T], sig[:, SIG_PULSE], ["pulse input"])  # shown in the walker's own tab
+        out[f"{name}/u0_adjustment"] = (sig[:, CREC_T], sig[:, SIG_U0_ADJUSTMENT], ["u0 adjustment"])
     return out
 
 
@@ -390,7 +401,6 @@ class RunRecording:
         t = tr.t[start:]
         q = tr.q[start:]
         body = tr.params.body
-        x = coordinates(q, body)
         jp = joints(q, body)
         idx = _time(t)
         rec.send_columns(f"world/{w}/right_leg", indexes=idx, columns=rr.LineStrips2D.columns(strips=jp[:, [0, 1, 2]]))
@@ -405,26 +415,25 @@ class RunRecording:
         radii = np.where(down, 0.05, 0.02).astype(np.float32)
         rec.send_columns(f"world/{w}/contacts", indexes=idx,
                          columns=rr.Points2D.columns(positions=ankles, colors=colors, radii=radii).partition([2] * len(t)))
-        angles = np.c_[x[:, [4, 7, 10, 13]], x[:, 4] - x[:, 10], x[:, 7] - x[:, 13]]
-        _scalars(rec, f"signals/{w}/joint_angles", t, angles)
+        _scalars(rec, f"signals/{w}/joint_angles", t, joint_angles(q))
         for k, joint in enumerate(palette.NEURON_JOINTS):
             _scalars(rec, f"signals/{w}/neural_output/{joint}", t, tr.neural_output[start:, 4 * k:4 * k + 4])
         _scalars(rec, f"signals/{w}/torques", t, tr.torques[start:])
         _scalars(rec, f"signals/{w}/ground_forces", t, tr.ground_forces[start:])
-        _scalars(rec, f"signals/{w}/u0", t, tr.drive[start:, [0, 4]])
+        _scalars(rec, f"signals/{w}/u0", t, tr.drive[start:, U0_NEURONS])
         ev = tr.event_rows
         new = ev[self._events_logged[w]:]
         self._events_logged[w] = len(ev)
         if len(new):
-            text = [f"{w}: {'right' if f == 0 else 'left'} {'touchdown' if k == 1 else 'lift-off'} at x = {ax:.3f} m"
-                    for f, k, ax in zip(new[:, 1], new[:, 2], new[:, 3])]
-            rec.send_columns(f"events/{w}", indexes=_time(new[:, 0]), columns=rr.TextLog.columns(text=text))
+            text = [f"{w}: {'right' if f == RIGHT else 'left'} {'touchdown' if k == TOUCHDOWN else 'lift-off'} "
+                    f"at x = {ax:.3f} m" for f, k, ax in zip(new[:, EV_FOOT], new[:, EV_KIND], new[:, EV_X])]
+            rec.send_columns(f"events/{w}", indexes=_time(new[:, EV_T]), columns=rr.TextLog.columns(text=text))
 
     def _log_group(self, runs, start, stop):
         """The co-moving frame and each pair's Δx over samples [start, stop)."""
         trs = dict(runs)
         t = max((tr.t for _, tr in runs), key=len)[start:stop]
-        hip_x = {w: _held(trs[w].q[:, 0], start, stop) for w in self.names}
+        hip_x = {w: _held(trs[w].q[:, HIP_X], start, stop) for w in self.names}
         centre = np.mean([hip_x[w] for w in self.names], axis=0)
         self.rec.send_columns("cameras/follow", indexes=_time(t), columns=rr.Transform3D.columns(
             translation=np.c_[centre, np.zeros_like(centre), np.zeros_like(centre)],
@@ -444,15 +453,14 @@ class RunRecording:
         rec = self.rec
         self.update(runs)
         trs = dict(runs)
-        hip_x = np.concatenate([tr.q[:, 0] for _, tr in runs if len(tr.t)] or [np.zeros(0)])
+        hip_x = np.concatenate([tr.q[:, HIP_X] for _, tr in runs if len(tr.t)] or [np.zeros(0)])
         hip_x = hip_x[np.isfinite(hip_x)]  # a diverged walker's last samples are not numbers
         if len(hip_x):  # the floor the walkers covered (the one drawn ahead for live viewing is a guess)
             self._log_floor(float(hip_x.min()) - 2.0, float(hip_x.max()) + 3.0)
         ranges = {}
         for w, tr in runs:
-            x = coordinates(tr.q, tr.params.body)
-            data = {"joint_angles": np.c_[x[:, [4, 7, 10, 13]], x[:, 4] - x[:, 10], x[:, 7] - x[:, 13]],
-                    "torques": tr.torques, "ground_forces": tr.ground_forces, "u0": tr.drive[:, [0, 4]],
+            data = {"joint_angles": joint_angles(tr.q),
+                    "torques": tr.torques, "ground_forces": tr.ground_forces, "u0": tr.drive[:, U0_NEURONS],
                     **{f"neural_output/{j}": tr.neural_output[:, 4 * k:4 * k + 4]
                        for k, j in enumerate(palette.NEURON_JOINTS)}}
             for path, values in data.items():
@@ -481,7 +489,7 @@ class RunRecording:
             periods.extend(np.asarray(period, dtype=float).tolist())
         ranges["stride_period"] = value_range(periods, LEAST_SPAN["stride_period"])
         n = self._group_logged
-        dx = [_held(trs[b].q[:, 0], 0, n) - _held(trs[a].q[:, 0], 0, n) for a, b in neighbour_pairs(self.names)]
+        dx = [_held(trs[b].q[:, HIP_X], 0, n) - _held(trs[a].q[:, HIP_X], 0, n) for a, b in neighbour_pairs(self.names)]
         ranges["dx"] = value_range(dx, LEAST_SPAN["dx"]) if dx and n else None
         if self.coupling_start is not None:
             # each marker spans its plot's y range (or a typical range when there is no data)
@@ -558,7 +566,7 @@ def write_recording(path: Path, name: str, runs, terrain, coupling_signals: dict
     """Write a finished run to ``path`` (.rrd) in one go; returns the recording id.
     runs: list of (walker name, Trajectory); ``derived`` as for ``RunRecording.finish``."""
     names = [n for n, _ in runs]
-    starts = [float(tr.q[0, 0]) for _, tr in runs if len(tr.t)]
+    starts = [float(tr.q[0, HIP_X]) for _, tr in runs if len(tr.t)]
     ends = [float(tr.t[-1]) for _, tr in runs if len(tr.t)]
     rec = RunRecording(path, name, names, terrain, coupling_start=derived.pop("coupling_start", None),
                        start_x=starts or None, duration=max(ends, default=None), scenario_text=derived.pop("scenario_text", None),
