@@ -17,6 +17,7 @@ import json
 import os
 import stat
 import tempfile
+import uuid
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -118,9 +119,30 @@ def real_folder(path: Path) -> Path:
     return path
 
 
-def open_append(path: Path):
-    """``path`` opened for appending text without following a symbolic link (logs)."""
-    return open(path, "a", opener=lambda p, flags: os.open(p, flags | os.O_NOFOLLOW, 0o644))
+def open_append(path: Path, newline: str | None = None):
+    """``path`` opened for appending text without following a symbolic link (logs, rows files;
+    a planted link is an error). ``newline``: as ``open``'s ("" for csv)."""
+    return open(path, "a", newline=newline, opener=lambda p, flags: os.open(p, flags | os.O_NOFOLLOW, 0o644))
+
+
+def atomic_symlink(target: str, path: Path) -> None:
+    """``path`` -> ``target``, made beside it under a fresh name and renamed onto it (a reader
+    sees the old link or the new one, never none)."""
+    path = Path(path)
+    for _ in range(100):
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex}")
+        try:
+            os.symlink(target, tmp)  # (fails, never follows, if the name exists)
+            break
+        except FileExistsError:
+            continue
+    else:
+        raise OSError(f"no free temporary name beside {path}")
+    try:
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
 
 
 def free_name(path: Path, tag: str) -> Path:

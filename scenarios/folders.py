@@ -31,7 +31,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import entrain
-from entrain.recording.files import atomic_write_json, move_aside, real_folder
+from entrain.recording.files import atomic_symlink, atomic_write_json, move_aside, real_folder
 
 MANIFESTS = ("run.json", "sweep.json")
 LATEST = "latest"
@@ -199,9 +199,7 @@ def versions(home: Path) -> list[tuple[int, Path]]:
 
 def _point_latest(home: Path, target: Path) -> None:
     """``home/latest`` -> ``target`` (relative), replaced atomically."""
-    tmp = home / f".{LATEST}.{os.getpid()}.{time.monotonic_ns()}"
-    os.symlink(target.name, tmp)
-    os.replace(tmp, home / LATEST)
+    atomic_symlink(target.name, home / LATEST)
 
 
 def _adopt_old_layout(home: Path) -> None:

@@ -150,8 +150,8 @@ class Outputs:
         return json.loads((self.folder / "summary.json").read_text())
 
     def rows(self) -> list[dict]:
-        with open(self.folder / "rows.csv", newline="") as f:
-            return list(csv.DictReader(f))
+        """rows.csv, typed (``results.read_rows``: numbers as floats or None, flags as bools)."""
+        return read_rows(self.folder / "rows.csv")
 
     def strides(self, walker="a", foot="right", t_from=0.0) -> list[dict]:
         with open(self.folder / "strides.csv", newline="") as f:
@@ -279,8 +279,8 @@ def _push_large(o: Outputs) -> Verdict:
 
 
 def _walkable_range(rows, key):
-    ok = sorted(_f(r[key]) for r in rows if r["status"] == "ok")
-    bad = sorted(_f(r[key]) for r in rows if r["status"] != "ok")
+    ok = sorted(r[key] for r in rows if r["status"] == "ok")
+    bad = sorted(r[key] for r in rows if r["status"] != "ok")
     below = [b for b in bad if b < 0]
     above = [b for b in bad if b > 0]
     lo = min((v for v in ok if not below or v > max(below)), default=None)
@@ -294,9 +294,9 @@ def _pct(v):
 
 def _range_text(rows, key):
     lo, hi, bad = _walkable_range(rows, key)
-    tried = sorted(_f(r[key]) for r in rows)
+    tried = sorted(r[key] for r in rows)
     inside = [b for b in bad if lo is not None and hi is not None and lo < b < hi]
-    again = sorted(_f(r[key]) for r in rows if r["status"] == "ok" and hi is not None and _f(r[key]) > hi)
+    again = sorted(r[key] for r in rows if r["status"] == "ok" and hi is not None and r[key] > hi)
     edge = "every grade tried" if lo == tried[0] else _pct(lo)
     text = (f"{edge} to {_pct(hi)}" if lo is not None and hi is not None else "nowhere")
     return (text + (f" (falls at {', '.join(_pct(b) for b in inside)} inside)" if inside else "")
@@ -305,10 +305,10 @@ def _range_text(rows, key):
 
 def _slopes(o: Outputs, drive: Outputs) -> Verdict:
     rows = o.rows()
-    entries = sorted({_f(r.get("terrain.entry")) or 0.0 for r in rows})
+    entries = sorted({r.get("terrain.entry") or 0.0 for r in rows})
     parts, limits = [], {}
     for e in entries:
-        sel = [r for r in rows if (_f(r.get("terrain.entry")) or 0.0) == e]
+        sel = [r for r in rows if (r.get("terrain.entry") or 0.0) == e]
         text, lo, hi, tried = _range_text(sel, "terrain.grade")
         limits[e] = (lo, hi)
         parts.append(("through a corner" if e == 0 else f"through a {e:g} m entry") + f": {text}")
@@ -316,7 +316,7 @@ def _slopes(o: Outputs, drive: Outputs) -> Verdict:
             f"{_pct(tried[0])} to {_pct(tried[-1])}; walkable " + "; ".join(parts))
     by_u0 = {}
     for r in drive.rows():
-        by_u0.setdefault(_f(r["u0"]), []).append(r)
+        by_u0.setdefault(r["u0"], []).append(r)
     drive_hi = {u0: _range_text(rs, "terrain.grade")[2] for u0, rs in by_u0.items()}
     ten = min((u0 for u0, hi in drive_hi.items() if hi is not None and hi >= 0.10), default=None)
     if by_u0:
@@ -361,9 +361,9 @@ def _spans(values, grid):
 
 def _sinusoid(o: Outputs) -> Verdict:
     rows = o.rows()
-    amps = sorted({_f(r["terrain.amplitude"]) for r in rows})
-    grid = sorted({_f(r["terrain.wavelength"]) for r in rows})
-    fell_at = {a: {_f(r["terrain.wavelength"]) for r in rows if _f(r["terrain.amplitude"]) == a and r["status"] != "ok"}
+    amps = sorted({r["terrain.amplitude"] for r in rows})
+    grid = sorted({r["terrain.wavelength"] for r in rows})
+    fell_at = {a: {r["terrain.wavelength"] for r in rows if r["terrain.amplitude"] == a and r["status"] != "ok"}
                for a in amps}
     judged = 0.01 if 0.01 in amps else amps[0]  # 1 cm: the lowest amplitude that makes a difference
     fell = fell_at[judged]
@@ -384,7 +384,7 @@ def _bumps(o: Outputs) -> Verdict:
     rows = o.rows()
     surv = {}
     for r in rows:
-        key = (_f(r["terrain.height"]), _f(r["terrain.width"]))
+        key = (r["terrain.height"], r["terrain.width"])
         surv.setdefault(key, []).append(r["status"] == "ok")
     parts, ordered, strict = [], True, False
     heights = sorted({k[0] for k in surv})
@@ -414,10 +414,10 @@ def _bumps(o: Outputs) -> Verdict:
 
 def _u0_trend(o: Outputs) -> Verdict:
     rows = [r for r in o.rows() if r["direction"] == "up" and r["status"] == "ok" and r["gait"] == "walk"]
-    u = [_f(r["u0"]) for r in rows]
-    L = [_f(r["stride_length"]) for r in rows]
-    T = [_f(r["stride_period"]) for r in rows]
-    V = [_f(r["speed"]) for r in rows]
+    u = [r["u0"] for r in rows]
+    L = [r["stride_length"] for r in rows]
+    T = [r["stride_period"] for r in rows]
+    V = [r["speed"] for r in rows]
     rising = all(b >= a - 0.005 for a, b in zip(L, L[1:]))
     falling = all(b <= a + 0.005 for a, b in zip(T, T[1:]))
     text = (f"walking, u0 {u[0]:g} → {u[-1]:g}: stride {L[0]:.2f} → {L[-1]:.2f} m, period {T[0]:.2f} → "
@@ -496,8 +496,8 @@ def _chaos(p2: Outputs, p3: Outputs, ch: Outputs, cht: Outputs, res: Outputs | N
         periods = {}
         for r in res.rows():
             if r["status"] == "ok" and r.get("period"):
-                periods.setdefault(int(float(r["period"])), []).append(_f(r["wavelength"]))
-        grid = [_f(r["wavelength"]) for r in res.rows()]
+                periods.setdefault(r["period"], []).append(r["wavelength"])
+        grid = [r["wavelength"] for r in res.rows()]
         parts.append("continued through the 3:1 lock (4 cm floor, wavelength 4.45 → 4.05 m, 1 cm steps), the "
                      "recurrence period of each hold: " + "; ".join(
                          f"period-{k} at {_spans(set(v), grid)} m" for k, v in sorted(periods.items()))
@@ -531,15 +531,15 @@ def _coupled(o: Outputs) -> Verdict:
 
 def _tongue(o: Outputs) -> Verdict:
     rows = o.rows()
-    strengths = sorted({_f(r["coupling_strength"]) for r in rows})
+    strengths = sorted({r["coupling_strength"] for r in rows})
     parts = []
     for k in strengths:
-        at = sorted((r for r in rows if _f(r["coupling_strength"]) == k), key=lambda r: _f(r["leg_scale_b"]))
-        locked = [_f(r["leg_scale_b"]) for r in at if r["sync.locked"] == "True"]
-        in_step = [_f(r["leg_scale_b"]) for r in at if r["sync.in_step"] == "True"]
-        other = [f"{_f(r['leg_scale_b']):g} ({_f(r['sync.relative_phase_deg']):+.0f}°, |Δx| up to "
-                 f"{_f(r['sync.dx_max_late']):.2f} m)" for r in at
-                 if r["sync.locked"] == "True" and r["sync.in_step"] != "True"]
+        at = sorted((r for r in rows if r["coupling_strength"] == k), key=lambda r: r["leg_scale_b"])
+        locked = [r["leg_scale_b"] for r in at if r["sync.locked"]]
+        in_step = [r["leg_scale_b"] for r in at if r["sync.in_step"]]
+        other = [f"{r['leg_scale_b']:g} ({r['sync.relative_phase_deg']:+.0f}°, |Δx| up to "
+                 f"{r['sync.dx_max_late']:.2f} m)" for r in at
+                 if r["sync.locked"] and not r["sync.in_step"]]
 
         def span(v):
             return f"{min(v):g}–{max(v):g}" if v else "none"

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from entrain.recording.files import atomic_write_bytes
+from entrain.recording.files import atomic_write_bytes, open_append
 
 from .spec import Scenario
 
@@ -191,11 +191,6 @@ def status_counts(records) -> dict:
 
 
 # --- the rows file --------------------------------------------------------------------------------
-def _no_follow(path, flags):
-    """Open without following a symlink at the last component (a planted link is an error)."""
-    return os.open(path, flags | os.O_NOFOLLOW, 0o644)
-
-
 def _line(fields: list[str]) -> str:
     buf = io.StringIO()
     csv.writer(buf, lineterminator="\n").writerow(fields)
@@ -229,13 +224,13 @@ class RowsFile:
                 else:
                     self.rows[int(row[0])] = row
         if rejected:
-            with open(self.path.with_name("rows.rejected.csv"), "a", opener=_no_follow) as f:
+            with open_append(self.path.with_name("rows.rejected.csv")) as f:
                 f.writelines(rejected)
                 f.flush()
                 os.fsync(f.fileno())
         if rejected or not self.path.exists():
             self._rewrite()
-        self._f = open(self.path, "a", newline="", opener=_no_follow)
+        self._f = open_append(self.path, newline="")
 
     def _check(self, fields: list[str]) -> str:
         return hashlib.sha256("\x1f".join([self.digest, *fields]).encode()).hexdigest()[:16]
