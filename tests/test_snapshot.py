@@ -121,3 +121,23 @@ def test_a_restore_takes_the_parameters_and_terrain_of_the_snapshot():
     fresh.restore(w.snapshot())
     assert fresh.params == w.params and fresh.params.u0 == 5.9
     assert fresh.terrain is terrain  # an equal terrain stays the same object
+
+
+@pytest.mark.parametrize("kind", ["pair", "bridge"])
+def test_a_system_rewound_to_its_own_snapshot_goes_on_as_if_it_had_not_run_on(kind):
+    """(What a continuation does after a fall: back to the last state that stood.)"""
+    whole = SYSTEMS[kind](True)
+    whole.run(T)
+    system = SYSTEMS[kind](True)
+    system.run(T / 2)
+    snap = system.snapshot()
+    system.run(1.0)
+    system.restore(snap)
+    assert system.walkers[0].state.t == T / 2 and len(system.walkers[0].trajectory.rows) == 0
+    system.run(T / 2)
+    for a, b in zip(whole.walkers, system.walkers):
+        assert np.array_equal(a.state.y, b.state.y) and np.array_equal(a.state.noise, b.state.noise)
+        later = a.trajectory.rows[a.trajectory.rows[:, 0] >= T / 2]
+        assert np.array_equal(later, b.trajectory.rows)
+    if kind == "bridge":
+        assert np.array_equal(whole.floor_state, system.floor_state)
