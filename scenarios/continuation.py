@@ -1,10 +1,12 @@
 """Continuation sweeps: hold each value, start the next from the state reached; up the grid,
 then back down (for hysteresis). Figures are taken over the second half of each hold.
 
-Resumable: before each row is appended, the state after it (the system's ``snapshot()``, noise
+Resumable: before each row is appended, the state after it (the system's ``snapshot()``: noise
 states, coupling and floor state included) and the row itself are written to ``snapshot.npz``
-(plain arrays and JSON text, read with ``allow_pickle=False``: a planted file cannot execute code). A resumed run restores that state and adds the row if the crash
-came between the two writes, so the rows equal those of an uninterrupted run.
+(plain arrays and JSON text, read with ``allow_pickle=False``: a planted file cannot execute
+code). A resumed run restores that state and adds the row if the crash came between the two
+writes, so the rows equal those of an uninterrupted run. A base with a moving floor is held on
+it (``build.build_system``), the deck's state carried from hold to hold.
 """
 
 from __future__ import annotations
