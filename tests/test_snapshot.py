@@ -8,7 +8,7 @@ import pytest
 
 from entrain.coupling import CoupledSystem, Coupling
 from entrain.coupling.floor import FloorSystem
-from entrain.walkers import Start, Walker, WalkerParams
+from entrain.walkers import ParamChange, Push, Start, Walker, WalkerParams
 from entrain.walkers.floor import Bridge, Platform, SineMotion
 from entrain.walkers.snapshot import Snapshot
 
@@ -141,3 +141,29 @@ def test_a_system_rewound_to_its_own_snapshot_goes_on_as_if_it_had_not_run_on(ki
         assert np.array_equal(later, b.trajectory.rows)
     if kind == "bridge":
         assert np.array_equal(whole.floor_state, system.floor_state)
+
+
+def _pushed():
+    """A walker whose inputs straddle the snapshot: a swing-leg push started by a gait event
+    before it and acting across it, a clock push after it, a parameter ramp across it."""
+    pushes = [Push("swing_shank", (15.0, 0.0), start=1.0, duration=0.8, after="left_toe_off", delay=0.05),
+              Push("trunk", (20.0, 0.0), start=2.6, duration=0.1)]
+    schedule = [ParamChange(1.0, {"u0": 5.8}, ramp=2.0)]
+    w = Walker(WalkerParams(), record_interval=0.01, pushes=pushes, schedule=schedule)
+    w.supraspinal[:] = 0.05
+    return w
+
+
+def test_pushes_started_by_the_gait_and_ramps_go_on_across_a_restore():
+    whole = _pushed()
+    whole.run(T)
+    half = _pushed()
+    half.run(1.6)  # the gait-started push has begun (its onset found) and acts on past the snapshot
+    assert half.push_onsets()[0] is not None and half.push_onsets()[0] < 1.6 < half.push_onsets()[0] + 0.8
+    fresh = _pushed()
+    fresh.restore(half.snapshot())
+    assert fresh.push_onsets() == half.push_onsets()
+    fresh.run(T - 1.6)
+    assert np.array_equal(whole.state.y, fresh.state.y)
+    later = whole.trajectory.rows[whole.trajectory.rows[:, 0] >= 1.6 - 1e-9]
+    assert np.array_equal(later, fresh.trajectory.rows)
