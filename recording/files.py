@@ -17,6 +17,7 @@ import json
 import os
 import stat
 import tempfile
+import uuid
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -85,6 +86,14 @@ def atomic_path(path: Path):
         tmp.unlink(missing_ok=True)
 
 
+def save_figure(fig, path: Path, dpi: int = 110) -> Path:
+    """Save a matplotlib figure atomically (``atomic_path``), in the format its suffix names."""
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=dpi, bbox_inches="tight", format=path.suffix.lstrip(".") or "png")
+    return path
+
+
 def temporary_path(path: Path) -> Path:
     """A temporary sibling name, created exclusively (empty) so that no one else holds it;
     the caller renames it onto ``path`` (prefer ``atomic_path``, which also cleans up)."""
@@ -110,9 +119,30 @@ def real_folder(path: Path) -> Path:
     return path
 
 
-def open_append(path: Path):
-    """``path`` opened for appending text without following a symbolic link (logs)."""
-    return open(path, "a", opener=lambda p, flags: os.open(p, flags | os.O_NOFOLLOW, 0o644))
+def open_append(path: Path, newline: str | None = None):
+    """``path`` opened for appending text without following a symbolic link (logs, rows files;
+    a planted link is an error). ``newline``: as ``open``'s ("" for csv)."""
+    return open(path, "a", newline=newline, opener=lambda p, flags: os.open(p, flags | os.O_NOFOLLOW, 0o644))
+
+
+def atomic_symlink(target: str, path: Path) -> None:
+    """``path`` -> ``target``, made beside it under a fresh name and renamed onto it (a reader
+    sees the old link or the new one, never none)."""
+    path = Path(path)
+    for _ in range(100):
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex}")
+        try:
+            os.symlink(target, tmp)  # (fails, never follows, if the name exists)
+            break
+        except FileExistsError:
+            continue
+    else:
+        raise OSError(f"no free temporary name beside {path}")
+    try:
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
 
 
 def free_name(path: Path, tag: str) -> Path:

@@ -536,11 +536,11 @@ class _PointChecker:
                 found += value
         if found:
             return found
-        if len(sections) > 1:  # the model's own checks over the sections together
+        if len(sections) > 1:  # the model's own checks over the sections together (its "after" validators)
             try:
-                scn._cross_references()
-            except ValueError as e:
-                return [((), str(e))]
+                Scenario.__pydantic_validator__.validate_assignment(scn, key, scn.__dict__[key])
+            except ValidationError as e:
+                return model_problems(e)
         return semantic_problems(scn)
 
 
@@ -590,11 +590,6 @@ def sweep_problems(sw: Sweep) -> list[tuple[tuple, str]]:
     if problems:
         return problems
     problems += axis_problems(sw, base)
-    if sw.mode == "continuation" and base.floor is not None:
-        # continuation.py holds one walker system value after value, without a floor: refused
-        # rather than silently run on a still floor
-        problems.append((("base", "floor"), "a continuation holds its walkers on the terrain alone: a moving floor "
-                         "is not carried through it; remove the floor, or use mode: independent"))
     if problems:
         return problems
     base_data = completed(sw.base)

@@ -447,12 +447,10 @@ def semantic_problems(scn: Scenario) -> list[tuple[tuple, str]]:
                                             f"({shortest:g} s: one every {shortest / MIN_RUN_SAMPLES:g} s at dt "
                                             f"{scn.dt:g} s and log_rate {scn.output.log_rate:g} /s (output.log_rate); "
                                             "MIN_RUN_SAMPLES)"))
-    if scn.floor is not None:  # the lockstep floor kernel: RK4, contact changes at step ends
+    if scn.floor is not None:  # the lockstep floor kernel: contact changes at step ends
         if scn.integration.locate_events:
             problems.append((("integration", "locate_events"), "must be false with a moving floor (contact changes "
                                                                "are taken at step ends)"))
-        if scn.integration.method != "rk4":
-            problems.append((("integration", "method"), "must be rk4 with a moving floor"))
         if scn.analysis.dynamics:
             problems.append((("analysis", "dynamics"), "continues each walker alone on the static terrain: not "
                                                        "available with a moving floor"))

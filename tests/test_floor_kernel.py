@@ -118,8 +118,6 @@ def test_a_fall_is_measured_from_the_moving_floor():
 def test_bad_system_settings_are_named():
     with pytest.raises(ValueError, match="event location"):
         FloorSystem([Walker(locate_events=True)], Platform(SineMotion(0.01, 1.0)))
-    with pytest.raises(ValueError, match="RK4"):
-        FloorSystem([Walker(method="gill")], Platform(SineMotion(0.01, 1.0)))
     with pytest.raises(ValueError, match="floor must be"):
         FloorSystem([Walker()], SineMotion(0.01, 1.0))
 
@@ -284,3 +282,21 @@ def test_two_coupled_walkers_on_a_bridge_run_with_the_neural_rules():
     assert np.abs(system.signals["b"][system.signals["b"][:, 0] > 2.5, 1]).max() > 0  # pulses arrived
     t, d, v, a = system.floor_motion_at(11.0)
     assert np.abs(d).max() > 1e-4 and len(t) == len(walkers[0].trajectory.t)
+
+
+@pytest.mark.parametrize("method", ["gill", "rk38"])
+def test_a_bridge_is_stepped_by_the_walkers_integrator(method):
+    """Any registered integrator steps the walkers and the deck together: the same walk and the
+    same deck motion as RK4 to a small fraction (fourth-order methods at dt = 2.5e-4)."""
+    def run(m):
+        walkers = [Walker(name="a", method=m), Walker(name="b", method=m, start=Start(x=0.4))]
+        fs = FloorSystem(walkers, Bridge(start=-5.0, length=30.0, mass=4000.0, frequency=1.8, damping_ratio=0.01))
+        fs.run(8.0)
+        return walkers, fs.floor_record
+    (a4, b4), rec4 = run("rk4")
+    (a, b), rec = run(method)
+    assert a.running and b.running
+    assert abs(a.state.y[0] - a4.state.y[0]) < 1e-3 and abs(b.state.y[0] - b4.state.y[0]) < 1e-3
+    z4, z = rec4[:, 1], rec[:, 1]
+    assert np.abs(z4).max() > 1e-4  # the deck moves
+    assert np.abs(z - z4).max() < 0.02 * np.abs(z4).max()

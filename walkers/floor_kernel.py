@@ -202,6 +202,10 @@ def check(y, l, fall_height, f, fl, fa):
     return status
 
 
+# the floor's entry points the engine calls (code a run without a moving floor never reaches)
+STAGE = (step_begin, stage_begin, stage_anchors, stage_forces, stage_end, step_end, contacts, check)
+
+
 def floor_args(floor_, state: np.ndarray, n_lanes: int, rows: int) -> FloorArgs:
     """The FloorArgs of a Platform or Bridge with state (2, ndof; updated in place) for n_lanes
     lanes and a floor record of ``rows`` rows."""
