@@ -13,7 +13,7 @@ import matplotlib
 import numpy as np
 from matplotlib.figure import Figure
 
-from entrain.recording.files import atomic_path
+from entrain.recording.files import save_figure
 from entrain.recording import palette
 from entrain.walkers.kinematics import coordinates, joints
 
@@ -32,14 +32,6 @@ def axis_label(key: str) -> str:
     """A sweep column as an axis label, with its unit where known: "terrain.wavelength (m)"."""
     unit = _UNITS.get(key.rsplit(".", 1)[-1])
     return f"{key} ({unit})" if unit else key
-
-
-def _save(fig, path):
-    """Save a figure atomically through an exclusive, unpredictable temporary (never a planted link)."""
-    path = Path(path)
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, bbox_inches="tight", format=path.suffix.lstrip(".") or "png")
-    return path
 
 
 def draw_sticks(ax, tr, t_from, t_to, every=0.1, y_offset=0.0, terrain=None, alpha=0.8):
@@ -74,7 +66,7 @@ def stick_strip(runs, path, t_from, t_to, every=0.1, terrain=None, title=""):
     axes[-1, 0].set_xlabel("x (m)    (red: right leg, blue: left leg, dots: hip)")
     if title:
         fig.suptitle(title)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _walker_hex(k: int) -> str:
@@ -121,7 +113,7 @@ def traces(name, tr, path, t_from=None, t_to=None):
     ax.set_xlabel("time (s)")
     _legend_outside(ax)
     fig.suptitle(f"{name}: joint angles, neural activity, ground forces")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def sync_plot(runs, path, coupling_start=None, title=""):
@@ -154,7 +146,7 @@ def sync_plot(runs, path, coupling_start=None, title=""):
             ax.axvline(coupling_start, color="k", ls="--", lw=0.8)
         _legend_outside(ax, ncol=1 if len(names) <= 12 else 2)
     fig.suptitle(title + ("  (dashed: coupling on)" if coupling_start is not None else ""))
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def floor_plot(t, displacement, acceleration, phases, names, path, title=""):
@@ -176,7 +168,7 @@ def floor_plot(t, displacement, acceleration, phases, names, path, title=""):
     axes[2].set_xlabel("time (s)")
     _legend_outside(axes[2], ncol=1 if len(phases) <= 10 else 2, markerscale=2)
     fig.suptitle(title)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _edges(v):
@@ -241,7 +233,7 @@ def outcome_map(records, xkey, ykey, value_key, path, title="", label=None, vmin
     if shown:  # below the axes, where it hides no cell
         ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3,
                   facecolor="0.55", framealpha=1.0)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def survival_map(records, xkey, ykey, over, path, title=""):
@@ -271,7 +263,7 @@ def sweep_profile(records, xkey, path, title=""):
         ax.set_ylabel(lab)
     axes[-1].set_xlabel(axis_label(xkey) + ("  (red dotted: fell)" if fell else ""))
     fig.suptitle(title)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def sync_profile(records, xkey, path, title=""):
@@ -298,7 +290,7 @@ def sync_profile(records, xkey, path, title=""):
     ax2.set_xlabel(axis_label(xkey))
     ax.set_title(title + f"  (filled: 1:1 locked; grey: in step, |φ| ≤ {IN_STEP_PHASE:g}°, |Δx| ≤ {ABREAST_DX:g} m)",
                  fontsize=10)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def dynamics_profile(records, xkey, path, title="", zero_band=0.05):
@@ -332,7 +324,7 @@ def dynamics_profile(records, xkey, path, title="", zero_band=0.05):
     if seen:
         ax.legend(fontsize=8)
     ax.set_title(title + f"  (grey: |exponent| < {zero_band}/s; numbers: period in strides)")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def recovery_plot(records, xkey, path, title="", tol=0.05):
@@ -361,7 +353,7 @@ def recovery_plot(records, xkey, path, title="", tol=0.05):
     if runs:
         ax.legend(fontsize=7, ncol=2)
     ax.set_title(title + (f"  (grey: ±{tol:.0%}, the recovery band)" if title else ""))
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def phase_portraits(name, tr, path, t_from, t_to):
@@ -385,7 +377,7 @@ def phase_portraits(name, tr, path, t_from, t_to):
     axes[2].set_ylabel("u3 (left hip flexor)")
     fig.suptitle(f"{name}: limit cycle, t = {t_from:.0f}–{t_to:.0f} s")
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def convergence(name, tr, path):
@@ -406,7 +398,7 @@ def convergence(name, tr, path):
     axes[1].set_xlabel("step number")
     axes[0].legend(fontsize=7)
     fig.suptitle(f"{name}: steps from the start")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def return_map(name, obs, path, title="", terrain=None):
@@ -432,7 +424,7 @@ def return_map(name, obs, path, title="", terrain=None):
         ax.ticklabel_format(useOffset=False)
     fig.suptitle(title or f"{name}: return map over {len(L)} strides")
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _finite(v) -> bool:
@@ -476,4 +468,4 @@ def cohort_profile(records, xkey, ykeys, path, title="", references=None, labels
         ax.legend(fontsize=8, loc="best")
     axes[-1].set_xlabel("member" if members_only else axis_label(xkey))
     fig.suptitle(title)
-    return _save(fig, path)
+    return save_figure(fig, path)

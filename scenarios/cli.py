@@ -19,64 +19,13 @@ EXIT_FAILED = 1
 EXIT_INTERRUPTED = 130
 
 
-def _cached_closure(entries, leave_out=()) -> list:
-    """The numba dispatchers ``entries`` call, themselves included: every dispatcher named in
-    their code (directly or as ``module.function``), followed recursively; ``leave_out``
-    dispatchers (code a run of this kind does not reach, e.g. the moving floor's step) and
-    what only they call are not followed."""
-    import types
-
-    from numba.core.dispatcher import Dispatcher
-
-    def names(code):
-        yield from code.co_names
-        for c in code.co_consts:
-            if isinstance(c, types.CodeType):
-                yield from names(c)
-
-    seen, todo = [], list(entries)
-    while todo:
-        d = todo.pop()
-        if d in seen or d in leave_out:
-            continue
-        seen.append(d)
-        g = d.py_func.__globals__
-        used = set(names(d.py_func.__code__))
-        for n in used:
-            obj = g.get(n)
-            found = [obj] if isinstance(obj, Dispatcher) else (
-                [getattr(obj, m) for m in used if isinstance(getattr(obj, m, None), Dispatcher)]
-                if isinstance(obj, types.ModuleType) else [])
-            todo += [f for f in found if f not in seen]
-    return seen
-
-
-def _compile_needed(entries, leave_out=()) -> bool:
-    """Whether any cached function a command runs has no compiled code in numba's cache for
-    this machine: its index file (where numba looks, so NUMBA_CACHE_DIR counts) is absent or
-    stale (its source changed); functions inlined into their callers have none of their own.
-    Unknown (a numba without these internals): False. Entries whose dependencies changed are
-    dropped first (``jitcache.refresh``, as the entry points would before their first call)."""
-    from entrain.walkers import jitcache
-
-    jitcache.refresh()
-    try:
-        for d in _cached_closure(entries, leave_out):
-            cache = getattr(d, "_cache", None)
-            if cache is None or type(cache).__name__ == "NullCache" or d.targetoptions.get("inline") == "always":
-                continue  # not cached, or compiled into its callers (inline="always"): no entry of its own
-            if not cache._cache_file._load_index():  # {} when absent or stale
-                return True
-        return False
-    except Exception:  # numba internals moved: say nothing rather than something wrong
-        return False
-
-
 def _note_first_compile(entries, leave_out=()):
     """Say so before a command compiles (the first run on a machine, a new cache folder, or
     after the kernel changed): ``walk`` runs batch.simulate, ``run`` the coupled system's
     simulate_coupled (and the moving floor's step with a floor)."""
-    if _compile_needed(entries, leave_out):
+    from entrain.walkers import jitcache
+
+    if jitcache.compile_needed(entries, leave_out):
         print("entrain: compiling the simulation kernel — the first run on this machine takes "
               "up to a minute; later runs load it in about a second", file=sys.stderr, flush=True)
 

@@ -286,14 +286,14 @@ def test_the_compile_note_checks_every_cached_function_where_numba_caches(tmp_pa
     script = textwrap.dedent("""\
         import pathlib, sys
         import cached_mod
-        from entrain.scenarios.cli import _compile_needed, _cached_closure
-        names = sorted(d.py_func.__name__ for d in _cached_closure([cached_mod.entry]))
-        before = _compile_needed([cached_mod.entry])
+        from entrain.walkers.jitcache import cached_closure, compile_needed
+        names = sorted(d.py_func.__name__ for d in cached_closure([cached_mod.entry]))
+        before = compile_needed([cached_mod.entry])
         cached_mod.entry(1.0)
-        after = _compile_needed([cached_mod.entry])
+        after = compile_needed([cached_mod.entry])
         for index in pathlib.Path(sys.argv[1]).rglob("*inner*.nbi"):
             index.unlink()
-        print(names, before, after, _compile_needed([cached_mod.entry]))
+        print(names, before, after, compile_needed([cached_mod.entry]))
         """)
     env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "PYTHONPATH": str(tmp_path)}
     proc = subprocess.run([sys.executable, "-c", script, str(cache)], env=env, capture_output=True, text=True,

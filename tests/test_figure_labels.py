@@ -16,14 +16,14 @@ def _rows(values, direction, gait="walk"):
 
 def _legend_texts(monkeypatch, draw, *args):
     captured = {}
-    real_save = figures._save
+    real_save = figures.save_figure
 
     def keep(fig, path):
         captured["labels"] = [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts()]
         return real_save(fig, path)
 
-    monkeypatch.setattr(bifurcation, "_save", keep)
-    monkeypatch.setattr(figures, "_save", keep)
+    monkeypatch.setattr(bifurcation, "save_figure", keep)
+    monkeypatch.setattr(figures, "save_figure", keep)
     draw(*args)
     return captured["labels"]
 
@@ -69,7 +69,7 @@ def test_the_floor_figure_names_every_walker_beside_its_axes(tmp_path, monkeypat
     t = np.linspace(0.0, 10.0, 1001)
     phases = {w: (np.arange(1.0, 10.0, 0.55), np.full(17, 10.0 * i - 60.0)) for i, w in enumerate(names[1:], 1)}
     seen = {}
-    real_save = figures._save
+    real_save = figures.save_figure
 
     def keep(fig, path):
         fig.canvas.draw()
@@ -80,7 +80,7 @@ def test_the_floor_figure_names_every_walker_beside_its_axes(tmp_path, monkeypat
         seen["colours"] = {line.get_label(): line.get_color() for line in ax.get_lines()}
         return real_save(fig, path)
 
-    monkeypatch.setattr(figures, "_save", keep)
+    monkeypatch.setattr(figures, "save_figure", keep)
     figures.floor_plot(t, 0.005 * np.sin(t), -0.005 * np.sin(t), phases, names, tmp_path / "floor.png")
     assert seen["labels"] == names[1:] and seen["outside"]  # w0 was not measured: not in the legend
     for i, w in enumerate(names[1:], 1):

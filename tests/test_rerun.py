@@ -355,14 +355,14 @@ def test_a_walker_and_its_pair_have_one_colour_in_rerun_and_in_sync_png(tmp_path
     run = _simulated({"name": "k", "duration": 2.5, "output": {"log_rate": 50}, "coupling": {"start": 1.0},
                       "walkers": [{"name": w, "start": {"x": -0.4 * i}} for i, w in enumerate(names)]})
     drawn = {}
-    real_save = figures._save
+    real_save = figures.save_figure
 
     def keep(fig, path):
         drawn.update({(i, line.get_label()): line.get_color() for i, ax in enumerate(fig.axes)
                       for line in ax.get_lines()})
         return real_save(fig, path)
 
-    monkeypatch.setattr(figures, "_save", keep)
+    monkeypatch.setattr(figures, "save_figure", keep)
     figures.sync_plot(run.runs, tmp_path / "sync.png", 1.0)
     RerunRecording().write(run, tmp_path)
     _, static = _read(tmp_path / "k.rrd")

@@ -214,13 +214,13 @@ def test_continuation_marks_the_holds_that_fell_and_where_it_started_again(tmp_p
                                         "vary": [{"path": "walkers.0.u0", "values": [5.5, 1.0, 5.6]}],
                                         "continuation": {"hold": 6.0, "settle": 4.0}}))
     labels = []
-    real = bifurcation._save
+    real = bifurcation.save_figure
 
     def spy(fig, path):
         labels.append([t for ax in fig.axes for t in ax.get_legend_handles_labels()[1]])
         return real(fig, path)
 
-    monkeypatch.setattr(bifurcation, "_save", spy)
+    monkeypatch.setattr(bifurcation, "save_figure", spy)
     s = run_sweep(sw, tmp_path)
     rows = list(csv.DictReader(open(tmp_path / "rows.csv")))
     assert [r["status"] for r in rows] == ["ok", "fell", "ok"]

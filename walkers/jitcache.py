@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import tempfile
 from pathlib import Path
 
 _watched: dict[str, tuple[str, ...]] = {}  # module file -> the files its compiled code calls into
@@ -61,8 +62,61 @@ def drop_stale(module_file: str, *dependencies: str) -> None:
         cache_dir.mkdir(exist_ok=True)
         for f in cache_dir.glob(f"{stem}.*.nb[ic]"):
             f.unlink(missing_ok=True)
-        tmp = stamp.with_name(f"{stamp.name}.{os.getpid()}.tmp")
-        tmp.write_text(digest)
+        fd, tmp = tempfile.mkstemp(prefix=f"{stem}.deps.", suffix=".tmp", dir=cache_dir)  # exclusive, unpredictable
+        with os.fdopen(fd, "w") as f:
+            f.write(digest)
         os.replace(tmp, stamp)
     except OSError:  # a read-only install: numba then caches elsewhere or not at all
         pass
+
+
+# --- whether a command will compile (the CLI says so before it does) --------------------------------
+def cached_closure(entries, leave_out=()) -> list:
+    """The numba dispatchers ``entries`` call, themselves included: every dispatcher named in
+    their code (directly or as ``module.function``), followed recursively; ``leave_out``
+    dispatchers (code a run of this kind does not reach, e.g. the moving floor's step) and
+    what only they call are not followed."""
+    import types
+
+    from numba.core.dispatcher import Dispatcher
+
+    def names(code):
+        yield from code.co_names
+        for c in code.co_consts:
+            if isinstance(c, types.CodeType):
+                yield from names(c)
+
+    seen, todo = [], list(entries)
+    while todo:
+        d = todo.pop()
+        if d in seen or d in leave_out:
+            continue
+        seen.append(d)
+        g = d.py_func.__globals__
+        used = set(names(d.py_func.__code__))
+        for n in used:
+            obj = g.get(n)
+            found = [obj] if isinstance(obj, Dispatcher) else (
+                [getattr(obj, m) for m in used if isinstance(getattr(obj, m, None), Dispatcher)]
+                if isinstance(obj, types.ModuleType) else [])
+            todo += [f for f in found if f not in seen]
+    return seen
+
+
+def compile_needed(entries, leave_out=()) -> bool:
+    """Whether any cached function a command runs has no compiled code in numba's cache for
+    this machine: its index file (where numba looks, so NUMBA_CACHE_DIR counts) is absent or
+    stale (its source changed); functions inlined into their callers have none of their own.
+    Unknown (a numba without these internals, which it has no public API for): False. Entries whose dependencies changed are
+    dropped first (``jitcache.refresh``, as the entry points would before their first call)."""
+    refresh()
+    try:
+        for d in cached_closure(entries, leave_out):
+            cache = getattr(d, "_cache", None)
+            if cache is None or type(cache).__name__ == "NullCache" or d.targetoptions.get("inline") == "always":
+                continue  # not cached, or compiled into its callers (inline="always"): no entry of its own
+            if not cache._cache_file._load_index():  # {} when absent or stale
+                return True
+        return False
+    except Exception:  # numba internals moved: say nothing rather than something wrong
+        return False
