@@ -1,1 +1,3 @@
-"""Scenarios: YAML files, their runner, Rerun logging and the ``entrain`` command line."""
+"""Scenarios: YAML files and their validation, the system built from one, runs and their output
+files, sweeps, continuations, the reproduction of the paper and the ``entrain`` command line
+(Rerun recordings are written through ``recording``)."""

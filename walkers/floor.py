@@ -21,8 +21,12 @@ from typing import Callable
 import numpy as np
 from numba import njit
 
+from . import jitcache, layout
 from .fields import ParameterError, check, param
+from .layout import NSHAPE, S_KIND, S_LEN, S_NMODE, S_RAMP, S_X0
 from .terrain import PackedOnce, bracket
+
+jitcache.watch(__file__, layout.__file__)  # layout's constants are compiled in
 
 # motion codes
 SINE, TABLE = 0, 1
@@ -30,9 +34,6 @@ SINE, TABLE = 0, 1
 WINDOW, SINE_MODES = 0, 1
 # floor kinds
 PRESCRIBED, BRIDGE = 1, 2
-# packed shape: kind, x0, length (inf: everywhere), ramp, n modes
-(S_KIND, S_X0, S_LEN, S_RAMP, S_NMODE) = range(5)
-NSHAPE = 5
 MAX_MODES = 4
 MAX_AMPLITUDE = 0.5  # m: a platform stroke beyond this is a typo, not an experiment
 MAX_FREQUENCY = 50.0  # Hz: far above gait frequencies; RK4 at dt = 2e-3 is stable to ~200 Hz

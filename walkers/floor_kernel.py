@@ -29,14 +29,13 @@ from numba import njit
 from . import floor, integrators, jitcache, kernel, lanes, layout, terrain, trig
 from .floor import BRIDGE, floor_shape, prescribed_motion
 from .integrators import TAB_C
-from .layout import EV_Y, FELL, HIP_X, HIP_Y, IN_ACT, IN_ANC, IN_ANC_RATE, LANES, NSTATE, RUNNING
+from .layout import (EV_Y, FELL, FREC_T, FREC_Z, HIP_X, HIP_Y, IN_ACT, IN_ANC, IN_ANC_RATE, LANES, NFLOORREC, NSTATE,
+                     RUNNING)
 
 jitcache.watch(__file__, kernel.__file__, lanes.__file__, terrain.__file__, trig.__file__, floor.__file__,
               layout.__file__, integrators.__file__)
 
 W = LANES
-NFLOORREC = 3  # per degree of freedom: z, z', z''
-FREC_T, FREC_Z = 0, 1  # a floor record row: time, then z (ndof), z' (ndof), z'' (ndof)
 
 # The floor's arrays (one tuple argument): its kind, shape (floor.shape_packed), modal table
 # (ndof, 3: mass, ω, ζ), prescribed motion (code, mp, mt, mz, ms), its state FS (2, ndof: z, z'),

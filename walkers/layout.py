@@ -132,6 +132,14 @@ CREC_T, CREC_SIG = 0, 1
 # tp[NTERRAIN_PARAM * f:NTERRAIN_PARAM * (f + 1)] (a terrain declares at most this many)
 NTERRAIN_PARAM = 4
 
+# --- a moving floor (walkers.floor, floor_kernel) ---------------------------------------------------
+# its packed shape: kind, x0, length (inf: everywhere), ramp, number of modes
+(S_KIND, S_X0, S_LEN, S_RAMP, S_NMODE) = range(5)
+NSHAPE = 5
+# a floor record row: time, then z (ndof), z' (ndof), z'' (ndof)
+FREC_T, FREC_Z = 0, 1
+NFLOORREC = 3  # per degree of freedom: z, z', z''
+
 # --- enums ------------------------------------------------------------------------------------------
 RUNNING, FELL, DIVERGED = 0, 1, 2  # lane status
 STATUS_NAMES = ("ok", "fell", "diverged")
