@@ -161,7 +161,7 @@ def _run_coupled(opts, st, fl, rec, work, ca, w0, w1, e0, e1, BASE, sig, floor):
         live = full = False
         for w in range(w0, w1):
             b, l = w // LANES, w % LANES
-            if lanes.live(st.status[b], st.step[b], st.end[b], rec.n_events[b], l, ev_cap):
+            if lanes.live(st.status, st.step, st.end, rec.n_events, b, l, ev_cap):
                 live = True
             elif st.status[b, l] == RUNNING and st.step[b, l] < st.end[b, l]:
                 full = True  # its event buffer: return; the caller empties the buffers and calls again
@@ -172,7 +172,7 @@ def _run_coupled(opts, st, fl, rec, work, ca, w0, w1, e0, e1, BASE, sig, floor):
             b, l = w // LANES, w % LANES
             before[w - w0] = st.step[b, l]
             before_ev[w - w0] = rec.n_events[b, l]
-            if (lanes.live(st.status[b], st.step[b], st.end[b], rec.n_events[b], l, ev_cap)
+            if (lanes.live(st.status, st.step, st.end, rec.n_events, b, l, ev_cap)
                     and st.step[b, l] % opts.record_every == 0 and n_crec[w] < CREC.shape[1]):
                 CREC[w, n_crec[w], CREC_T] = st.step[b, l] * opts.dt  # from the step count: the same whatever the chunking
                 for c in range(NCSIG):

@@ -40,7 +40,7 @@ from numba import njit, prange
 
 from . import floor_kernel, integrators, jitcache, kernel, lanes, layout, noise, terrain, trig
 from .integrators import NSTAGE
-from .layout import IN_ACT, IN_ANC, LANES, NAUX, NEVCOL, NIN, NNEURON, NSTATE, NTERRAIN_PARAM
+from .layout import IN_ACT, IN_ANC, LANES, NAUX, NEVCOL, NIN, NNEURON, NSTATE, NTERRAIN_PARAM, RUNNING
 
 jitcache.watch(__file__, kernel.__file__, lanes.__file__, floor_kernel.__file__, terrain.__file__, trig.__file__,
               layout.__file__, noise.__file__, integrators.__file__)
@@ -50,6 +50,10 @@ PADDING = -1  # status of the unused lanes of the last block
 # LIT: a call from compiled code with a constant argument (stages(..., 0, ...)) or with a
 # variable first set to one (n = 0) compiles the callee once more for that literal value;
 # stages takes ~15 s CPU to compile, so its callers pass typed integers (np.int64): one compile.
+# The step, its stages and the located path allocate nothing: compiled without reference
+# counting (``kernel.lane_code``), their views of the batch's arrays cost nothing (with it,
+# the atomic updates of every view were a fifth of a one-walker step).
+lane_code = kernel.lane_code
 MAX_SPLITS = 8  # sub-steps per step at most; past that the step finishes unsplit
 EVENT_MARGIN = 4  # a lane pauses when its event buffer has fewer free rows than this
 
@@ -79,7 +83,7 @@ Blocks = namedtuple("Blocks", ["y", "x", "k", "tmp", "y1"])
 # the stages
 
 
-@njit(cache=True, error_model="numpy")
+@lane_code
 def stages(h, t, step0, opts, bl, b0, b1, nlive, live, s0, floor):
     """The Runge–Kutta step of size h (the integrator of ``opts``) of lanes 0..nlive[b]-1 of
     blocks b0..b1-1 of ``bl`` from y into y1, at time t (step0: its step, for the floor's record).
@@ -90,9 +94,24 @@ def stages(h, t, step0, opts, bl, b0, b1, nlive, live, s0, floor):
     stage loop around the lane loop lets the compiler vectorise the latter (alone in a
     function it did not)."""
     method, tab = opts.method, opts.tableau
-    for s in range(s0, NSTAGE):
-        if floor is not None:
-            floor_kernel.stage_begin(s, h, t, opts, floor)
+    if floor is None:  # the blocks are independent: block by block
+        for b in range(b0, b1):
+            n = nlive[b]
+            if n == 0:
+                continue
+            y, x, k, tmp = bl.y[b], bl.x[b], bl.k[b], bl.tmp[b]
+            for s in range(s0, NSTAGE):
+                src = y
+                if s > 0:
+                    lanes.combine(n, lanes.stage_kind(method, s), h, y, k, tmp, tab)
+                    src = tmp
+                d = k[s]
+                for l in range(n):
+                    kernel.rhs_lane(src, x, d, l)
+            lanes.combine(n, lanes.result_kind(method), h, y, k, bl.y1[b], tab)
+        return
+    for s in range(s0, NSTAGE):  # on a moving floor: stage by stage over all blocks and the floor
+        floor_kernel.stage_begin(s, h, t, opts, floor)
         for b in range(b0, b1):
             n = nlive[b]
             if n == 0:
@@ -103,22 +122,17 @@ def stages(h, t, step0, opts, bl, b0, b1, nlive, live, s0, floor):
                 src = bl.tmp[b]
                 lanes.combine(n, lanes.stage_kind(method, s), h, y, k, src, tab)
             d = k[s]
-            if floor is None:
-                for l in range(n):
-                    kernel.rhs_lane(src, x, d, l)
-            else:
-                floor_kernel.stage_anchors(b, n, live, x, floor)
-                for l in range(n):
-                    kernel.rhs_lane_moving(src, x, d, l)
-                floor_kernel.stage_forces(b, n, live, s, x, d, floor)
-        if floor is not None:
-            floor_kernel.stage_end(s, t, step0 % opts.record_every == 0, floor)
+            floor_kernel.stage_anchors(b, n, live, x, floor)
+            for l in range(n):
+                kernel.rhs_lane_moving(src, x, d, l)
+            floor_kernel.stage_forces(b, n, live, s, x, d, floor)
+        floor_kernel.stage_end(s, t, step0 % opts.record_every == 0, floor)
     for b in range(b0, b1):
         if nlive[b]:
             lanes.combine(nlive[b], lanes.result_kind(method), h, bl.y[b], bl.k[b], bl.y1[b], tab)
 
 
-@njit(cache=True, error_model="numpy")
+@lane_code
 def _located(solo, t, opts, f, fl, events, n_ev):
     """Advance lane 0 of the one-lane block ``solo`` by dt, its y1 already holding its unsplit step,
     splitting the step where an ankle crosses the floor; returns the event count.
@@ -186,7 +200,7 @@ def _located(solo, t, opts, f, fl, events, n_ev):
 # the step
 
 
-@njit(cache=True, error_model="numpy")
+@lane_code
 def step(opts, st, fl, rec, work, solo, b0, b1, floor):
     """One step of every live lane (``lanes.live``) of blocks b0..b1-1, with ``floor`` (None,
     or a moving floor's ``floor_kernel.FloorArgs``: then b0..b1-1 are every block on it, and
@@ -196,17 +210,17 @@ def step(opts, st, fl, rec, work, solo, b0, b1, floor):
     nlive, live = work.nlive, work.live
     count = 0
     step0 = np.int64(-1)
+    status, clock, end, n_events = st.status, st.step, st.end, rec.n_events
     for b in range(b0, b1):
-        status, clock, end, n_events, x = st.status[b], st.step[b], st.end[b], rec.n_events[b], st.x[b]
         nlive[b] = 0
         for l in range(W):
-            live[b, l] = lanes.live(status, clock, end, n_events, l, ev_cap)
+            live[b, l] = lanes.live(status, clock, end, n_events, b, l, ev_cap)
             if live[b, l]:
                 nlive[b] = l + 1
                 count += 1
                 if step0 < 0:
-                    step0 = clock[l]
-                noise.advance_due(x, l, clock[l])  # a new noise interval begins now (walkers.noise)
+                    step0 = clock[b, l]
+                noise.advance_due(st.x[b], l, clock[b, l])  # a new noise interval begins now (walkers.noise)
     if count == 0:
         return 0
     dt, every = opts.dt, opts.record_every
@@ -223,39 +237,38 @@ def step(opts, st, fl, rec, work, solo, b0, b1, floor):
         if n == 0:
             continue
         y, x, y1, aux = st.y[b], st.x[b], work.y1[b], work.k[b, 0]
-        status, clock, fall, index = st.status[b], st.step[b], st.fall[b], fl.index[b]
-        n_events, n_rows, events, rows = rec.n_events[b], rec.n_rows[b], rec.events[b], rec.rows[b]
+        n_rows, events, rows = rec.n_rows, rec.events, rec.rows
         ankles = work.tmp[b]  # (free once the step is taken)
         if floor is None and not opts.locate:
             lanes.ankle_rows(n, y1, x, ankles)
         for l in range(n):
             if not live[b, l]:
                 continue
-            r = n_rows[l]
-            tl = clock[l] * dt  # from the lane's step count: the same whatever the chunking
-            if clock[l] % every == 0 and r < rows.shape[1]:  # a sample of the state before the step
-                lanes.record_sample(rows[l, r], tl, y, aux, x, l)
-                n_rows[l] = r + 1
-            f = index[l]
+            r = n_rows[b, l]
+            tl = clock[b, l] * dt  # from the lane's step count: the same whatever the chunking
+            if clock[b, l] % every == 0 and r < rows.shape[2]:  # a sample of the state before the step
+                lanes.record_sample(rows[b, l, r], tl, y, aux, x, l)
+                n_rows[b, l] = r + 1
+            f = fl.index[b, l]
             if floor is not None:
                 lanes.copy_lane(y, y1, l)
-                n_events[l] = floor_kernel.contacts(y, l, tl + dt, x, f, floors, floor, events[l], n_events[l])
+                n_events[b, l] = floor_kernel.contacts(y, l, tl + dt, x, f, floors, floor, events[b, l], n_events[b, l])
             elif opts.locate:
                 if lanes.first_contact_change(y, y1, l, x, f, floors)[0] < 0:
                     lanes.copy_lane(y, y1, l)
                 else:
                     lanes.swap_lane(y, x, y1, l, solo[0], True)
-                    n_events[l] = _located(solo, tl, opts, f, floors, events[l], n_events[l])
+                    n_events[b, l] = _located(solo, tl, opts, f, floors, events[b, l], n_events[b, l])
                     lanes.swap_lane(y, x, y1, l, solo[0], False)
             else:
                 lanes.copy_lane(y, y1, l)
-                if lanes.contact_due(ankles, l, x, f, floors):  # (rare: the call and its view of events[l] are not)
-                    n_events[l] = lanes.update_contacts(y, l, tl + dt, x, f, floors, events[l], n_events[l])
-            clock[l] += 1
+                if lanes.contact_due(ankles, l, x, f, floors):  # (rare: the call and its view of events are not)
+                    n_events[b, l] = lanes.update_contacts(y, l, tl + dt, x, f, floors, events[b, l], n_events[b, l])
+            clock[b, l] += 1
             if floor is None:
-                status[l] = lanes.check(y, l, fall[l], f, floors)
+                status[b, l] = lanes.check(y, l, st.fall[b, l], f, floors)
             else:
-                status[l] = floor_kernel.check(y, l, fall[l], f, floors, floor)
+                status[b, l] = floor_kernel.check(y, l, st.fall[b, l], f, floors, floor)
     return count
 
 

@@ -42,8 +42,9 @@ W = LANES
 # its record FREC (rows, FREC_Z + 3 ndof) with count n_frec (1,), and scratch: BASE (lanes, 2) and
 # WT (lanes, 2, ndof) the static height and mode weights under each anchor, KF (4, 2, ndof) the
 # stages' derivatives, FSS (2, ndof) a stage's state, zv (3, ndof) z, z', z'' at a stage.
+# fs, fss, kf: FS, FSS and KF as flat views (the same memory) for the Runge–Kutta combination.
 FloorArgs = namedtuple("FloorArgs", ["kind", "shape", "modal", "mcode", "mp", "mt", "mz", "ms", "FS", "FREC",
-                                     "n_frec", "BASE", "WT", "KF", "FSS", "zv"])
+                                     "n_frec", "BASE", "WT", "KF", "FSS", "zv", "fs", "fss", "kf"])
 
 
 @njit(cache=True, error_model="numpy")
@@ -91,11 +92,13 @@ def stage_begin(s, h, t, opts, fa):
     """Stage s of the floor: its stage input (by the walkers' integrator), its z, z' at the
     stage time t + c_s h (zv), and the modal forces to be summed over the lanes set to zero."""
     method, tab = opts.method, opts.tableau
-    FS, FSS, KF, zv = fa.FS, fa.FSS, fa.KF, fa.zv
-    nd = FS.shape[1]
-    fs, fss, kf = FS.reshape(2 * nd), FSS.reshape(2 * nd), KF.reshape(4, 2 * nd)
-    for j in range(2 * nd):
-        fss[j] = fs[j] if s == 0 else lanes.combine_value(j, lanes.stage_kind(method, s), h, fs, kf, tab)
+    FSS, KF, zv = fa.FSS, fa.KF, fa.zv
+    nd = FSS.shape[1]
+    if s == 0:
+        for j in range(2 * nd):
+            fa.fss[j] = fa.fs[j]
+    else:
+        lanes.combine_into(2 * nd, lanes.stage_kind(method, s), h, fa.fs, fa.kf, fa.fss, tab)
     floor_values(t + tab[TAB_C, s] * h, fa.kind, FSS, fa.mcode, fa.mp, fa.mt, fa.mz, fa.ms, zv)
     for j in range(nd):
         KF[s, 0, j] = 0.0  # the modal forces, accumulated by stage_forces
@@ -168,9 +171,7 @@ def step_end(t, dt, opts, fa):
     """The floor's step: a bridge's state by the walkers' integrator; z, z' at t + dt (zv)."""
     nd = fa.FS.shape[1]
     if fa.kind == BRIDGE:
-        fs, kf, result = fa.FS.reshape(2 * nd), fa.KF.reshape(4, 2 * nd), lanes.result_kind(opts.method)
-        for j in range(2 * nd):
-            fs[j] = lanes.combine_value(j, result, dt, fs, kf, opts.tableau)
+        lanes.combine_in_place(2 * nd, lanes.result_kind(opts.method), dt, fa.fs, fa.kf, opts.tableau)
     floor_values(t + dt, fa.kind, fa.FS, fa.mcode, fa.mp, fa.mt, fa.mz, fa.ms, fa.zv)
 
 
@@ -213,7 +214,10 @@ def floor_args(floor_, state: np.ndarray, n_lanes: int, rows: int) -> FloorArgs:
         modal, motion = floor_.modal_packed(), floor.SineMotion(0.0, 1.0).packed()
     else:
         modal, motion = np.zeros((1, 3)), floor_.motion.packed()
+    KF, FSS = np.zeros((4, 2, nd)), np.zeros((2, nd))
+    if not state.flags.c_contiguous:
+        raise ValueError("a floor's state must be a C-contiguous (2, ndof) array (its flat view is stepped)")
     return FloorArgs(floor_.kind, floor_.shape_packed(), modal, *motion, state,
                      np.empty((rows, FREC_Z + NFLOORREC * nd)), np.zeros(1, dtype=np.int64),
-                     np.zeros((n_lanes, 2)), np.zeros((n_lanes, 2, nd)), np.zeros((4, 2, nd)),
-                     np.zeros((2, nd)), np.zeros((3, nd)))
+                     np.zeros((n_lanes, 2)), np.zeros((n_lanes, 2, nd)), KF, FSS, np.zeros((3, nd)),
+                     state.reshape(2 * nd), FSS.reshape(2 * nd), KF.reshape(4, 2 * nd))

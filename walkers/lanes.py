@@ -57,40 +57,71 @@ def combine(n, kind, h, y, k, dst, tab):
     vectorised), else lane by lane over its rows (a loop over one or two lanes per row cost
     more than it did). The index is i * W + l with W a constant: with a variable stride it
     could have been negative, numba's wraparound fix-up stayed in, and the loop was scalar (a
-    third of a 16-lane step)."""
+    third of a 16-lane step). A tableau's generic kinds have loops of their own: with them in
+    the same loop body the fused forms' loops were not inlined and vectorised (a walker ran
+    2.2x slower)."""
+    if kind > GENERIC_STAGE:
+        for i in range(NSTATE):
+            for l in range(n):
+                dst[i * W + l] = generic_value(i * W + l, kind - GENERIC_STAGE, h, y, k, tab)
+        return
     if n > W // 2:
         for i in range(NSTATE):
             for l in range(n):
-                dst[i * W + l] = combine_value(i * W + l, kind, h, y, k, tab)
+                _fused_at(i * W + l, kind, h, y, k, dst)
     else:
         for l in range(n):
             for i in range(NSTATE):
-                dst[i * W + l] = combine_value(i * W + l, kind, h, y, k, tab)
+                _fused_at(i * W + l, kind, h, y, k, dst)
 
 
 @lane_code
-def combine_value(j, kind, h, y, k, tab):
-    """Element j of ``combine``: the one place a Runge–Kutta combination is written (the
-    fused forms, then any tableau's; a generic stage s sums the weights of k[0..s-1] only, so
-    rows a lane has not yet computed this step never enter)."""
+def _fused_at(j, kind, h, y, k, dst):
+    """Element j of ``combine`` by the hand-fused forms of rk4 and gill: the one place they are
+    written."""
     if kind <= 3:  # Runge–Kutta stage input (and Gill's first)
-        return y[j] + ((1.0 if kind == 3 else 0.5) * h) * k[kind - 1, j]
-    if kind == GILL_STAGE_2:
-        return y[j] + h * ((_GILL_R - 0.5) * k[0, j] + (1.0 - _GILL_R) * k[1, j])
-    if kind == GILL_STAGE_3:
-        return y[j] + h * (-_GILL_R * k[1, j] + (1.0 + _GILL_R) * k[2, j])
-    if kind == RK4_RESULT:
-        return y[j] + h * (k[0, j] + 2.0 * (k[1, j] + k[2, j]) + k[3, j]) / 6.0
-    if kind == GILL_RESULT:
-        return y[j] + h * (k[0, j] + 2.0 * (1.0 - _GILL_R) * k[1, j] + 2.0 * (1.0 + _GILL_R) * k[2, j]
-                           + k[3, j]) / 6.0
-    s = kind - GENERIC_STAGE
+        dst[j] = y[j] + ((1.0 if kind == 3 else 0.5) * h) * k[kind - 1, j]
+    elif kind == GILL_STAGE_2:
+        dst[j] = y[j] + h * ((_GILL_R - 0.5) * k[0, j] + (1.0 - _GILL_R) * k[1, j])
+    elif kind == GILL_STAGE_3:
+        dst[j] = y[j] + h * (-_GILL_R * k[1, j] + (1.0 + _GILL_R) * k[2, j])
+    elif kind == RK4_RESULT:
+        dst[j] = y[j] + h * (k[0, j] + 2.0 * (k[1, j] + k[2, j]) + k[3, j]) / 6.0
+    else:
+        dst[j] = y[j] + h * (k[0, j] + 2.0 * (1.0 - _GILL_R) * k[1, j] + 2.0 * (1.0 + _GILL_R) * k[2, j]
+                             + k[3, j]) / 6.0
+
+
+@lane_code
+def generic_value(j, s, h, y, k, tab):
+    """Element j of a tableau's stage s input (s = 1..3: the weights of k[0..s-1] only, so that
+    rows a lane has not yet computed this step never enter) or, s = NSTAGE, its result."""
     r = TAB_B if s == NSTAGE else TAB_A + s
     acc = tab[r, 0] * k[0, j]
     for i in range(1, s):
         acc += tab[r, i] * k[i, j]
     return y[j] + h * acc
 
+
+@lane_code
+def combine_in_place(m, kind, h, y, k, tab):
+    """``combine`` of m values of a flat y (a moving floor's state) into itself: y[j] for j < m
+    from the y and k (NSTAGE, m) it is given."""
+    for j in range(m):
+        if kind > GENERIC_STAGE:
+            y[j] = generic_value(j, kind - GENERIC_STAGE, h, y, k, tab)
+        else:
+            _fused_at(j, kind, h, y, k, y)
+
+
+@lane_code
+def combine_into(m, kind, h, y, k, dst, tab):
+    """``combine`` of m values of a flat y (a moving floor's state) into dst."""
+    for j in range(m):
+        if kind > GENERIC_STAGE:
+            dst[j] = generic_value(j, kind - GENERIC_STAGE, h, y, k, tab)
+        else:
+            _fused_at(j, kind, h, y, k, dst)
 
 
 # ---------------------------------------------------------------------------------------
@@ -114,10 +145,11 @@ def gap(S, l, foot, x, f, fl):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def live(status, step, end, n_events, l, ev_cap):
-    """Whether lane l (of a block's rows) takes the next step: running, before its end, and
-    with room for events (``EVENT_MARGIN``): the one test every stepper makes."""
-    return status[l] == RUNNING and step[l] < end[l] and n_events[l] < ev_cap
+def live(status, step, end, n_events, b, l, ev_cap):
+    """Whether lane l of block b takes the next step (status, step, end, n_events: (blocks, W)):
+    running, before its end, and with room for events (``batch.EVENT_MARGIN``): the one test
+    every stepper makes."""
+    return status[b, l] == RUNNING and step[b, l] < end[b, l] and n_events[b, l] < ev_cap
 
 
 @njit(cache=True, error_model="numpy", inline="always")
