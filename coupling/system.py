@@ -3,7 +3,7 @@ partners' states at every step.
 
 The walkers are ordinary ``walkers.Walker`` instances: this layer only writes their tonic
 drive before each step (``simulate_coupled`` steps them with the batch engine's own
-``batch.step_block``, all N walkers as one batch) and reads their touchdown events after it.
+``batch.step``, all N walkers as one batch) and reads their touchdown events after it.
 """
 
 from __future__ import annotations
