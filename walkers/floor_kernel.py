@@ -171,7 +171,7 @@ def step_end(t, dt, opts, fa):
     """The floor's step: a bridge's state by the walkers' integrator; z, z' at t + dt (zv)."""
     nd = fa.FS.shape[1]
     if fa.kind == BRIDGE:
-        lanes.combine_in_place(2 * nd, lanes.result_kind(opts.method), dt, fa.fs, fa.kf, opts.tableau)
+        lanes.combine_into(2 * nd, lanes.result_kind(opts.method), dt, fa.fs, fa.kf, fa.fs, opts.tableau)
     floor_values(t + dt, fa.kind, fa.FS, fa.mcode, fa.mp, fa.mt, fa.mz, fa.ms, fa.zv)
 
 

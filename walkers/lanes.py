@@ -104,19 +104,9 @@ def generic_value(j, s, h, y, k, tab):
 
 
 @lane_code
-def combine_in_place(m, kind, h, y, k, tab):
-    """``combine`` of m values of a flat y (a moving floor's state) into itself: y[j] for j < m
-    from the y and k (NSTAGE, m) it is given."""
-    for j in range(m):
-        if kind > GENERIC_STAGE:
-            y[j] = generic_value(j, kind - GENERIC_STAGE, h, y, k, tab)
-        else:
-            _fused_at(j, kind, h, y, k, y)
-
-
-@lane_code
 def combine_into(m, kind, h, y, k, dst, tab):
-    """``combine`` of m values of a flat y (a moving floor's state) into dst."""
+    """``combine`` of m values of a flat y (a moving floor's state) into dst (which may be y:
+    element j reads only y[j])."""
     for j in range(m):
         if kind > GENERIC_STAGE:
             dst[j] = generic_value(j, kind - GENERIC_STAGE, h, y, k, tab)
