@@ -17,6 +17,8 @@ from .layout import MAX_DRIVE_OCTAVES
 
 KNEE_STOP_READINGS = ("b", "a", "printed")
 HIP_VISCOSITY_FORMS = ("angle", "linear", "off")
+MIN_DT = 1e-7  # s; ten million steps per simulated second: finer is no walking experiment (and a
+# subnormal dt overflowed the count of steps between samples)
 MAX_STABLE_DT = 2e-3  # s; the gait is irregular from ~1e-3 and the contact stiffness limits
 # Resource bounds of one run, checked before it starts: 1e9 steps is ~25 min of one core per
 # walker (~180 sim-s/s at 2.5e-4 s, 720k steps/s); 1e7 recorded samples are 4.7 GB of records
@@ -299,7 +301,7 @@ _accept_flat_names(WalkerParams)
 class Integration:
     """How a walker is advanced: the RK step, the method, exact event times, the fall test."""
 
-    dt: float = param(2.5e-4, gt=0, le=MAX_STABLE_DT, hint="coarser steps are not stable; 2.5e-4 recommended",
+    dt: float = param(2.5e-4, ge=MIN_DT, le=MAX_STABLE_DT, hint="coarser steps are not stable; 2.5e-4 recommended",
                       doc="RK step (s)")
     method: str = param("rk4", choices=tuple(INTEGRATORS), doc="Runge-Kutta method (walkers.integrators)")
     locate_events: bool = param(False, doc="split steps at contact changes (exact event times)")
