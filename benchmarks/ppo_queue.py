@@ -15,7 +15,9 @@ BLAS thread.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
+import shutil
 import os
 import subprocess
 import sys
@@ -45,8 +47,27 @@ def snapshot(commit: str, root: Path) -> Path:
             t.extractall(dest, filter="data")
     for p in PACKAGES:  # the package-dir mapping of pyproject.toml, as a plain tree
         (dest / p).rename(dest / "entrain" / p)
+    keep_compiled(dest, root)
     (dest / "ready").touch()
     return dest
+
+
+def keep_compiled(dest: Path, root: Path) -> None:
+    """Spare a new snapshot numba's compile (minutes on this machine): every file's mtime is
+    made a function of its content, and the numba caches of the latest snapshot are copied in,
+    so the entries of unchanged files load (numba checks a file's mtime and size; entrain's
+    jitcache drops the entries whose dependencies' contents changed)."""
+    for f in dest.rglob("*.py"):
+        stamp = 1_000_000_000 + int(hashlib.sha256(f.read_bytes()).hexdigest()[:7], 16)
+        os.utime(f, (stamp, stamp))
+    older = sorted((p for p in root.iterdir() if p != dest and (p / "ready").exists()),
+                   key=lambda p: (p / "ready").stat().st_mtime)
+    if not older:
+        return
+    for cache in older[-1].rglob("__pycache__"):
+        target = dest / cache.relative_to(older[-1])
+        if target.parent.is_dir():
+            shutil.copytree(cache, target, dirs_exist_ok=True)
 
 
 def jobs(commit: str) -> list[tuple[str, str, int, int]]:
@@ -96,7 +117,7 @@ def main() -> None:
             rc = subprocess.run(["nice", "-n", "5", sys.executable, str(snap / "benchmarks" / "bench_ppo.py"),
                                  "--task", task, "--path", path, "--seeds", str(seed), "--steps", str(steps),
                                  "--pairs", str(args.pairs), "--out-dir", str(args.results), "--commit", commit],
-                                env={**env, "PYTHONPATH": str(snap)}, stdout=log, stderr=subprocess.STDOUT).returncode
+                                env={**env, "PYTHONPATH": str(snap)}, cwd=str(snap), stdout=log, stderr=subprocess.STDOUT).returncode
         if rc != 0:
             tail = (logs / f"{n}.log").read_text()[-4000:]
             (args.results / f"{n}.failed.json").write_text(json.dumps({"job": job, "commit": commit, "rc": rc,
