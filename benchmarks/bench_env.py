@@ -1,6 +1,8 @@
 """Environment throughput in one run: entrain's two-walker PettingZoo env (coupling on and
-off), the vector environment at 1, 16 and 64 pairs, and PettingZoo's multiwalker_v10 (two
-walkers, Box2D) on the same machine. One env step = all agents of one pair; a vector step of
+off), the vector environment at 1, 16 and 64 pairs bare, through the SB3 adapter
+(``coupling.sb3``) and through SuperSuit's path (``pettingzoo_env_to_vec_env_v1`` +
+``concat_vec_envs_v1`` over the parallel env, needs the extra ``rl``), and PettingZoo's
+multiwalker_v10 (two walkers, Box2D) on the same machine. One env step = all agents of one pair; a vector step of
 P pairs counts P. Random actions in [-0.3, 0.3]; medians of --repeats.
 
     python benchmarks/bench_env.py [--steps 3000] [--repeats 3]
@@ -53,6 +55,47 @@ def vector_rate(pairs: int, steps: int, repeats: int, threads: bool = False) -> 
         t = time.perf_counter()
         for _ in range(n):
             venv.step(rng.uniform(-0.3, 0.3, shape).astype(np.float32))
+        rates.append(n * pairs / (time.perf_counter() - t))
+    return statistics.median(rates)
+
+
+def adapter_rate(pairs: int, steps: int, repeats: int) -> float:
+    """Env steps per second of ``sb3.PairsSB3(PairsVectorEnv(pairs))`` (SB3's VecEnv contract,
+    without SB3 itself): the path ``bench_ppo.py --path adapter`` trains on."""
+    from entrain.coupling.sb3 import PairsSB3
+    from entrain.coupling.vector_env import PairsVectorEnv
+
+    rates = []
+    for r in range(repeats):
+        venv = PairsSB3(PairsVectorEnv(pairs))
+        venv.seed(r)
+        venv.reset()
+        rng = np.random.default_rng(r)
+        n = max(20, steps // pairs)
+        t = time.perf_counter()
+        for _ in range(n):
+            venv.step(rng.uniform(-0.3, 0.3, (2 * pairs, 4)).astype(np.float32))
+        rates.append(n * pairs / (time.perf_counter() - t))
+    return statistics.median(rates)
+
+
+def supersuit_rate(pairs: int, steps: int, repeats: int) -> float:
+    """Env steps per second of SuperSuit's vector env of ``pairs`` copies of the parallel env
+    (its SB3 base class, the path ``bench_ppo.py --path supersuit`` trains on)."""
+    import supersuit as ss
+
+    from entrain.coupling.env import parallel_env
+
+    rates = []
+    for r in range(repeats):
+        venv = ss.concat_vec_envs_v1(ss.pettingzoo_env_to_vec_env_v1(parallel_env()), pairs, num_cpus=0,
+                                     base_class="stable_baselines3")
+        venv.venv.reset(seed=r)
+        rng = np.random.default_rng(r)
+        n = max(20, steps // pairs)
+        t = time.perf_counter()
+        for _ in range(n):
+            venv.step(rng.uniform(-0.3, 0.3, (2 * pairs, 4)).astype(np.float32))
         rates.append(n * pairs / (time.perf_counter() - t))
     return statistics.median(rates)
 
@@ -118,6 +161,15 @@ def env_rows(steps: int, repeats: int) -> list[tuple[str, float]]:
             ("entrain two_walkers-v0, coupling off",
              parallel_rate(lambda: parallel_env(coupling="off"), steps, repeats))]
     rows += [(f"entrain PairsVectorEnv, {p} pair{'s' if p > 1 else ''}", vector_rate(p, steps, repeats)) for p in PAIRS]
+    rows += [(f"entrain SB3 adapter (sb3.PairsSB3), {p} pair{'s' if p > 1 else ''}", adapter_rate(p, steps, repeats))
+             for p in PAIRS]
+    try:
+        import supersuit  # noqa: F401
+    except ImportError as e:
+        rows.append((f"SuperSuit path unavailable ({e}): pip install 'entrain-walkers[rl]'", float("nan")))
+    else:
+        rows += [(f"SuperSuit concat_vec_envs_v1, {p} cop{'ies' if p > 1 else 'y'}", supersuit_rate(p, steps, repeats))
+                 for p in PAIRS]
     for p in PAIRS[1:]:
         try:
             rows.append((f"entrain PairsVectorEnv, {p} pairs, threads=True", vector_rate(p, steps, repeats, True)))

@@ -36,8 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-from common import vector_episodes
-from entrain.analysis import sync
+from common import episode_verdict, vector_episodes
 from entrain.coupling import sb3, tasks
 
 EVAL_SEED = 1000
@@ -58,10 +57,8 @@ def evaluate(model, task: str) -> dict:
     verdicts = []
 
     def judge(episode, runs, terrain, signals):
-        (_, a), (_, b) = runs
-        s = sync.pair_sync(a, b)
-        fell = a.status != "ok" or b.status != "ok"
-        verdicts.append((tasks.success(task, s, fell), fell, abs(s["relative_phase_deg"])))
+        v = episode_verdict(task, runs)
+        verdicts.append((v["success"], v["fell"], v["phase"]))
 
     venv = tasks.vector_env(task, EVAL_EPISODES, recorder=judge)
     obs, _ = venv.reset(seed=EVAL_SEED)

@@ -1,4 +1,5 @@
-"""What the benchmark scripts share: median wall time of a call, and the printed table."""
+"""What the benchmark scripts share: median wall time of a call, the printed table, a vector
+env's episode loop and a task's verdict on an episode."""
 
 from __future__ import annotations
 
@@ -42,3 +43,25 @@ def vector_episodes(venv, first_obs, policy):
                 terms.setdefault(k[7:], np.zeros(venv.num_envs))[live] += v[live]
         done |= term | trunc
     return ret, terms
+
+
+def episode_verdict(task_name: str, runs) -> dict:
+    """A task's verdict on one episode, runs = [(agent, Trajectory)] of its two walkers (what an
+    env's recorder gets; entrain's own
+    analysis over the second half: ``sync.pair_sync``, or on a floor task each walker's
+    ``floor.walker_floor_sync`` with the task's floor): success, fell, |relative phase| of the pair."""
+    from entrain.analysis import floor as floor_sync
+    from entrain.analysis import sync
+    from entrain.coupling import tasks
+
+    (_, a), (_, b) = runs
+    s = sync.pair_sync(a, b)
+    block = s
+    if tasks.task(task_name).judged_on == "floor":
+        motion = tasks.task(task_name).options["floor"].motion
+        t_end = float(min(a.t[-1], b.t[-1]))
+        block = {agent: floor_sync.walker_floor_sync(tr, 0.5 * t_end, t_end, frequency=motion.frequency,
+                                                     phase=motion.phase) for agent, tr in runs}
+    fell = a.status != "ok" or b.status != "ok"
+    return {"success": tasks.success(task_name, block, fell), "fell": fell, "phase": abs(s["relative_phase_deg"]),
+            "sync": s, "block": block}

@@ -30,7 +30,7 @@ the physics by ``control_period`` (default 10 ms = 40 RK4 steps); the built-in c
   warning); the effort term counts the clamped values. Anything but 4 finite real numbers is a
   ValueError naming the agent.
 **Rewards** per step: the sum of named terms, each term times its weight in ``reward_weights``
-  (``REWARD_TERMS`` says what each term is, ``DEFAULT_REWARDS`` its default weight; every
+  (the registry ``REWARDS``: each term's default weight, what it is, its function; every
   weighted term is also reported, as info ``"reward/<term>"``): progress (metres the hip moved
   forward), abreast (−|Δx| to the partner in m, per second), phase (cos of the relative phase,
   at each own right touchdown: +1 in step), anti_phase (−cos of it: +1 in anti-phase), alive
@@ -59,7 +59,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import NamedTuple
+from typing import Callable, NamedTuple
 
 import numpy as np
 from gymnasium import spaces
@@ -80,13 +80,20 @@ from entrain.walkers.params import MAX_STABLE_DT
 from entrain.walkers import layout, terrain
 from entrain.walkers import jitcache
 from entrain.walkers.layout import HIP_VX, HIP_X, HIP_Y, LANES, NNEURON, RUNNING, STATUS_NAMES, THIGH_R, THIGH_R_RATE, U
+from entrain.walkers.floor import Bridge, Platform, SineMotion
 from entrain.walkers.terrain import Flat, terrain_height
 
+from .floor import FloorSystem
 from .system import CoupledBatch, CoupledSystem, Coupling
 
 jitcache.watch(__file__, terrain.__file__, layout.__file__)  # layout's constants are compiled in
 
+# where each observation begins in an agent's 33 (the names below, the docstring's [i:j])
+OBS_ANGLES, OBS_RATES, OBS_CONTACTS, OBS_NEURAL = 0, 4, 8, 10  # 4 angles, 4 rates, 2 contacts, 12 outputs
+OBS_HIP_HEIGHT, OBS_HIP_V = 22, 23  # 1, 2
+OBS_PARTNER_DX, OBS_PARTNER_DV, OBS_PARTNER_CONTACTS, OBS_PARTNER_TD = 25, 27, 29, 31  # 2 each
 N_OBS = 33
+TOUCHDOWN_CAP = 5.0  # s: "seconds since the partner's last touchdown" saturates here (5 if none)
 OBS_NAMES = (("R thigh angle", "L thigh angle", "R shank angle", "L shank angle")  # x5, x8, x11, x14 − π/2 (rad)
              + ("R thigh rate", "L thigh rate", "R shank rate", "L shank rate")  # rad/s
              + ("R foot contact", "L foot contact")  # 0/1
@@ -99,25 +106,28 @@ OBS_NAMES = (("R thigh angle", "L thigh angle", "R shank angle", "L shank angle"
              + ("partner R contact", "partner L contact")
              + ("s since partner R touchdown", "s since partner L touchdown"))  # 0..5 s
 assert len(OBS_NAMES) == N_OBS
-OBS_LOW = np.array([-math.pi] * 4 + [-20.0] * 4 + [0.0] * 2 + [0.0] * 12 + [0.0] + [-4.0] * 2
-                   + [-5.0, -1.0] + [-5.0] * 2 + [0.0] * 2 + [0.0] * 2, dtype=np.float32)
-OBS_HIGH = np.array([math.pi] * 4 + [20.0] * 4 + [1.0] * 2 + [10.0] * 12 + [1.5] + [4.0] * 2
-                    + [5.0, 1.0] + [5.0] * 2 + [1.0] * 2 + [5.0] * 2, dtype=np.float32)
+
+
+def _obs_bounds(*spans) -> tuple[np.ndarray, np.ndarray]:
+    """(low, high) float32 arrays of N_OBS from (first index, lows, highs) spans covering them all."""
+    low, high = np.full(N_OBS, np.nan, dtype=np.float32), np.full(N_OBS, np.nan, dtype=np.float32)
+    for first, lo, hi in spans:
+        low[first:first + len(lo)], high[first:first + len(hi)] = lo, hi
+    assert not (np.isnan(low).any() or np.isnan(high).any())
+    return low, high
+
+
+OBS_LOW, OBS_HIGH = _obs_bounds(
+    (OBS_ANGLES, [-math.pi] * 4, [math.pi] * 4), (OBS_RATES, [-20.0] * 4, [20.0] * 4),
+    (OBS_CONTACTS, [0.0] * 2, [1.0] * 2), (OBS_NEURAL, [0.0] * 12, [10.0] * 12), (OBS_HIP_HEIGHT, [0.0], [1.5]),
+    (OBS_HIP_V, [-4.0] * 2, [4.0] * 2), (OBS_PARTNER_DX, [-5.0, -1.0], [5.0, 1.0]),
+    (OBS_PARTNER_DV, [-5.0] * 2, [5.0] * 2), (OBS_PARTNER_CONTACTS, [0.0] * 2, [1.0] * 2),
+    (OBS_PARTNER_TD, [0.0] * 2, [TOUCHDOWN_CAP] * 2))
 ACT_BOUND = (-2.0, 2.0)
 ACT_LOW = np.full(4, ACT_BOUND[0], dtype=np.float32)
 ACT_HIGH = np.full(4, ACT_BOUND[1], dtype=np.float32)
 
-REWARD_TERMS = {  # name: what the term is in one step, before its weight
-    "progress": "metres the hip moved forward",
-    "abreast": "−|Δx| to the partner (m) × the step's seconds",
-    "phase": "cos of the relative phase at each own right touchdown within the partner's stride (+1 in step)",
-    "anti_phase": "−cos of that relative phase (+1 in anti-phase)",
-    "alive": "the step's seconds while walking",
-    "effort": "−|action|² × the step's seconds",
-    "fall": "−1 on the step the walker falls",
-}
-DEFAULT_REWARDS = {"progress": 1.0, "abreast": 1.0, "phase": 0.5, "anti_phase": 0.0, "alive": 0.1, "effort": 0.01,
-                   "fall": 10.0}
+FLOOR_LOCK_STEPS = 8  # the floor_lock term compares the floor phase at a touchdown with that 8 steps before
 DEFAULT_RANDOMIZE = {"spread": (0.25, 0.3), "x_offset": (-0.5, 0.0), "leg_scale": (1.0, 1.04), "u0": (5.4, 5.6)}
 
 
@@ -150,11 +160,14 @@ OPTIONS = {  # every option of EntrainEnv (and so parallel_env, env, PairsVector
     "perturb": "a callable (rng, n_walkers, episode seconds) -> one (pushes, drive) per walker, drawn at each reset "
                "from the env's generator: a list of Push, and u0 changes [(time, u0, ramp s), ...] carried by the "
                "walker's input row (held over each step from its middle); the tasks' moving drive and pushes",
+    "floor": "a moving floor under each pair (a walkers.floor.Platform, e.g. Platform(SineMotion(0.005, 1.87))): "
+             "every episode starts it at t = 0; its walkers integrate without event location (contacts at step "
+             "ends, as on every moving floor); the hip height observed is over the static floor",
 }
 
 
 @dataclass
-class _Episodes:
+class Episodes:
     """The running episodes of P copies of the environment (one for ``EntrainEnv``, one per
     pair for the vector environment), as arrays over (copy, walker): what a step reads and
     updates, so that it is computed for all copies at once."""
@@ -166,14 +179,17 @@ class _Episodes:
     cycles: np.ndarray  # (P,) steps taken
     supraspinal: np.ndarray  # (P, N, 12) the walkers' supraspinal inputs (their ``supraspinal`` are these rows)
     drive: dict  # copy p -> its walkers' u0 changes [(time, u0, ramp), ...] per walker (copies with some only)
+    floor_theta: np.ndarray  # (P, N, FLOOR_LOCK_STEPS) the floor phase at the last steps' touchdowns (a ring)
+    n_steps: np.ndarray  # (P, N) touchdowns put in the ring
 
     @classmethod
-    def new(cls, copies: int, n: int) -> "_Episodes":
+    def new(cls, copies: int, n: int) -> "Episodes":
         return cls(np.full((copies, n, 2), -1e9), np.full((copies, n), np.nan), np.zeros((copies, n), dtype=np.int64),
-                   np.zeros((copies, n), dtype=bool), np.zeros(copies, dtype=np.int64), np.zeros((copies, n, 12)), {})
+                   np.zeros((copies, n), dtype=bool), np.zeros(copies, dtype=np.int64), np.zeros((copies, n, 12)), {},
+                   np.zeros((copies, n, FLOOR_LOCK_STEPS)), np.zeros((copies, n), dtype=np.int64))
 
     def start(self, p: int, drive=None) -> None:
-        self.last_td[p], self.prev_td[p], self.n_events[p] = -1e9, np.nan, 0
+        self.last_td[p], self.prev_td[p], self.n_events[p], self.n_steps[p] = -1e9, np.nan, 0, 0
         self.alive[p], self.cycles[p], self.supraspinal[p] = True, 0, 0.0
         self.drive.pop(p, None)
         if drive is not None and any(drive):
@@ -227,19 +243,19 @@ def _observe(Y, C, T, n, last_td, code, tp, px, py, low, high, obs):
         j = k - k % n + (k % n + 1) % n
         y, yp, o = Y[k], Y[j], obs[k]
         for c in range(4):
-            o[c] = y[THIGH_R + c] - math.pi / 2
-            o[4 + c] = y[THIGH_R_RATE + c]
+            o[OBS_ANGLES + c] = y[THIGH_R + c] - math.pi / 2
+            o[OBS_RATES + c] = y[THIGH_R_RATE + c]
         for f in range(2):
-            o[8 + f] = C[k, f]
-            o[29 + f] = C[j, f]
+            o[OBS_CONTACTS + f] = C[k, f]
+            o[OBS_PARTNER_CONTACTS + f] = C[j, f]
         for c in range(NNEURON):
-            o[10 + c] = max(y[U + c], 0.0)
-        o[22] = y[HIP_Y] - terrain_height(y[HIP_X], code, tp, px, py)
+            o[OBS_NEURAL + c] = max(y[U + c], 0.0)
+        o[OBS_HIP_HEIGHT] = y[HIP_Y] - terrain_height(y[HIP_X], code, tp, px, py)
         for c in range(2):
-            o[23 + c] = y[HIP_VX + c]
-            o[25 + c] = yp[HIP_X + c] - y[HIP_X + c]
-            o[27 + c] = yp[HIP_VX + c] - y[HIP_VX + c]
-            o[31 + c] = min(T[k] - last_td[j, c], 5.0)
+            o[OBS_HIP_V + c] = y[HIP_VX + c]
+            o[OBS_PARTNER_DX + c] = yp[HIP_X + c] - y[HIP_X + c]
+            o[OBS_PARTNER_DV + c] = yp[HIP_VX + c] - y[HIP_VX + c]
+            o[OBS_PARTNER_TD + c] = min(T[k] - last_td[j, c], TOUCHDOWN_CAP)
         for c in range(N_OBS):  # a diverged walker reports zeros, not NaN; then the bounds
             v = o[c]
             if v != v:
@@ -276,44 +292,56 @@ class StepFacts(NamedTuple):
     running: np.ndarray
     effort: np.ndarray
     period: float
+    floor_lock: np.ndarray
 
 
-def _progress(f: StepFacts):
-    return f.x - f.x_before
 
 
-def _abreast(f: StepFacts):
-    return -np.abs(f.x_partner - f.x) * f.period
+class RewardTerm(NamedTuple):
+    """A reward term: its default ``weight``, ``doc`` (what it is in one step, before its weight:
+    the docs' table of rewards is generated from it) and ``term``, its value per walker (K,) from
+    the step's ``StepFacts``. A new term is one function and one entry of ``REWARDS``."""
+
+    weight: float
+    doc: str
+    term: Callable[[StepFacts], np.ndarray]
 
 
-def _phase(f: StepFacts):
-    return f.phase
+def _floor_lock(f: StepFacts):
+    return f.floor_lock
 
 
-def _anti_phase(f: StepFacts):
-    return -f.phase
+REWARDS = {  # the registry of reward terms, in the order they are reported
+    "progress": RewardTerm(1.0, "metres the hip moved forward", lambda f: f.x - f.x_before),
+    "abreast": RewardTerm(1.0, "−|Δx| to the partner (m) × the step's seconds",
+                          lambda f: -np.abs(f.x_partner - f.x) * f.period),
+    "phase": RewardTerm(0.5, "cos of the relative phase at each own right touchdown within the partner's stride "
+                             "(+1 in step)", lambda f: f.phase),
+    "anti_phase": RewardTerm(0.0, "−cos of that relative phase (+1 in anti-phase)", lambda f: -f.phase),
+    "alive": RewardTerm(0.1, "the step's seconds while walking", lambda f: np.where(f.running, f.period, 0.0)),
+    "effort": RewardTerm(0.01, "−|action|² × the step's seconds", lambda f: -f.effort * f.period),
+    "fall": RewardTerm(10.0, "−1 on the step the walker falls", lambda f: -(f.was_running & ~f.running).astype(float)),
+    "floor_lock": RewardTerm(0.0, "at each own touchdown (a step), cos of the change of the floor's phase at "
+                                  f"touchdown over the last {FLOOR_LOCK_STEPS} steps (+1 locked 1:1 with the floor's "
+                                  "oscillation at any phase; a `floor` with a sine motion, from the end of its fade-in)",
+                             _floor_lock),
+}
+DEFAULT_REWARDS = {name: t.weight for name, t in REWARDS.items()}  # (views of the registry, for options and docs)
+REWARD_TERMS = {name: t.doc for name, t in REWARDS.items()}
 
 
-def _alive(f: StepFacts):
-    return np.where(f.running, f.period, 0.0)
-
-
-def _effort(f: StepFacts):
-    return -f.effort * f.period
-
-
-def _fall(f: StepFacts):
-    return -(f.was_running & ~f.running).astype(float)
-
-
-TERM_FUNCTIONS = {"progress": _progress, "abreast": _abreast, "phase": _phase, "anti_phase": _anti_phase,
-                  "alive": _alive, "effort": _effort, "fall": _fall}
-assert TERM_FUNCTIONS.keys() == REWARD_TERMS.keys() == DEFAULT_REWARDS.keys()
+def rewards_table() -> str:
+    """The docs' table of reward terms (docs/environment.md), from ``REWARDS``."""
+    lines = ["| term | default weight | the term in one step (before its weight) |", "|---|---|---|"]
+    for name, t in REWARDS.items():
+        doc = t.doc.replace("|", "\\|")  # a markdown cell's bar
+        lines.append(f"| `{name}` | {t.weight:g} | {doc} |")
+    return "\n".join(lines)
 
 
 def reward_terms(weights: dict, facts: StepFacts) -> dict:
     """Each term with a non-zero weight, weighted: name -> (K,) float32."""
-    return {name: (w * TERM_FUNCTIONS[name](facts)).astype(np.float32) for name, w in weights.items() if w != 0.0}
+    return {name: (w * REWARDS[name].term(facts)).astype(np.float32) for name, w in weights.items() if w != 0.0}
 
 
 def _observations(Y, C, T, n, last_td) -> np.ndarray:
@@ -323,11 +351,13 @@ def _observations(Y, C, T, n, last_td) -> np.ndarray:
     return obs
 
 
-def _touchdowns(batch, eps: _Episodes) -> np.ndarray:
+def _touchdowns(batch, eps: Episodes, motion: SineMotion | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Update touchdown times from new events; the phase reward (P, N) of each walker's new
-    right touchdowns: cos of its phase within the partner's current stride."""
+    right touchdowns: cos of its phase within the partner's current stride; and, on a floor
+    moving by the sine ``motion``, the floor_lock reward (P, N) of its new touchdowns."""
     P, N = eps.n_events.shape
     out = np.zeros((P, N))
+    lock = np.zeros((P, N))
     counts = batch.event_count().reshape(P, N)
     for k in np.flatnonzero(counts > eps.n_events):  # walker k = p * N + i, in order
         p, i = divmod(int(k), N)
@@ -337,6 +367,8 @@ def _touchdowns(batch, eps: _Episodes) -> np.ndarray:
         for t, foot, kind in new[:, :3]:
             if kind != 1.0:
                 continue
+            if motion is not None and t >= motion.onset + motion.fade:
+                lock[p, i] += _floor_step(eps, p, i, 2 * math.pi * motion.frequency * t + motion.phase)
             foot = int(foot)
             if foot == 0:
                 j = (i + 1) % N
@@ -345,10 +377,20 @@ def _touchdowns(batch, eps: _Episodes) -> np.ndarray:
                     out[p, i] += math.cos(2 * math.pi * (t - t_p) / (t_p - t_pp))
                 prev_td[i] = last_td[i, 0]
             last_td[i, foot] = t
-    return out
+    return out, lock
 
 
-def _step(cfg: "EntrainEnv", cb: CoupledBatch, eps: _Episodes, actions: np.ndarray):
+def _floor_step(eps: Episodes, p: int, i: int, theta: float) -> float:
+    """Put the floor phase ``theta`` of walker i's new step in its ring; the floor_lock reward:
+    cos of theta minus the phase FLOOR_LOCK_STEPS steps before (0 until there is one)."""
+    slot = eps.n_steps[p, i] % FLOOR_LOCK_STEPS
+    r = math.cos(theta - eps.floor_theta[p, i, slot]) if eps.n_steps[p, i] >= FLOOR_LOCK_STEPS else 0.0
+    eps.floor_theta[p, i, slot] = theta
+    eps.n_steps[p, i] += 1
+    return r
+
+
+def step_copies(cfg: "EntrainEnv", cb: CoupledBatch, eps: Episodes, actions: np.ndarray):
     """One step of P copies of the environment whose walkers are the batch ``cb``'s (copy p:
     walkers p * N ...): actions (P, N, 4) of the agents still in (``eps.alive``). Returns
     observations (P, N, N_OBS), rewards, terminations, truncations (P, N; meaningful where an
@@ -369,7 +411,7 @@ def _step(cfg: "EntrainEnv", cb: CoupledBatch, eps: _Episodes, actions: np.ndarr
     x_before = b.states()[:, HIP_X]
     cb.run(cfg.control_period)
     eps.cycles += 1
-    phase = _touchdowns(b, eps)
+    phase, lock = _touchdowns(b, eps, cfg.floor_motion)
     Y, T, status = b.states(), b.times(), b.statuses()
     obs = _observations(Y, b.contacts(), T, N, eps.last_td.reshape(P * N, 2))
     term = np.empty(P * N, dtype=np.bool_)
@@ -377,7 +419,7 @@ def _step(cfg: "EntrainEnv", cb: CoupledBatch, eps: _Episodes, actions: np.ndarr
     x = Y[:, HIP_X]
     partner = np.arange(P * N).reshape(P, N)[:, np.r_[1:N, 0]].ravel()
     terms = reward_terms(cfg.weights, StepFacts(x_before, x, x[partner], phase.ravel(), was_running,
-                                                status == RUNNING, effort, cfg.control_period))
+                                                status == RUNNING, effort, cfg.control_period, lock.ravel()))
     r = np.zeros(P * N, dtype=np.float32)  # float32 on every path (SuperSuit's vector envs make them float32)
     for v in terms.values():
         r += v
@@ -387,13 +429,13 @@ def _step(cfg: "EntrainEnv", cb: CoupledBatch, eps: _Episodes, actions: np.ndarr
             status.reshape(P, N), terms)
 
 
-def _infos(walkers, T, status) -> list[dict]:
+def walker_infos(walkers, T, status) -> list[dict]:
     """Each walker's info: status ("ok", "fell", "diverged"), clock, and why it stopped."""
     return [{"status": STATUS_NAMES[s], "t": float(t), **({"reason": w.trajectory.reason} if s != RUNNING else {})}
             for w, t, s in zip(walkers, T, status)]
 
 
-def _check(name: str, value, tp, **rule) -> None:
+def check_option(name: str, value, tp, **rule) -> None:
     """A ParameterError (a ValueError) naming argument ``name`` if ``value`` is not of type ``tp``
     within ``rule`` (``walkers.fields`` rules: gt/ge/lt/le, choices)."""
     problem = value_problem(tp, Rule(**rule), value)
@@ -401,7 +443,7 @@ def _check(name: str, value, tp, **rule) -> None:
         raise ParameterError(f"{name} {problem}")
 
 
-def _checked_seed(seed) -> int | None:
+def checked_seed(seed) -> int | None:
     """A seed as a Python int (numpy integers too: gymnasium's spaces take Python ints only)."""
     if seed is not None and (isinstance(seed, (bool, np.bool_)) or not isinstance(seed, numbers.Integral) or seed < 0):
         raise ParameterError(f"seed must be a non-negative integer or None, got {seed!r}")
@@ -419,7 +461,7 @@ def _checked_ranges(randomize) -> dict | None:
         raise ParameterError(f"randomize: unknown keys {sorted(map(str, unknown))}; known: {sorted(DEFAULT_RANDOMIZE)}")
     out = {**DEFAULT_RANDOMIZE}
     for key, r in randomize.items():
-        _check(f"randomize[{key!r}]", r, tuple[float, float])
+        check_option(f"randomize[{key!r}]", r, tuple[float, float])
         if not r[0] <= r[1]:
             raise ParameterError(f"randomize[{key!r}] must be a range (low, high) with low <= high, got {tuple(r)!r}")
         out[key] = (float(r[0]), float(r[1]))
@@ -441,11 +483,12 @@ class EntrainEnv(ParallelEnv):
                  coupling: str | Coupling | None = "on", params: list[WalkerParams] | None = None,
                  starts: list[Start] | None = None, randomize: dict | None = DEFAULT_RANDOMIZE,
                  reward_weights: dict | None = None, terminate_on_fall: str = "all", dt: float = 2.5e-4,
-                 render_mode: str | None = None, rerun_path: str | None = None, recorder=None, perturb=None):
-        _check("n_walkers", n_walkers, int, ge=2, le=MAX_WALKERS, hint="MAX_WALKERS")
-        _check("max_cycles", max_cycles, int, ge=1, le=MAX_CYCLES, hint="MAX_CYCLES")
-        _check("control_period", control_period, float, gt=0)
-        _check("dt", dt, float, gt=0, le=MAX_STABLE_DT, hint="MAX_STABLE_DT")
+                 render_mode: str | None = None, rerun_path: str | None = None, recorder=None, perturb=None,
+                 floor: Platform | None = None):
+        check_option("n_walkers", n_walkers, int, ge=2, le=MAX_WALKERS, hint="MAX_WALKERS")
+        check_option("max_cycles", max_cycles, int, ge=1, le=MAX_CYCLES, hint="MAX_CYCLES")
+        check_option("control_period", control_period, float, gt=0)
+        check_option("dt", dt, float, gt=0, le=MAX_STABLE_DT, hint="MAX_STABLE_DT")
         steps = control_period / dt
         if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
             raise ParameterError(f"control_period ({control_period}) must be a positive multiple of dt ({dt})")
@@ -469,8 +512,8 @@ class EntrainEnv(ParallelEnv):
         if unknown:
             raise ParameterError(f"unknown reward weights {sorted(map(str, unknown))}; known: {sorted(DEFAULT_REWARDS)}")
         for k, w in (reward_weights or {}).items():
-            _check(f"reward_weights[{k!r}]", w, float)
-        _check("terminate_on_fall", terminate_on_fall, str, choices=("all", "agent"))
+            check_option(f"reward_weights[{k!r}]", w, float)
+        check_option("terminate_on_fall", terminate_on_fall, str, choices=("all", "agent"))
         if render_mode not in (None, "rgb_array", "human"):
             raise ParameterError(f"render_mode must be None, 'rgb_array' or 'human', got {render_mode!r}")
         if recorder is not None and rerun_path is not None:
@@ -480,6 +523,14 @@ class EntrainEnv(ParallelEnv):
         if perturb is not None and not callable(perturb):
             raise ParameterError(f"perturb must be callable (rng, n_walkers, seconds) -> [(pushes, drive)], "
                                  f"got {perturb!r}")
+        if isinstance(floor, Bridge):
+            raise ParameterError("floor must be a Platform or None: a Bridge's deck is driven by all the walkers on "
+                                 "it, which the environment's pairs do not share; got a Bridge")
+        if floor is not None and not isinstance(floor, Platform):
+            raise ParameterError(f"floor must be a Platform (walkers.floor) or None, got {floor!r}")
+        if (reward_weights or {}).get("floor_lock", 0.0) and not (floor is not None and isinstance(floor.motion, SineMotion)):
+            raise ParameterError("reward_weights['floor_lock'] needs a floor moving by a SineMotion (its phase), "
+                                 f"got floor={floor!r}")
         if rerun_path is not None:
             if not isinstance(rerun_path, (str, Path)):
                 raise ParameterError(f"rerun_path must be a file path, got {rerun_path!r}")
@@ -495,6 +546,8 @@ class EntrainEnv(ParallelEnv):
         self.terminate_on_fall = terminate_on_fall
         self.render_mode, self.rerun_path = render_mode, rerun_path
         self.perturb = perturb
+        self.floor = floor
+        self.floor_motion = floor.motion if floor is not None and isinstance(floor.motion, SineMotion) else None
         self.metadata = {**self.metadata, "render_fps": round(1.0 / control_period)}  # one frame per step
         if rerun_path is not None:
             from entrain.recording.rerun import EpisodeRecordings
@@ -512,7 +565,7 @@ class EntrainEnv(ParallelEnv):
         # concat_vec_envs_v1 clones it) must not share one generator's state and draw the same episodes
         self._rng: np.random.Generator | None = None
         self.system: CoupledSystem | None = None
-        self._eps, self._row = _Episodes.new(1, n_walkers), 0  # a vector environment gives each pair a row of its own
+        self._eps, self._row = Episodes.new(1, n_walkers), 0  # a vector environment gives each pair a row of its own
 
     # --- copies -------------------------------------------------------------------------------
     def __getstate__(self):
@@ -534,6 +587,11 @@ class EntrainEnv(ParallelEnv):
                 w._batch = None
                 w.supraspinal = s
 
+    def share_episodes(self, episodes: Episodes, row: int) -> None:
+        """Keep this environment's episode in row ``row`` of ``episodes`` (a vector environment's,
+        one row per pair), so that one ``step_copies`` steps every pair."""
+        self._eps, self._row = episodes, row
+
     @property
     def cycles(self) -> int:
         """Steps taken in this episode."""
@@ -547,7 +605,7 @@ class EntrainEnv(ParallelEnv):
 
     # --- episode ----------------------------------------------------------------------------
     def reset(self, seed=None, options=None):
-        seed = _checked_seed(seed)
+        seed = checked_seed(seed)
         if options is not None and not isinstance(options, dict):
             raise ParameterError(f"options must be a dict or None, got {type(options).__name__}")
         if options:  # PettingZoo's API test passes {"options": 1} and requires reset to accept it
@@ -555,13 +613,13 @@ class EntrainEnv(ParallelEnv):
 
             warnings.warn(f"reset(options=...): unknown keys {sorted(map(str, options))} ignored; reset takes none "
                           "(set randomize, params and starts on the environment)", stacklevel=2)
-        _warm_up(self.dt)
+        warm_up(self.dt, floor=self.floor)
         if seed is not None:
             self._rng = np.random.default_rng(seed)
             self._act_space.seed(seed)
         elif self._rng is None:
             self._rng = np.random.default_rng()  # fresh entropy: this copy's own episodes
-        self._write_recording()
+        self.write_recording()
         params, starts = list(self.base_params), list(self.base_starts)
         if self.randomize is not None:
             r = self.randomize
@@ -578,12 +636,14 @@ class EntrainEnv(ParallelEnv):
         pushes, drive = [()] * self.n_walkers, None
         if self.perturb is not None:
             pushes, drive = self._perturbations()
-        walkers = [Walker(p, FLOOR, s, dt=self.dt, record_interval=self.control_period, name=a, pushes=pu)
+        moving = {} if self.floor is None else {"locate_events": False}  # a moving floor takes contacts at step ends
+        walkers = [Walker(p, FLOOR, s, dt=self.dt, record_interval=self.control_period, name=a, pushes=pu, **moving)
                    for p, s, a, pu in zip(params, starts, self.possible_agents, pushes)]
         self._eps.start(self._row, drive)
         for w, s in zip(walkers, self._eps.supraspinal[self._row]):
             w.supraspinal = s  # the episode's row: a step writes every walker's input at once
-        self.system = CoupledSystem(walkers, self.coupling)
+        self.system = CoupledSystem(walkers, self.coupling) if self.floor is None \
+            else FloorSystem(walkers, self.floor, self.coupling)
         self.agents = list(self.possible_agents)
         self.episode += 1
         self._recorded = False
@@ -624,10 +684,10 @@ class EntrainEnv(ParallelEnv):
             if a is not None and self.system.walkers[i].running:
                 A[0, i] = _checked_action(agent, a)
         alive = self._eps.alive[self._row].tolist()
-        obs, r, term, trunc, T, status, terms = _step(self, self.system.batch(), self._eps, A)
+        obs, r, term, trunc, T, status, terms = step_copies(self, self.own_batch(self.system), self._eps, A)
         idx = [i for i, live in enumerate(alive) if live]
         agents = [self.possible_agents[i] for i in idx]
-        infos = _infos([self.system.walkers[i] for i in idx], T[0, idx], status[0, idx])
+        infos = walker_infos([self.system.walkers[i] for i in idx], T[0, idx], status[0, idx])
         for name, v in terms.items():  # every weighted term, as a metric
             key, v = f"reward/{name}", v[0].tolist()
             for info, i in zip(infos, idx):
@@ -645,8 +705,12 @@ class EntrainEnv(ParallelEnv):
             self._eps.alive[self._row, out] = False
             self.agents = [a for a, i in zip(agents, idx) if not (term[i] or trunc[i])]
             if not self.agents:
-                self._write_recording()
+                self.write_recording()
         return observations, rewards, terminations, truncations, dict(zip(agents, infos))
+
+    def own_batch(self, system: CoupledSystem) -> CoupledBatch:
+        """The engine batch of one episode's ``system`` (with its moving floor, if any)."""
+        return system.batch(floor=system if self.floor is not None else None)
 
     def _observe(self):
         """Observations (N, N_OBS) now, from the walkers' states."""
@@ -673,7 +737,7 @@ class EntrainEnv(ParallelEnv):
             return None
         return render_rgb(self.system.walkers)
 
-    def _write_recording(self):
+    def write_recording(self):
         """Hand the episode to the recorder once (at its end, or at reset/close if cut short)."""
         if self.recorder is not None and self.system is not None and self.cycles and not self._recorded:
             self._recorded = True
@@ -681,28 +745,30 @@ class EntrainEnv(ParallelEnv):
             self.recorder(self.episode, runs, self.system.walkers[0].terrain, self.system.signals)
 
     def close(self):
-        self._write_recording()
+        self.write_recording()
         self.recorder = None
 
 
-_WARM = set()  # (dt, threads) whose compiled code is loaded in this process
+_WARM = set()  # (dt, threads, floor) whose compiled code is loaded in this process
 
 
-def _warm_up(dt: float, threads: bool = False) -> None:
+def warm_up(dt: float, threads: bool = False, floor: Platform | None = None) -> None:
     """Load (or, the first time on a machine, compile) every compiled path an episode can take,
     with one step of a throwaway pair whose walker_1 starts with its thighs nearly flat (spread
     1.2 rad: the hip 0.4 m up) and falls at once: the coupled kernel, the step's own functions
     and the fall's record (``walker.record_row``, a further kernel entry, 37 s to compile on a
     loaded machine), so that no step() stalls, not even the first fall; with ``threads`` the
-    threaded kernel too (``PairsVectorEnv(threads=True)``). Says so when it compiles."""
-    if (dt, threads) in _WARM:
+    threaded kernel too (``PairsVectorEnv(threads=True)``); with a ``floor``, the moving floor's
+    kernel path. Says so when it compiles."""
+    key = (dt, threads, floor is not None)
+    if key in _WARM:
         return
-    _WARM.add((dt, threads))
+    _WARM.add(key)
     cache = Path(__file__).resolve().parent / "__pycache__"
     if not list(cache.glob("system.simulate_coupled-*.nbi")):
         print("entrain: compiling the simulation kernel (first use on this machine, up to a minute; later runs load it "
               "from the cache)", file=sys.stderr, flush=True)
-    env = EntrainEnv(dt=dt, control_period=dt, randomize=None, starts=[Start(), Start(x=-0.4, spread=1.2)])
+    env = EntrainEnv(dt=dt, control_period=dt, randomize=None, starts=[Start(), Start(x=-0.4, spread=1.2)], floor=floor)
     env.reset()
     env.step({a: np.zeros(4, dtype=np.float32) for a in env.possible_agents})
     if threads:

@@ -11,6 +11,14 @@ coupling layer does not import analysis, its sibling).
     a, b = (w.trajectory for w in env.system.walkers)
     ok = tasks.success("sync_no_builtin", sync.pair_sync(a, b), fell=a.status != "ok" or b.status != "ok")
 
+A floor task (``Task.judged_on == "floor"``, ``lock_to_floor``) is judged on each walker's
+synchrony with its floor instead, ``analysis.floor.walker_floor_sync`` of its steps over the
+second half at the floor's frequency and phase, a block per agent:
+
+    motion = tasks.task("lock_to_floor").options["floor"].motion
+    block = {w.name: floor_sync.walker_floor_sync(w.trajectory, t_end / 2, t_end, frequency=motion.frequency,
+                                                  phase=motion.phase) for w in env.system.walkers}
+
 In every task the built-in coupling is off: the agents must find the coordination themselves.
 Two reference rows come with each (``benchmarks/bench_tasks.py``): zero actions (the walkers
 left alone) and the built-in coupling on with zero actions (the paper's mechanism).
@@ -27,6 +35,7 @@ from typing import Callable
 import numpy as np
 
 from entrain.walkers.fields import ParameterError
+from entrain.walkers.floor import Platform, SineMotion
 from entrain.walkers.inputs import Push
 
 from .env import EntrainEnv
@@ -47,6 +56,12 @@ PUSH_FROM = 5.0  # s
 # anti-phase; tests/test_tasks.py checks they are the same numbers
 PHASE_BAND = 30.0  # degrees
 ABREAST_DX = 0.2  # m
+# The oscillating floor: the whole floor moves 0.5 cm up and down at 5% above the walker's free
+# step frequency (1.784 Hz, docs/moving_floor.md), faded in over the first 3 s. Unaided, a walker
+# locks 1:1 with its steps at 0.5 cm only within 0.99-1.01 of its own frequency: at 1.05 it must
+# change its step to follow.
+FREE_STEP_HZ = 1.784
+FLOOR_MOTION = SineMotion(amplitude=0.005, frequency=round(1.05 * FREE_STEP_HZ, 3), fade=3.0)
 
 
 def changing_drive(rng: np.random.Generator, n_walkers: int, seconds: float) -> list:
@@ -70,6 +85,12 @@ def in_step(s: dict) -> bool:
     return s["in_step"]
 
 
+def floor_locked(s: dict) -> bool:
+    """Both walkers' steps locked 1:1 with the floor (``analysis.floor.locking``: PLV >= 0.9 and
+    locked fraction >= 0.9, at any phase)."""
+    return bool(len(s) == 2 and all(b["locked"] for b in s.values()))
+
+
 def anti_phase_abreast(s: dict) -> bool:
     """Locked 1:1 within 30 deg of anti-phase (the in-step band around 180 deg), late |dx| <= 0.2 m."""
     return bool(s["locked"] and abs(abs(s["relative_phase_deg"]) - 180.0) <= PHASE_BAND
@@ -90,6 +111,7 @@ class Task:
     about: str
     options: dict = field(default_factory=dict)
     success: Callable[[dict], bool] = in_step
+    judged_on: str = "pair"  # "pair": pair_sync's block; "floor": {agent: walker_floor_sync's block}
 
     @property
     def env_id(self) -> str:
@@ -108,6 +130,11 @@ TASKS = {t.name: t for t in (
     Task("in_step_under_pushes", "stay in step while each trunk gets 3 pushes of 40-80 N for 0.1 s from 5 s on, "
          "built-in coupling off",
          {"coupling": "off", "reward_weights": SYNC_REWARD, "perturb": trunk_pushes}),
+    Task("lock_to_floor", "lock the steps 1:1 to a floor oscillating 0.5 cm up and down at 1.873 Hz, 5% above "
+         "the free step frequency (faded in over 3 s), built-in coupling off",
+         {"coupling": "off", "floor": Platform(FLOOR_MOTION),
+          "reward_weights": {"progress": 0.0, "abreast": 0.0, "phase": 0.0, "floor_lock": 1.0, "alive": 0.1,
+                             "effort": 0.01, "fall": 10.0}}, floor_locked, "floor"),
 )}
 
 
@@ -144,10 +171,18 @@ def vector_env(task: str, num_pairs: int = 1, threads: bool = False, **overrides
 
 def success(name: str, sync_block: dict, fell: bool = False) -> bool:
     """The verdict on an episode of task ``name`` from ``analysis.sync.pair_sync``'s block of
-    its two walkers over the episode's second half; an episode cut short by a fall fails."""
-    if not isinstance(sync_block, dict) or "locked" not in sync_block:
+    its two walkers over the episode's second half (a floor task: {agent:
+    ``analysis.floor.walker_floor_sync``'s block}, module docstring); an episode cut short by a
+    fall fails."""
+    t = task(name)
+    if t.judged_on == "floor":
+        if not (isinstance(sync_block, dict) and sync_block
+                and all(isinstance(b, dict) and "locked" in b for b in sync_block.values())):
+            raise ParameterError(f"task {name!r} is judged on {{agent: analysis.floor.walker_floor_sync's block}}, "
+                                 f"got {sync_block!r}")
+    elif not isinstance(sync_block, dict) or "locked" not in sync_block:
         raise ParameterError(f"success takes analysis.sync.pair_sync's block, got {sync_block!r}")
-    return bool(not fell and task(name).success(sync_block))
+    return bool(not fell and t.success(sync_block))
 
 
 def tasks_table() -> str:

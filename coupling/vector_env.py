@@ -39,8 +39,55 @@ from gymnasium.vector.utils import batch_space
 
 from entrain.walkers.fields import ParameterError
 
-from .env import MAX_PAIRS, N_OBS, EntrainEnv, _check, _checked_seed, _Episodes, _infos, _step, _warm_up
+from .env import MAX_PAIRS, N_OBS, EntrainEnv, Episodes, check_option, checked_seed, step_copies, walker_infos, warm_up
 from .system import CoupledBatch
+
+
+class PairBatches:
+    """Pairs on moving floors as what a step reads of one ``CoupledBatch`` (``run``, and
+    ``batch``'s states, contacts, clocks, statuses, events), each pair its own batch: the walkers
+    on a floor share one clock, and pairs start their episodes at different times. One kernel
+    call per pair per step (a single batch of all pairs is one call)."""
+
+    def __init__(self, envs):
+        self.envs = envs
+        self.systems = [env.system for env in envs]
+        self.batches = [env.own_batch(s) for env, s in zip(envs, self.systems)]
+        self.batch = self
+
+    def replace(self, p: int, system) -> None:
+        self.systems[p] = system
+        self.batches[p] = self.envs[p].own_batch(system)
+
+    def run(self, duration: float) -> None:
+        for b in self.batches:
+            b.run(duration)
+
+    def _joined(self, method: str) -> np.ndarray:
+        return np.concatenate([getattr(b.batch, method)() for b in self.batches])
+
+    def states(self):
+        return self._joined("states")
+
+    def contacts(self):
+        return self._joined("contacts")
+
+    def times(self):
+        return self._joined("times")
+
+    def statuses(self):
+        return self._joined("statuses")
+
+    def event_count(self):
+        return self._joined("event_count")
+
+    def events_since(self, k: int, n: int):
+        p, i = divmod(k, 2)
+        return self.batches[p].batch.events_since(i, n)
+
+    def sync(self) -> None:
+        for b in self.batches:
+            b.sync()
 
 
 class PairsVectorEnv(VectorEnv):
@@ -51,16 +98,16 @@ class PairsVectorEnv(VectorEnv):
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP}
 
     def __init__(self, num_pairs: int = 1, threads: bool = False, **env_kwargs):
-        _check("num_pairs", num_pairs, int, ge=1, le=MAX_PAIRS, hint="MAX_PAIRS")
-        _check("threads", threads, bool)
+        check_option("num_pairs", num_pairs, int, ge=1, le=MAX_PAIRS, hint="MAX_PAIRS")
+        check_option("threads", threads, bool)
         if env_kwargs.get("n_walkers", 2) != 2:
             raise ParameterError("the vector environment holds pairs: n_walkers must be 2")
         env_kwargs.pop("n_walkers", None)
         first = EntrainEnv(n_walkers=2, **env_kwargs)  # checks the options once, before the other pairs are built
         self.envs = [first] + [EntrainEnv(n_walkers=2, **env_kwargs) for _ in range(num_pairs - 1)]
-        self._eps = _Episodes.new(num_pairs, 2)  # every pair's episode, a row each
+        self._eps = Episodes.new(num_pairs, 2)  # every pair's episode, a row each
         for p, env in enumerate(self.envs):
-            env._eps, env._row = self._eps, p
+            env.share_episodes(self._eps, p)
         self._batch: CoupledBatch | None = None  # all pairs' walkers: one batch, pairs replaced at their resets
         self._fell = np.zeros((num_pairs, 2), dtype=bool)  # agents terminated while their pair goes on
         self._fall_info = [[{}, {}] for _ in range(num_pairs)]
@@ -84,7 +131,13 @@ class PairsVectorEnv(VectorEnv):
         they get a batch of their own again.)"""
         self.__dict__.update(state)
         if self._batch is not None:
-            self._batch = CoupledBatch([env.system for env in self.envs], threads=self.threads)
+            self._batch = self._new_batch()
+
+    def _new_batch(self):
+        """All pairs' walkers as one batch; each pair its own on a moving floor (``PairBatches``)."""
+        if self.envs[0].floor is not None:
+            return PairBatches(self.envs)
+        return CoupledBatch([env.system for env in self.envs], threads=self.threads)
 
     def _reset_pair(self, p: int, seed=None, options=None) -> np.ndarray:
         """Pair p's next episode; its first observations (2, N_OBS)."""
@@ -97,12 +150,12 @@ class PairsVectorEnv(VectorEnv):
         return np.stack([o[a] for a in self.agents_per_pair])
 
     def reset(self, *, seed=None, options=None):
-        seed = _checked_seed(seed)
-        _warm_up(self.envs[0].dt, self.threads)
+        seed = checked_seed(seed)
+        warm_up(self.envs[0].dt, self.threads, self.envs[0].floor)
         self._batch = None
         obs = np.concatenate([self._reset_pair(p, None if seed is None else seed + p, options)
                               for p in range(self.num_pairs)])
-        self._batch = CoupledBatch([env.system for env in self.envs], threads=self.threads)
+        self._batch = self._new_batch()
         return obs, {}
 
     def step(self, actions):
@@ -121,7 +174,7 @@ class PairsVectorEnv(VectorEnv):
             raise ParameterError(f"actions of slot {slot} must be finite, got {actions[slot].tolist()}")
         P = self.num_pairs
         alive = self._eps.alive.copy()
-        obs, r, term, trunc, T, status, parts = _step(self.envs[0], self._batch, self._eps,
+        obs, r, term, trunc, T, status, parts = step_copies(self.envs[0], self._batch, self._eps,
                                                actions.astype(float).reshape(P, 2, 4))
         ended = alive & (term | trunc)
         self._eps.alive &= ~(term | trunc)
@@ -129,7 +182,7 @@ class PairsVectorEnv(VectorEnv):
         going_on = ended & ~pair_done[:, None]  # out now, the partner still walking: black death from here
         for p, i in zip(*np.nonzero(going_on)):
             self._fell[p, i] = True
-            self._fall_info[p][i] = _infos([self.envs[p].system.walkers[i]], T[p, [i]], status[p, [i]])[0]
+            self._fall_info[p][i] = walker_infos([self.envs[p].system.walkers[i]], T[p, [i]], status[p, [i]])[0]
         obs[~alive] = 0.0  # slots out before this step: zero observations and rewards
         rewards = np.where(alive, r, np.float32(0.0)).ravel()
         terms = (pair_done[:, None] & (self._fell | (alive & term))).ravel()
@@ -144,8 +197,8 @@ class PairsVectorEnv(VectorEnv):
         for p in np.flatnonzero(pair_done):  # the pair's episode is over: autoreset
             env = self.envs[p]
             env.agents = []
-            env._write_recording()
-            info = _infos(env.system.walkers, T[p], status[p])
+            env.write_recording()
+            info = walker_infos(env.system.walkers, T[p], status[p])
             for i in range(2):
                 final_obs[2 * p + i] = obs[2 * p + i].copy()
                 final_info[2 * p + i] = info[i] if alive[p, i] else self._fall_info[p][i]

@@ -11,6 +11,7 @@ from entrain.analysis import sync
 from entrain.coupling import CoupledSystem, Coupling
 from entrain.coupling import env as entrain_env
 from entrain.walkers import Start, Walker, WalkerParams
+from entrain.walkers.floor import Platform, SineMotion
 
 LONG_LEGS = WalkerParams().with_overrides(l1=0.52, l2=0.624)
 
@@ -396,6 +397,25 @@ def test_the_reward_is_the_sum_of_its_named_terms_each_reported():
     assert seen_phase
 
 
+def test_the_docs_reward_table_is_generated_from_the_registry():
+    """Every entry of REWARDS — name, default weight, doc — is a row of the docs' table, in the
+    registry's order, and the options' defaults are the registry's weights."""
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location("docs_hooks", Path(__file__).resolve().parents[1] / "docs" / "hooks.py")
+    hooks = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(hooks)
+    for table in (hooks._generate("rewards"), entrain_env.rewards_table()):
+        rows = [line for line in table.splitlines() if line.startswith("| `")]
+        assert [r.split("`")[1] for r in rows] == list(entrain_env.REWARDS)
+        for row, (name, term) in zip(rows, entrain_env.REWARDS.items()):
+            cells = [c.strip() for c in row.strip("|").split(" | ")]
+            assert float(cells[1]) == term.weight and cells[2].replace("\\|", "|") == term.doc
+    assert entrain_env.DEFAULT_REWARDS == {k: t.weight for k, t in entrain_env.REWARDS.items()}
+    assert all(callable(t.term) and t.doc for t in entrain_env.REWARDS.values())
+
+
 # --- hostile input, generated: nothing but a ValueError, at the call -------------------------------
 
 from hypothesis import HealthCheck, given, settings
@@ -417,6 +437,7 @@ _OPTION_VALUES = {
                                                            _anything, max_size=3)),
     "terminate_on_fall": _anything, "dt": _anything, "render_mode": _anything, "rerun_path": _anything,
     "recorder": _anything, "perturb": _anything,
+    "floor": st.one_of(_anything, st.just(Platform(SineMotion(0.01, 1.8)))),
 }
 
 

@@ -122,3 +122,63 @@ def test_the_numpy_learner_beats_its_untrained_start():
     trained = es.returns("sync_no_builtin", np.stack([np.zeros_like(W), W]), 5.0)
     assert trained[0] == pytest.approx(start, abs=1e-6)  # W = 0 is the untrained start
     assert trained[1] > start + 0.2, (start, trained[1], history)
+
+
+def test_the_floor_lock_term_is_one_when_steps_keep_the_floors_phase_and_falls_when_they_drift():
+    """A ring of the floor phase at the last FLOOR_LOCK_STEPS touchdowns: 0 until it is full,
+    then cos of the change over those steps — 1 when locked at any phase, cos(8 x 18 deg) for
+    steps 5% slower than the floor (18 deg of floor cycle lost per step)."""
+    n = entrain_env.FLOOR_LOCK_STEPS
+    for per_step, expected in ((2 * np.pi, 1.0), (2 * np.pi * 1.05, np.cos(n * 2 * np.pi * 0.05))):
+        eps = entrain_env.Episodes.new(1, 2)
+        got = [entrain_env._floor_step(eps, 0, 1, 0.7 + per_step * k) for k in range(n + 5)]
+        assert got[:n] == [0.0] * n
+        np.testing.assert_allclose(got[n:], expected, atol=1e-9)
+        assert eps.n_steps[0].tolist() == [0, n + 5]
+        eps.start(0)
+        assert entrain_env._floor_step(eps, 0, 1, 0.0) == 0.0  # a new episode starts a new ring
+
+
+def test_the_floor_task_puts_its_walkers_on_the_oscillating_floor_and_judges_their_lock():
+    """lock_to_floor: the pair walks on the task's platform (the floor's record is its sine), the
+    floor_lock term is paid only after the fade-in, and the verdict reads each walker's
+    analysis.floor block: walkers left alone at 5% detuning do not lock."""
+    from entrain.analysis import floor as floor_sync
+
+    t = tasks.task("lock_to_floor")
+    motion = t.options["floor"].motion
+    env = tasks.parallel_env("lock_to_floor", max_cycles=1500)
+    env.reset(seed=0)
+    paid = []
+    while env.agents:
+        _, _, _, _, infos = env.step({a: np.zeros(4, dtype=np.float32) for a in env.agents})
+        paid += [(w.state.t, infos[a]["reward/floor_lock"]) for a, w in zip(env.possible_agents, env.system.walkers)
+                 if a in infos]
+    rec = env.system.floor_record
+    late = rec[:, 0] > motion.fade
+    np.testing.assert_allclose(rec[late, 1], motion.amplitude * np.sin(2 * np.pi * motion.frequency * rec[late, 0]),
+                               atol=1e-9)
+    assert all(r == 0.0 for t_, r in paid if t_ < motion.fade) and any(r != 0.0 for _, r in paid)
+    a, b = (w.trajectory for w in env.system.walkers)
+    assert a.status == b.status == "ok"
+    block = {w.name: floor_sync.walker_floor_sync(w.trajectory, 7.5, 15.0, frequency=motion.frequency)
+             for w in env.system.walkers}
+    assert not tasks.success("lock_to_floor", block)
+    assert tasks.success("lock_to_floor", {k: {**v, "locked": True} for k, v in block.items()})
+    assert not tasks.success("lock_to_floor", {k: {**v, "locked": True} for k, v in block.items()}, fell=True)
+    with pytest.raises(ValueError, match="judged on {agent: analysis.floor.walker_floor_sync"):
+        tasks.success("lock_to_floor", sync.pair_sync(a, b))
+
+
+def test_a_bad_floor_is_named():
+    from entrain.walkers.floor import Bridge, Platform, TableMotion
+
+    with pytest.raises(ValueError, match="floor must be a Platform or None: a Bridge"):
+        entrain_env.parallel_env(floor=Bridge(start=0.5, length=15.0, mass=4000.0, frequency=1.8))
+    with pytest.raises(ValueError, match="floor must be a Platform"):
+        entrain_env.parallel_env(floor="sine")
+    table = Platform(TableMotion(times=(0.0, 1.0, 2.0), heights=(0.0, 0.01, 0.0)))
+    with pytest.raises(ValueError, match=r"reward_weights\['floor_lock'\] needs a floor moving by a SineMotion"):
+        entrain_env.parallel_env(floor=table, reward_weights={"floor_lock": 1.0})
+    with pytest.raises(ValueError, match="needs a floor"):
+        entrain_env.parallel_env(reward_weights={"floor_lock": 1.0})

@@ -6,10 +6,13 @@ import pytest
 
 from entrain.coupling.env import parallel_env
 from entrain.coupling.vector_env import PairsVectorEnv
+from entrain.walkers.floor import Platform, SineMotion
 
 
-def test_pairs_equal_single_envs_with_the_same_seeds_through_autoreset():
-    kw = dict(max_cycles=40)  # 0.4 s episodes: 100 steps cross two autoresets
+@pytest.mark.parametrize("floor", [None, Platform(SineMotion(0.01, 1.8))], ids=["flat", "moving floor"])
+def test_pairs_equal_single_envs_with_the_same_seeds_through_autoreset(floor):
+    """(On a moving floor each pair has its own batch, ``PairBatches``: pairs' clocks differ.)"""
+    kw = dict(max_cycles=40, floor=floor)  # 0.4 s episodes: 100 steps cross two autoresets
     venv = PairsVectorEnv(num_pairs=3, **kw)
     singles = [parallel_env(**kw) for _ in range(3)]
     obs, _ = venv.reset(seed=7)

@@ -1,0 +1,134 @@
+"""The PPO baselines' table and learning curves in docs/environment.md, generated from the run
+files (``benchmarks/results/ppo/*.json``, written by ``bench_ppo.py`` / ``ppo_queue.py``) and
+the reference rows (``benchmarks/results/tasks.json``, ``bench_tasks.py --out``): per task the
+zero-action and built-in-coupling rows, then every PPO run (path, budget, seed), and every job
+of ``ppo_queue.txt`` without a result listed as not run. One PNG of learning curves per task
+(``docs/images/ppo_<task>.png``, a line per path and seed). Rewrites the text between
+``<!-- ppo:results -->`` and ``<!-- /ppo:results -->``.
+
+    python benchmarks/ppo_report.py [--doc docs/environment.md] [--no-figures]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+from pathlib import Path
+
+from entrain.coupling import tasks
+
+ROOT = Path(__file__).resolve().parent.parent
+RESULTS = ROOT / "benchmarks" / "results"
+IMAGES = ROOT / "docs" / "images"
+START, END = "<!-- ppo:results -->", "<!-- /ppo:results -->"
+PATH_NAMES = {"adapter": "adapter (`sb3_vec_env`)", "supersuit": "SuperSuit"}
+
+
+def runs() -> list[dict]:
+    return sorted((json.loads(p.read_text()) for p in (RESULTS / "ppo").glob("*.json") if not p.name.endswith(".failed.json")),
+                  key=lambda r: (r["task"], r["budget"], r["path"], r["seed"]))
+
+
+def queued() -> list[tuple[str, str, int, int]]:
+    out = []
+    for line in (ROOT / "benchmarks" / "ppo_queue.txt").read_text().splitlines():
+        f = line.split("#")[0].split()
+        if f:
+            out.append((f[0], f[1], int(f[2]), int(f[3])))
+    return out
+
+
+def failed() -> dict:
+    return {tuple(json.loads(p.read_text())["job"]): p.name for p in (RESULTS / "ppo").glob("*.failed.json")}
+
+
+def _terms(terms: dict) -> str:
+    return ", ".join(f"{k} {v:+.1f}" for k, v in terms.items())
+
+
+def table(refs: list[dict], done: list[dict]) -> str:
+    lines = ["| task | row | success (8 episodes) | falls | return per agent | reward terms (per agent, summed "
+             "over the episode) | mean abs. relative phase | wall (train) | µs per agent step: env / policy / update |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    have = {(r["task"], r["path"], r["seed"], r["budget"]) for r in done}
+    bad = failed()
+    for name in tasks.TASKS:
+        for r in (r for r in refs if r["task"] == name):
+            lines.append(f"| `{name}` | {r['row']} | {r['success']:.0%} | {r['falls']} | {r['return']:.1f} | "
+                         f"{_terms(r['terms'])} | {r['phase']:.0f}° | {r['wall']:.0f} s (8 episodes) | — |")
+        if not any(r["task"] == name for r in refs):
+            lines.append(f"| `{name}` | zero actions, built-in coupling | not run | | | | | | |")
+        for r in (r for r in done if r["task"] == name):
+            lines.append(f"| `{name}` | PPO, {PATH_NAMES[r['path']]}, {r['budget']:,} agent steps, seed {r['seed']} | "
+                         f"{r['success']:.0%} | {r['falls']} | {r['return']:.1f} | {_terms(r['terms'])} | "
+                         f"{r['phase']:.0f}° | {r['train_wall_s']:.0f} s | {r['env_us_per_agent_step']:.0f} / "
+                         f"{r['policy_us_per_agent_step']:.0f} / {r['update_us_per_agent_step']:.0f} |")
+        for job in queued():
+            if job[0] == name and job not in have:
+                why = f"failed ({bad[job]})" if job in bad else "not run"
+                lines.append(f"| `{name}` | PPO, {PATH_NAMES[job[1]]}, {job[3]:,} agent steps, seed {job[2]} | {why} "
+                             "| | | | | | |")
+    return "\n".join(lines)
+
+
+def figure(name: str, refs: list[dict], done: list[dict]) -> str | None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    mine = [r for r in done if r["task"] == name and r["curve"]]
+    if not mine:
+        return None
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    styles = {"adapter": "-", "supersuit": "--"}
+    for r in mine:
+        x, y = zip(*r["curve"])
+        ax.plot(x, y, styles[r["path"]], lw=1.2,
+                label=f"{r['path']}, seed {r['seed']}" + (f", {r['budget'] // 10**6}M" if r["budget"] != 10**6 else ""))
+    for r, color in zip((r for r in refs if r["task"] == name), ("0.5", "k")):
+        ax.axhline(r["return"], color=color, lw=0.8, ls=":", label=f"{r['row']} ({r['return']:.1f})")
+    ax.set_xlabel("agent steps")
+    ax.set_ylabel("episode return per agent")
+    ax.set_title(f"{name}: PPO (SB3), 16 pairs, training episodes", fontsize=10)
+    ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    out = IMAGES / f"ppo_{name}.png"
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out.name
+
+
+def section(refs: list[dict], done: list[dict], figures: bool) -> str:
+    budgets = sorted({j[3] for j in queued()})
+    text = [f"Budgets: {', '.join(f'{b:,}' for b in budgets)} agent steps per run (16 pairs = 32 agent slots; "
+            "PPO updates every 8,192). Generated by `python benchmarks/ppo_report.py` from "
+            "`benchmarks/results/ppo/*.json` and `benchmarks/results/tasks.json`; rows not yet run are listed as such.",
+            "", table(refs, done), ""]
+    for name in tasks.TASKS:
+        png = figure(name, refs, done) if figures else (f"ppo_{name}.png" if (IMAGES / f"ppo_{name}.png").exists()
+                                                        and any(r["task"] == name for r in done) else None)
+        if png:
+            text += [f"![PPO learning curves on {name}](images/{png})", ""]
+    return "\n".join(text).rstrip()
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--doc", type=Path, default=ROOT / "docs" / "environment.md")
+    ap.add_argument("--no-figures", action="store_true")
+    args = ap.parse_args()
+    ref_file = RESULTS / "tasks.json"
+    refs = json.loads(ref_file.read_text()) if ref_file.exists() else []
+    doc = args.doc.read_text()
+    if START not in doc or END not in doc:
+        raise SystemExit(f"{args.doc} has no {START} ... {END} markers")
+    body = section(refs, runs(), not args.no_figures)
+    doc = re.sub(re.escape(START) + r".*?" + re.escape(END), lambda m: f"{START}\n{body}\n{END}", doc, flags=re.S)
+    args.doc.write_text(doc)
+    print(f"wrote {args.doc}")
+
+
+if __name__ == "__main__":
+    main()
