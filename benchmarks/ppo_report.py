@@ -64,11 +64,13 @@ def table(refs: list[dict], done: list[dict]) -> str:
                          f"{r['success']:.0%} | {r['falls']} | {r['return']:.1f} | {_terms(r['terms'])} | "
                          f"{r['phase']:.0f}° | {r['train_wall_s']:.0f} s | {r['env_us_per_agent_step']:.0f} / "
                          f"{r['policy_us_per_agent_step']:.0f} / {r['update_us_per_agent_step']:.0f} |")
+        missing = {}  # (path, budget, failed?) -> seeds queued without a result
         for job in queued():
             if job[0] == name and job not in have:
-                why = f"failed ({bad[job]})" if job in bad else "not run"
-                lines.append(f"| `{name}` | PPO, {PATH_NAMES[job[1]]}, {job[3]:,} agent steps, seed {job[2]} | {why} "
-                             "| | | | | | |")
+                missing.setdefault((job[1], job[3], job in bad), []).append(str(job[2]))
+        for (path, budget, broke), seeds in missing.items():
+            lines.append(f"| `{name}` | PPO, {PATH_NAMES[path]}, {budget:,} agent steps, seed{'s' * (len(seeds) > 1)} "
+                         f"{', '.join(seeds)} | {'failed (see its .failed.json)' if broke else 'not run'} | | | | | | |")
     return "\n".join(lines)
 
 

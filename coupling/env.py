@@ -119,13 +119,14 @@ def _obs_bounds(*spans) -> tuple[np.ndarray, np.ndarray]:
 
 OBS_LOW, OBS_HIGH = _obs_bounds(
     (OBS_ANGLES, [-math.pi] * 4, [math.pi] * 4), (OBS_RATES, [-20.0] * 4, [20.0] * 4),
-    (OBS_CONTACTS, [0.0] * 2, [1.0] * 2), (OBS_NEURAL, [0.0] * 12, [10.0] * 12), (OBS_HIP_HEIGHT, [0.0], [1.5]),
+    (OBS_CONTACTS, [0.0] * 2, [1.0] * 2), (OBS_NEURAL, [0.0] * NNEURON, [10.0] * NNEURON), (OBS_HIP_HEIGHT, [0.0], [1.5]),
     (OBS_HIP_V, [-4.0] * 2, [4.0] * 2), (OBS_PARTNER_DX, [-5.0, -1.0], [5.0, 1.0]),
     (OBS_PARTNER_DV, [-5.0] * 2, [5.0] * 2), (OBS_PARTNER_CONTACTS, [0.0] * 2, [1.0] * 2),
     (OBS_PARTNER_TD, [0.0] * 2, [TOUCHDOWN_CAP] * 2))
 ACT_BOUND = (-2.0, 2.0)
-ACT_LOW = np.full(4, ACT_BOUND[0], dtype=np.float32)
-ACT_HIGH = np.full(4, ACT_BOUND[1], dtype=np.float32)
+N_ACT = 4  # hip, knee, ankle, turn
+ACT_LOW = np.full(N_ACT, ACT_BOUND[0], dtype=np.float32)
+ACT_HIGH = np.full(N_ACT, ACT_BOUND[1], dtype=np.float32)
 
 FLOOR_LOCK_STEPS = 8  # the floor_lock term compares the floor phase at a touchdown with that 8 steps before
 DEFAULT_RANDOMIZE = {"spread": (0.25, 0.3), "x_offset": (-0.5, 0.0), "leg_scale": (1.0, 1.04), "u0": (5.4, 5.6)}
@@ -177,7 +178,7 @@ class Episodes:
     n_events: np.ndarray  # (P, N) events already seen
     alive: np.ndarray  # (P, N) bool: the agent is still in the episode
     cycles: np.ndarray  # (P,) steps taken
-    supraspinal: np.ndarray  # (P, N, 12) the walkers' supraspinal inputs (their ``supraspinal`` are these rows)
+    supraspinal: np.ndarray  # (P, N, NNEURON) the walkers' supraspinal inputs (their ``supraspinal`` are these rows)
     drive: dict  # copy p -> its walkers' u0 changes [(time, u0, ramp), ...] per walker (copies with some only)
     floor_theta: np.ndarray  # (P, N, FLOOR_LOCK_STEPS) the floor phase at the last steps' touchdowns (a ring)
     n_steps: np.ndarray  # (P, N) touchdowns put in the ring
@@ -185,7 +186,7 @@ class Episodes:
     @classmethod
     def new(cls, copies: int, n: int) -> "Episodes":
         return cls(np.full((copies, n, 2), -1e9), np.full((copies, n), np.nan), np.zeros((copies, n), dtype=np.int64),
-                   np.zeros((copies, n), dtype=bool), np.zeros(copies, dtype=np.int64), np.zeros((copies, n, 12)), {},
+                   np.zeros((copies, n), dtype=bool), np.zeros(copies, dtype=np.int64), np.zeros((copies, n, NNEURON)), {},
                    np.zeros((copies, n, FLOOR_LOCK_STEPS)), np.zeros((copies, n), dtype=np.int64))
 
     def start(self, p: int, drive=None) -> None:
@@ -401,7 +402,7 @@ def step_copies(cfg: "EntrainEnv", cb: CoupledBatch, eps: Episodes, actions: np.
     alive = eps.alive.ravel()
     was_running = b.statuses() == RUNNING
     effort = np.empty(P * N)
-    _inputs(actions.reshape(P * N, 4), alive & was_running, eps.supraspinal.reshape(P * N, 12), effort)
+    _inputs(actions.reshape(P * N, N_ACT), alive & was_running, eps.supraspinal.reshape(P * N, NNEURON), effort)
     if eps.drive:  # u0 changes (a task's moving drive): the input rows carry them, as u0 + supraspinal does
         t_mid = b.times().reshape(P, N) + 0.5 * cfg.control_period
         for p, per_walker in eps.drive.items():
@@ -678,7 +679,7 @@ class EntrainEnv(ParallelEnv):
         unknown = [a for a in actions if a not in self.possible_agents]
         if unknown:
             raise ValueError(f"actions: unknown agent {unknown[0]!r}; agents are {self.possible_agents}")
-        A = np.zeros((1, self.n_walkers, 4))
+        A = np.zeros((1, self.n_walkers, N_ACT))
         for i, agent in enumerate(self.possible_agents):
             a = actions.get(agent)
             if a is not None and self.system.walkers[i].running:
@@ -770,7 +771,7 @@ def warm_up(dt: float, threads: bool = False, floor: Platform | None = None) -> 
               "from the cache)", file=sys.stderr, flush=True)
     env = EntrainEnv(dt=dt, control_period=dt, randomize=None, starts=[Start(), Start(x=-0.4, spread=1.2)], floor=floor)
     env.reset()
-    env.step({a: np.zeros(4, dtype=np.float32) for a in env.possible_agents})
+    env.step({a: np.zeros(N_ACT, dtype=np.float32) for a in env.possible_agents})
     if threads:
         from .system import CoupledBatch
 
@@ -812,7 +813,7 @@ def render_rgb(walkers, width=640, height=240) -> np.ndarray:
 def _checked_action(agent: str, a) -> np.ndarray:
     """An agent's action as 4 finite real numbers (shape (4,): no bools, strings or complex
     numbers), or a ValueError naming the agent. Values outside the bounds are clamped (step)."""
-    if isinstance(a, np.ndarray) and a.shape == (4,) and a.dtype.kind == "f":  # the usual: checked fast
+    if isinstance(a, np.ndarray) and a.shape == (N_ACT,) and a.dtype.kind == "f":  # the usual: checked fast
         if not math.isfinite(a.sum()) and not np.isfinite(a).all():
             raise ParameterError(f"action of {agent} must be finite, got {a.astype(float).tolist()}")
         return a
@@ -822,7 +823,7 @@ def _checked_action(agent: str, a) -> np.ndarray:
     arr = np.asarray(a) if isinstance(a, (np.ndarray, list, tuple)) else None
     if arr is None or arr.dtype.kind not in "fiu":
         raise ParameterError(f"action of {agent} must be 4 real numbers (hip, knee, ankle, turn), got {a!r}")
-    if arr.shape != (4,):
+    if arr.shape != (N_ACT,):
         raise ParameterError(f"action of {agent} must be 4 numbers (hip, knee, ankle, turn), shape (4,), "
                              f"got shape {arr.shape}")
     return _checked_action(agent, arr.astype(float))

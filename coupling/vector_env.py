@@ -39,7 +39,7 @@ from gymnasium.vector.utils import batch_space
 
 from entrain.walkers.fields import ParameterError
 
-from .env import MAX_PAIRS, N_OBS, EntrainEnv, Episodes, check_option, checked_seed, step_copies, walker_infos, warm_up
+from .env import MAX_PAIRS, N_ACT, N_OBS, EntrainEnv, Episodes, check_option, checked_seed, step_copies, walker_infos, warm_up
 from .system import CoupledBatch
 
 
@@ -175,7 +175,7 @@ class PairsVectorEnv(VectorEnv):
         P = self.num_pairs
         alive = self._eps.alive.copy()
         obs, r, term, trunc, T, status, parts = step_copies(self.envs[0], self._batch, self._eps,
-                                               actions.astype(float).reshape(P, 2, 4))
+                                               actions.astype(float).reshape(P, 2, N_ACT))
         ended = alive & (term | trunc)
         self._eps.alive &= ~(term | trunc)
         pair_done = ~self._eps.alive.any(axis=1)  # (P,)
