@@ -39,7 +39,8 @@ from gymnasium.vector.utils import batch_space
 
 from entrain.walkers.fields import ParameterError
 
-from .env import MAX_PAIRS, N_ACT, N_OBS, EntrainEnv, Episodes, check_option, checked_seed, step_copies, walker_infos, warm_up
+from .env import MAX_PAIRS, EntrainEnv, check_option, checked_seed, warm_up
+from .env_core import N_ACT, N_OBS, Episodes, step_copies, walker_infos
 from .system import CoupledBatch
 
 

@@ -9,6 +9,7 @@ from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test
 import entrain.coupling
 from entrain.analysis import sync
 from entrain.coupling import env as entrain_env
+from entrain.coupling import env_core
 from entrain.coupling import tasks
 
 
@@ -69,7 +70,7 @@ def test_drive_offset_ramps_and_holds():
 
 
 def tasks_drive(changes, t):
-    return entrain_env.drive_offset(5.5, changes, t)
+    return env_core.drive_offset(5.5, changes, t)
 
 
 def test_the_changing_drive_reaches_walker_0s_input_rows_only():
@@ -128,15 +129,15 @@ def test_the_floor_lock_term_is_one_when_steps_keep_the_floors_phase_and_falls_w
     """A ring of the floor phase at the last FLOOR_LOCK_STEPS touchdowns: 0 until it is full,
     then cos of the change over those steps — 1 when locked at any phase, cos(8 x 18 deg) for
     steps 5% slower than the floor (18 deg of floor cycle lost per step)."""
-    n = entrain_env.FLOOR_LOCK_STEPS
+    n = env_core.FLOOR_LOCK_STEPS
     for per_step, expected in ((2 * np.pi, 1.0), (2 * np.pi * 1.05, np.cos(n * 2 * np.pi * 0.05))):
-        eps = entrain_env.Episodes.new(1, 2)
-        got = [entrain_env._floor_step(eps, 0, 1, 0.7 + per_step * k) for k in range(n + 5)]
+        eps = env_core.Episodes.new(1, 2)
+        got = [env_core._floor_step(eps, 0, 1, 0.7 + per_step * k) for k in range(n + 5)]
         assert got[:n] == [0.0] * n
         np.testing.assert_allclose(got[n:], expected, atol=1e-9)
         assert eps.n_steps[0].tolist() == [0, n + 5]
         eps.start(0)
-        assert entrain_env._floor_step(eps, 0, 1, 0.0) == 0.0  # a new episode starts a new ring
+        assert env_core._floor_step(eps, 0, 1, 0.0) == 0.0  # a new episode starts a new ring
 
 
 def test_the_floor_task_puts_its_walkers_on_the_oscillating_floor_and_judges_their_lock():
