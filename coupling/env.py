@@ -34,7 +34,12 @@ the physics by ``control_period`` (default 10 ms = 40 RK4 steps); the built-in c
   weighted term is also reported, as info ``"reward/<term>"``): progress (metres the hip moved
   forward), abreast (−|Δx| to the partner in m, per second), phase (cos of the relative phase,
   at each own right touchdown: +1 in step), anti_phase (−cos of it: +1 in anti-phase), alive
-  (seconds walking), effort (−|action|² per second), fall (−1 on the step the walker falls).
+  (seconds walking), effort (−|action|² per second), fall (−1 on the step the walker falls),
+  floor_lock (on a ``floor``: +1 per step while the floor's phase at touchdown holds over 8 steps).
+**Moving floor** (``floor``, a ``walkers.floor.Platform``): each episode's pair walks on it from
+  t = 0 (``coupling.floor.FloorSystem``), without event location; the task ``lock_to_floor``.
+**Layers**: the step itself is ``env_core`` (the compiled core, for P copies at once); this
+  class and ``vector_env.PairsVectorEnv`` are its adapters.
 **Ends**: a fall terminates that agent, and the episode for all when ``terminate_on_fall`` is
   "all" (default); ``max_cycles`` steps (default 3000 = 30 s) truncate it. An agent's info on
   its last step holds ``"TimeLimit.truncated"`` (True at the time limit), which SuperSuit's
