@@ -10,8 +10,9 @@ file as soon as it finishes (so that a long queue's partial results survive). Tw
 
 Both end in a VecMonitor, with one policy shared by every agent slot. A run's JSON holds the
 learning curve (mean return per agent of the episodes finished in each rollout, from
-VecMonitor), the time split of training (env time, the rest of the rollouts: the policy's
-forward passes and the buffer, the gradient updates), the episodes ended by the time limit and by
+VecMonitor), the time split of training (env time in the rollouts' steps, the rest of the
+rollouts: the policy's forward passes and the buffer, the gradient updates; the first reset,
+which loads or compiles the kernels, apart), the episodes ended by the time limit and by
 falls as SB3 saw them (``TimeLimit.truncated``), and after training the task's own evaluation on
 8 fresh episodes (seeds 1000-1007, deterministic actions, the same for both paths): success
 rate, falls, return per agent, reward terms, mean abs. relative phase; with the wall times.
@@ -91,15 +92,16 @@ def train(task: str, path: str, steps: int, seed: int, pairs: int):
 
     torch.set_num_threads(1)
     curve = []
-    clock = {"env": 0.0, "rollouts": 0.0, "truncated": 0, "terminated": 0}
+    clock = {"env": 0.0, "reset": 0.0, "rollouts": 0.0, "truncated": 0, "terminated": 0}
 
     class Timed(VecEnvWrapper):
-        """Times the env's steps and counts how SB3 sees the episodes end."""
+        """Times the env's steps (SB3's one reset, at the start of learn, apart: it loads or
+        compiles the kernels) and counts how SB3 sees the episodes end."""
 
         def reset(self):
             t = time.perf_counter()
             obs = self.venv.reset()
-            clock["env"] += time.perf_counter() - t
+            clock["reset"] += time.perf_counter() - t
             return obs
 
         def step_async(self, actions):
@@ -140,7 +142,8 @@ def train(task: str, path: str, steps: int, seed: int, pairs: int):
     n = model.num_timesteps
     timing = {"train_wall_s": wall, "agent_steps": n, "env_us_per_agent_step": 1e6 * clock["env"] / n,
               "policy_us_per_agent_step": 1e6 * (clock["rollouts"] - clock["env"]) / n,
-              "update_us_per_agent_step": 1e6 * (wall - clock["rollouts"]) / n,
+              "update_us_per_agent_step": 1e6 * (wall - clock["rollouts"] - clock["reset"]) / n,
+              "first_reset_s": clock["reset"],
               "episodes_truncated": clock["truncated"], "episodes_terminated": clock["terminated"]}
     return model, curve, timing
 

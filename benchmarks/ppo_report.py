@@ -53,6 +53,15 @@ def _terms(terms: dict) -> str:
     return ", ".join(f"{k} {v:+.1f}" for k, v in terms.items())
 
 
+def split(r: dict) -> str:
+    """env / policy / update µs per agent step; runs made before the first reset was timed apart
+    counted it (and any compile in it) as env time: their split is not shown."""
+    if "first_reset_s" not in r:
+        return "(first reset not timed apart)"
+    return (f"{r['env_us_per_agent_step']:.0f} / {r['policy_us_per_agent_step']:.0f} / "
+            f"{r['update_us_per_agent_step']:.0f}")
+
+
 def table(refs: list[dict], done: list[dict], jobs: list[tuple], bad: set) -> str:
     """The baseline table: per task its reference rows, its runs, and its queued jobs without a
     result (not run, or failed) — never a number that is not in a file."""
@@ -69,8 +78,7 @@ def table(refs: list[dict], done: list[dict], jobs: list[tuple], bad: set) -> st
         for r in (r for r in done if r["task"] == name):
             lines.append(f"| `{name}` | PPO, {PATH_NAMES[r['path']]}, {r['budget']:,} agent steps, seed {r['seed']} | "
                          f"{r['success']:.0%} | {r['falls']} | {r['return']:.1f} | {_terms(r['terms'])} | "
-                         f"{r['phase']:.0f}° | {r['train_wall_s']:.0f} s | {r['env_us_per_agent_step']:.0f} / "
-                         f"{r['policy_us_per_agent_step']:.0f} / {r['update_us_per_agent_step']:.0f} |")
+                         f"{r['phase']:.0f}° | {r['train_wall_s']:.0f} s | {split(r)} |")
         missing = {}  # (path, budget, failed?) -> seeds queued without a result
         for job in jobs:
             if job[0] == name and job not in have:

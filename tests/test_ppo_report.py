@@ -19,6 +19,7 @@ def _module(name):
 RUN = {"task": "anti_phase", "path": "adapter", "seed": 1, "budget": 1000, "success": 0.375, "falls": 2,
        "return": -4.25, "terms": {"abreast": -3.5, "fall": -2.0}, "phase": 171.0, "train_wall_s": 12.0,
        "env_us_per_agent_step": 150.0, "policy_us_per_agent_step": 90.0, "update_us_per_agent_step": 230.0,
+       "first_reset_s": 1.5,
        "curve": [[8192, -5.0]]}
 
 
@@ -44,6 +45,8 @@ def test_the_table_lists_unrun_and_failed_jobs_and_takes_every_number_from_the_f
     assert "seeds 2, 3 | not run |" in rows[2]
     assert "PPO, SuperSuit, 1,000 agent steps, seed 0 | failed" in rows[3]
     assert len(rows) == 4
+    old = {k: v for k, v in RUN.items() if k != "first_reset_s"}  # a run whose env time held its first reset
+    assert report.split(old) == "(first reset not timed apart)"
     for other in ("sync_no_builtin", "lock_to_floor"):  # no reference rows, no runs: said so
         assert f"| `{other}` | zero actions, built-in coupling | not run |" in text
 
