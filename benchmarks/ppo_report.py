@@ -127,7 +127,8 @@ def section(refs: list[dict], done: list[dict], figures: bool) -> str:
             "The curves are the training episodes' mean return per agent (stochastic actions; VecMonitor's last "
             "100 finished episodes at each update). Early on many episodes end in a fall, shorter than the 30-s "
             "episodes of the evaluation and of the dotted reference lines (zero actions, built-in coupling), "
-            "which are there for scale; the table's rows are the evaluation.", ""]
+            "which are there for scale; the table's rows are the evaluation. The relative phase is the pair's "
+            "(on `lock_to_floor` too, where the verdict is each walker's lock with the floor).", ""]
     for name in tasks.TASKS:
         png = figure(name, refs, done) if figures else (f"ppo_{name}.png" if (IMAGES / f"ppo_{name}.png").exists()
                                                         and any(r["task"] == name for r in done) else None)
