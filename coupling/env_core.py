@@ -68,6 +68,10 @@ ACT_LOW = np.full(N_ACT, ACT_BOUND[0], dtype=np.float32)
 ACT_HIGH = np.full(N_ACT, ACT_BOUND[1], dtype=np.float32)
 
 FLOOR_LOCK_STEPS = 8  # the floor_lock term compares the floor phase at a touchdown with that 8 steps before
+# ... and counts a touchdown as a step only 0.25 s or more after the walker's last counted one (a
+# step takes 0.54 s; under noisy actions a foot's contact can chatter, touchdowns 0.013 s apart,
+# which would each pay about +1)
+MIN_STEP_INTERVAL = 0.25  # s
 
 FLOOR = Flat()  # the environment's walkers walk on level ground
 
@@ -87,15 +91,17 @@ class Episodes:
     drive: dict  # copy p -> its walkers' u0 changes [(time, u0, ramp), ...] per walker (copies with some only)
     floor_theta: np.ndarray  # (P, N, FLOOR_LOCK_STEPS) the floor phase at the last steps' touchdowns (a ring)
     n_steps: np.ndarray  # (P, N) touchdowns put in the ring
+    step_t: np.ndarray  # (P, N) the time of the last touchdown put in it
 
     @classmethod
     def new(cls, copies: int, n: int) -> "Episodes":
         return cls(np.full((copies, n, 2), -1e9), np.full((copies, n), np.nan), np.zeros((copies, n), dtype=np.int64),
                    np.zeros((copies, n), dtype=bool), np.zeros(copies, dtype=np.int64), np.zeros((copies, n, NNEURON)), {},
-                   np.zeros((copies, n, FLOOR_LOCK_STEPS)), np.zeros((copies, n), dtype=np.int64))
+                   np.zeros((copies, n, FLOOR_LOCK_STEPS)), np.zeros((copies, n), dtype=np.int64),
+                   np.full((copies, n), -1e9))
 
     def start(self, p: int, drive=None) -> None:
-        self.last_td[p], self.prev_td[p], self.n_events[p], self.n_steps[p] = -1e9, np.nan, 0, 0
+        self.last_td[p], self.prev_td[p], self.n_events[p], self.n_steps[p], self.step_t[p] = -1e9, np.nan, 0, 0, -1e9
         self.alive[p], self.cycles[p], self.supraspinal[p] = True, 0, 0.0
         self.drive.pop(p, None)
         if drive is not None and any(drive):
@@ -228,7 +234,8 @@ REWARDS = {  # the registry of reward terms, in the order they are reported
     "effort": RewardTerm(0.01, "−|action|² × the step's seconds", lambda f: -f.effort * f.period),
     "fall": RewardTerm(10.0, "−1 on the step the walker falls", lambda f: -(f.was_running & ~f.running).astype(float)),
     "floor_lock": RewardTerm(0.0, "at each own touchdown (a step), cos of the change of the floor's phase at "
-                                  f"touchdown over the last {FLOOR_LOCK_STEPS} steps (+1 locked 1:1 with the floor's "
+                                  f"touchdown over the last {FLOOR_LOCK_STEPS} steps (a touchdown {MIN_STEP_INTERVAL:g} s or "
+                                  "more after the last is a step; +1 locked 1:1 with the floor's "
                                   "oscillation at any phase; a `floor` with a sine motion, from the end of its fade-in)",
                              _floor_lock),
 }
@@ -274,7 +281,7 @@ def _touchdowns(batch, eps: Episodes, motion: SineMotion | None = None) -> tuple
             if kind != 1.0:
                 continue
             if motion is not None and t >= motion.onset + motion.fade:
-                lock[p, i] += _floor_step(eps, p, i, 2 * math.pi * motion.frequency * t + motion.phase)
+                lock[p, i] += _floor_step(eps, p, i, t, 2 * math.pi * motion.frequency * t + motion.phase)
             foot = int(foot)
             if foot == 0:
                 j = (i + 1) % N
@@ -286,9 +293,13 @@ def _touchdowns(batch, eps: Episodes, motion: SineMotion | None = None) -> tuple
     return out, lock
 
 
-def _floor_step(eps: Episodes, p: int, i: int, theta: float) -> float:
-    """Put the floor phase ``theta`` of walker i's new step in its ring; the floor_lock reward:
-    cos of theta minus the phase FLOOR_LOCK_STEPS steps before (0 until there is one)."""
+def _floor_step(eps: Episodes, p: int, i: int, t: float, theta: float) -> float:
+    """Walker i's touchdown at time t, floor phase ``theta``: a step if MIN_STEP_INTERVAL or more
+    after its last, then put in its ring; the floor_lock reward: cos of theta minus the phase
+    FLOOR_LOCK_STEPS steps before (0 until there is one, and for a touchdown that is no step)."""
+    if t - eps.step_t[p, i] < MIN_STEP_INTERVAL:
+        return 0.0
+    eps.step_t[p, i] = t
     slot = eps.n_steps[p, i] % FLOOR_LOCK_STEPS
     r = math.cos(theta - eps.floor_theta[p, i, slot]) if eps.n_steps[p, i] >= FLOOR_LOCK_STEPS else 0.0
     eps.floor_theta[p, i, slot] = theta

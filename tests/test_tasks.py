@@ -126,18 +126,23 @@ def test_the_numpy_learner_beats_its_untrained_start():
 
 
 def test_the_floor_lock_term_is_one_when_steps_keep_the_floors_phase_and_falls_when_they_drift():
-    """A ring of the floor phase at the last FLOOR_LOCK_STEPS touchdowns: 0 until it is full,
-    then cos of the change over those steps — 1 when locked at any phase, cos(8 x 18 deg) for
-    steps 5% slower than the floor (18 deg of floor cycle lost per step)."""
-    n = env_core.FLOOR_LOCK_STEPS
+    """A ring of the floor phase at the last FLOOR_LOCK_STEPS steps: 0 until it is full, then cos
+    of the change over those steps — 1 when locked at any phase, cos(8 x 18 deg) for steps 5%
+    slower than the floor (18 deg of floor cycle lost per step); a touchdown sooner than
+    MIN_STEP_INTERVAL after the last step (a chattering contact) is no step."""
+    n, f = env_core.FLOOR_LOCK_STEPS, 1.873
     for per_step, expected in ((2 * np.pi, 1.0), (2 * np.pi * 1.05, np.cos(n * 2 * np.pi * 0.05))):
         eps = env_core.Episodes.new(1, 2)
-        got = [env_core._floor_step(eps, 0, 1, 0.7 + per_step * k) for k in range(n + 5)]
+        theta = [0.7 + per_step * k for k in range(n + 5)]
+        got = [env_core._floor_step(eps, 0, 1, th / (2 * np.pi * f), th) for th in theta]
         assert got[:n] == [0.0] * n
         np.testing.assert_allclose(got[n:], expected, atol=1e-9)
         assert eps.n_steps[0].tolist() == [0, n + 5]
+        t = theta[-1] / (2 * np.pi * f)  # contact chatter: touchdowns 0.013 s apart are no steps, pay nothing
+        assert [env_core._floor_step(eps, 0, 1, t + 0.013 * k, theta[-1] + 0.15 * k) for k in (1, 2, 3)] == [0.0] * 3
+        assert eps.n_steps[0, 1] == n + 5
         eps.start(0)
-        assert env_core._floor_step(eps, 0, 1, 0.0) == 0.0  # a new episode starts a new ring
+        assert env_core._floor_step(eps, 0, 1, 0.0, 0.0) == 0.0  # a new episode starts a new ring
 
 
 def test_the_floor_task_puts_its_walkers_on_the_oscillating_floor_and_judges_their_lock():
