@@ -30,11 +30,16 @@ the physics by ``control_period`` (default 10 ms = 40 RK4 steps); the built-in c
   warning); the effort term counts the clamped values. Anything but 4 finite real numbers is a
   ValueError naming the agent.
 **Rewards** per step: the sum of named terms, each term times its weight in ``reward_weights``
-  (``REWARD_TERMS`` says what each term is, ``DEFAULT_REWARDS`` its default weight; every
+  (the registry ``REWARDS``: each term's default weight, what it is, its function; every
   weighted term is also reported, as info ``"reward/<term>"``): progress (metres the hip moved
   forward), abreast (−|Δx| to the partner in m, per second), phase (cos of the relative phase,
   at each own right touchdown: +1 in step), anti_phase (−cos of it: +1 in anti-phase), alive
-  (seconds walking), effort (−|action|² per second), fall (−1 on the step the walker falls).
+  (seconds walking), effort (−|action|² per second), fall (−1 on the step the walker falls),
+  floor_lock (on a ``floor``: +1 per step while the floor's phase at touchdown holds over 8 steps).
+**Moving floor** (``floor``, a ``walkers.floor.Platform``): each episode's pair walks on it from
+  t = 0 (``coupling.floor.FloorSystem``), without event location; the task ``lock_to_floor``.
+**Layers**: the step itself is ``env_core`` (the compiled core, for P copies at once); this
+  class and ``vector_env.PairsVectorEnv`` are its adapters.
 **Ends**: a fall terminates that agent, and the episode for all when ``terminate_on_fall`` is
   "all" (default); ``max_cycles`` steps (default 3000 = 30 s) truncate it. An agent's info on
   its last step holds ``"TimeLimit.truncated"`` (True at the time limit), which SuperSuit's
@@ -57,71 +62,33 @@ the physics by ``control_period`` (default 10 ms = 40 RK4 steps); the built-in c
 
 from __future__ import annotations
 
+import inspect
 import math
-from dataclasses import dataclass, replace
-from typing import NamedTuple
+import numbers
+import sys
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 from gymnasium import spaces
-from numba import njit
 from pettingzoo import ParallelEnv
 from pettingzoo.utils import wrappers
 from pettingzoo.utils.conversions import parallel_to_aec
 
-import inspect
-import numbers
-import sys
-from pathlib import Path
-
 from entrain.walkers import Start, Walker, WalkerParams
-from entrain.walkers.inputs import Push
 from entrain.walkers.fields import ParameterError, Rule, value_problem
+from entrain.walkers.floor import Bridge, Platform, SineMotion
+from entrain.walkers.inputs import Push
+from entrain.walkers.layout import LANES
 from entrain.walkers.params import MAX_STABLE_DT
-from entrain.walkers import layout, terrain
-from entrain.walkers import jitcache
-from entrain.walkers.layout import HIP_VX, HIP_X, HIP_Y, LANES, NNEURON, RUNNING, STATUS_NAMES, THIGH_R, THIGH_R_RATE, U
-from entrain.walkers.terrain import Flat, terrain_height
 
+from .env_core import (  # the compiled core (the spaces and rewards, also read here as the env's own)
+    ACT_HIGH, ACT_LOW, DEFAULT_REWARDS, FLOOR, N_ACT, N_OBS, OBS_HIGH, OBS_LOW, OBS_NAMES, REWARD_TERMS, REWARDS,
+    Episodes, observations, rewards_table, step_copies, walker_infos)
+from .floor import FloorSystem
 from .system import CoupledBatch, CoupledSystem, Coupling
 
-jitcache.watch(__file__, terrain.__file__, layout.__file__)  # layout's constants are compiled in
-
-N_OBS = 33
-OBS_NAMES = (("R thigh angle", "L thigh angle", "R shank angle", "L shank angle")  # x5, x8, x11, x14 − π/2 (rad)
-             + ("R thigh rate", "L thigh rate", "R shank rate", "L shank rate")  # rad/s
-             + ("R foot contact", "L foot contact")  # 0/1
-             + tuple(f"{side} {joint} {role} y{2 * k + r + 1}"  # neural outputs y1..y12
-                     for k, (side, joint) in enumerate([("R", "hip"), ("L", "hip"), ("R", "knee"), ("L", "knee"),
-                                                        ("R", "ankle"), ("L", "ankle")])
-                     for r, role in enumerate(("flexor", "extensor")))
-             + ("hip height", "hip vx", "hip vy")  # m above the floor, m/s
-             + ("partner dx", "partner dy", "partner dvx", "partner dvy")  # partner's hip relative to own (m, m/s)
-             + ("partner R contact", "partner L contact")
-             + ("s since partner R touchdown", "s since partner L touchdown"))  # 0..5 s
-assert len(OBS_NAMES) == N_OBS
-OBS_LOW = np.array([-math.pi] * 4 + [-20.0] * 4 + [0.0] * 2 + [0.0] * 12 + [0.0] + [-4.0] * 2
-                   + [-5.0, -1.0] + [-5.0] * 2 + [0.0] * 2 + [0.0] * 2, dtype=np.float32)
-OBS_HIGH = np.array([math.pi] * 4 + [20.0] * 4 + [1.0] * 2 + [10.0] * 12 + [1.5] + [4.0] * 2
-                    + [5.0, 1.0] + [5.0] * 2 + [1.0] * 2 + [5.0] * 2, dtype=np.float32)
-ACT_BOUND = (-2.0, 2.0)
-ACT_LOW = np.full(4, ACT_BOUND[0], dtype=np.float32)
-ACT_HIGH = np.full(4, ACT_BOUND[1], dtype=np.float32)
-
-REWARD_TERMS = {  # name: what the term is in one step, before its weight
-    "progress": "metres the hip moved forward",
-    "abreast": "−|Δx| to the partner (m) × the step's seconds",
-    "phase": "cos of the relative phase at each own right touchdown within the partner's stride (+1 in step)",
-    "anti_phase": "−cos of that relative phase (+1 in anti-phase)",
-    "alive": "the step's seconds while walking",
-    "effort": "−|action|² × the step's seconds",
-    "fall": "−1 on the step the walker falls",
-}
-DEFAULT_REWARDS = {"progress": 1.0, "abreast": 1.0, "phase": 0.5, "anti_phase": 0.0, "alive": 0.1, "effort": 0.01,
-                   "fall": 10.0}
 DEFAULT_RANDOMIZE = {"spread": (0.25, 0.3), "x_offset": (-0.5, 0.0), "leg_scale": (1.0, 1.04), "u0": (5.4, 5.6)}
-
-
-FLOOR = Flat()  # the environment's walkers walk on level ground
 
 # Resource bounds of an environment, checked before anything is allocated: a walker's episode
 # records one 59-float row per step (1.4 MB for 3000 steps), so 64 walkers or 1024 pairs of
@@ -150,250 +117,12 @@ OPTIONS = {  # every option of EntrainEnv (and so parallel_env, env, PairsVector
     "perturb": "a callable (rng, n_walkers, episode seconds) -> one (pushes, drive) per walker, drawn at each reset "
                "from the env's generator: a list of Push, and u0 changes [(time, u0, ramp s), ...] carried by the "
                "walker's input row (held over each step from its middle); the tasks' moving drive and pushes",
+    "floor": "a moving floor under each pair (a walkers.floor.Platform, e.g. Platform(SineMotion(0.005, 1.87))): "
+             "every episode starts it at t = 0; its walkers integrate without event location (contacts at step "
+             "ends, as on every moving floor); the hip height observed is over the static floor",
 }
 
-
-@dataclass
-class _Episodes:
-    """The running episodes of P copies of the environment (one for ``EntrainEnv``, one per
-    pair for the vector environment), as arrays over (copy, walker): what a step reads and
-    updates, so that it is computed for all copies at once."""
-
-    last_td: np.ndarray  # (P, N, 2) last touchdown times
-    prev_td: np.ndarray  # (P, N) the right touchdown before the last
-    n_events: np.ndarray  # (P, N) events already seen
-    alive: np.ndarray  # (P, N) bool: the agent is still in the episode
-    cycles: np.ndarray  # (P,) steps taken
-    supraspinal: np.ndarray  # (P, N, 12) the walkers' supraspinal inputs (their ``supraspinal`` are these rows)
-    drive: dict  # copy p -> its walkers' u0 changes [(time, u0, ramp), ...] per walker (copies with some only)
-
-    @classmethod
-    def new(cls, copies: int, n: int) -> "_Episodes":
-        return cls(np.full((copies, n, 2), -1e9), np.full((copies, n), np.nan), np.zeros((copies, n), dtype=np.int64),
-                   np.zeros((copies, n), dtype=bool), np.zeros(copies, dtype=np.int64), np.zeros((copies, n, 12)), {})
-
-    def start(self, p: int, drive=None) -> None:
-        self.last_td[p], self.prev_td[p], self.n_events[p] = -1e9, np.nan, 0
-        self.alive[p], self.cycles[p], self.supraspinal[p] = True, 0, 0.0
-        self.drive.pop(p, None)
-        if drive is not None and any(drive):
-            self.drive[p] = drive
-
-
-def drive_offset(base: float, changes, t: float) -> float:
-    """u0 at time t minus ``base``, for u0 changes [(time, u0, ramp), ...] in time order: from
-    each change's time u0 moves linearly from its value then to the new one over ``ramp`` s."""
-    u, prev, start = base, base, 0.0
-    for time, target, ramp in changes:
-        if t < time:
-            break
-        prev, start = u, time
-        u = target if ramp <= 0 or t >= time + ramp else prev + (target - prev) * (t - time) / ramp
-    return u - base
-
-
-@njit(cache=True, error_model="numpy")
-def _inputs(actions, given, supraspinal, effort):
-    """Supraspinal inputs (K, 12) and |action|² (K,) of actions (K, 4), clamped to the action
-    bounds; rows not ``given`` (no action, or the walker is down) get zeros."""
-    lo, hi = ACT_BOUND
-    for k in range(actions.shape[0]):
-        s = supraspinal[k]
-        if not given[k]:
-            s[:] = 0.0
-            effort[k] = 0.0
-            continue
-        hip = min(max(actions[k, 0], lo), hi)
-        knee = min(max(actions[k, 1], lo), hi)
-        ankle = min(max(actions[k, 2], lo), hi)
-        turn = min(max(actions[k, 3], lo), hi)
-        for c in range(4):
-            s[c], s[4 + c], s[8 + c] = hip, knee, ankle
-        if turn >= 0:  # extensor of the right hip, flexor of the left
-            s[1] += turn
-            s[2] += turn
-        else:
-            s[3] -= turn
-            s[0] -= turn
-        effort[k] = hip * hip + knee * knee + ankle * ankle + turn * turn
-
-
-@njit(cache=True, error_model="numpy")
-def _observe(Y, C, T, n, last_td, code, tp, px, py, low, high, obs):
-    """Observations obs (K, N_OBS) of K walkers in groups of n (walker k's partner: the next in
-    its group) from their states Y (K, NSTATE), contact flags C (K, 2), clocks T (K,) and last
-    touchdown times (K, 2), on the floor (code, tp, px, py); within the bounds low, high."""
-    for k in range(obs.shape[0]):
-        j = k - k % n + (k % n + 1) % n
-        y, yp, o = Y[k], Y[j], obs[k]
-        for c in range(4):
-            o[c] = y[THIGH_R + c] - math.pi / 2
-            o[4 + c] = y[THIGH_R_RATE + c]
-        for f in range(2):
-            o[8 + f] = C[k, f]
-            o[29 + f] = C[j, f]
-        for c in range(NNEURON):
-            o[10 + c] = max(y[U + c], 0.0)
-        o[22] = y[HIP_Y] - terrain_height(y[HIP_X], code, tp, px, py)
-        for c in range(2):
-            o[23 + c] = y[HIP_VX + c]
-            o[25 + c] = yp[HIP_X + c] - y[HIP_X + c]
-            o[27 + c] = yp[HIP_VX + c] - y[HIP_VX + c]
-            o[31 + c] = min(T[k] - last_td[j, c], 5.0)
-        for c in range(N_OBS):  # a diverged walker reports zeros, not NaN; then the bounds
-            v = o[c]
-            if v != v:
-                v = 0.0
-            o[c] = min(max(v, low[c]), high[c])
-
-
-@njit(cache=True, error_model="numpy")
-def _ends(status, n, alive, terminate_all, term):
-    """term (K,) of K walkers in groups of n after a step: whether each agent is terminated
-    (its walker is down, or, with ``terminate_all``, an agent in its group still in went down)."""
-    K = status.shape[0]
-    for k in range(K):
-        term[k] = status[k] != RUNNING
-    if terminate_all:
-        for g in range(0, K, n):
-            down = False
-            for k in range(g, g + n):
-                down |= alive[k] and term[k]
-            if down:
-                term[g:g + n] = True
-
-
-class StepFacts(NamedTuple):
-    """What the reward terms read after a step, per walker (K,): hip x before and now, the
-    partner's hip x now, the phase cosines of new right touchdowns, running before and now,
-    |action|²; and the step's seconds."""
-
-    x_before: np.ndarray
-    x: np.ndarray
-    x_partner: np.ndarray
-    phase: np.ndarray
-    was_running: np.ndarray
-    running: np.ndarray
-    effort: np.ndarray
-    period: float
-
-
-def _progress(f: StepFacts):
-    return f.x - f.x_before
-
-
-def _abreast(f: StepFacts):
-    return -np.abs(f.x_partner - f.x) * f.period
-
-
-def _phase(f: StepFacts):
-    return f.phase
-
-
-def _anti_phase(f: StepFacts):
-    return -f.phase
-
-
-def _alive(f: StepFacts):
-    return np.where(f.running, f.period, 0.0)
-
-
-def _effort(f: StepFacts):
-    return -f.effort * f.period
-
-
-def _fall(f: StepFacts):
-    return -(f.was_running & ~f.running).astype(float)
-
-
-TERM_FUNCTIONS = {"progress": _progress, "abreast": _abreast, "phase": _phase, "anti_phase": _anti_phase,
-                  "alive": _alive, "effort": _effort, "fall": _fall}
-assert TERM_FUNCTIONS.keys() == REWARD_TERMS.keys() == DEFAULT_REWARDS.keys()
-
-
-def reward_terms(weights: dict, facts: StepFacts) -> dict:
-    """Each term with a non-zero weight, weighted: name -> (K,) float32."""
-    return {name: (w * TERM_FUNCTIONS[name](facts)).astype(np.float32) for name, w in weights.items() if w != 0.0}
-
-
-def _observations(Y, C, T, n, last_td) -> np.ndarray:
-    """``_observe`` of K walkers (arrays as there): (K, N_OBS) float32."""
-    obs = np.empty((len(Y), N_OBS), dtype=np.float32)
-    _observe(Y, C, T, n, last_td, *FLOOR.packed(), OBS_LOW, OBS_HIGH, obs)
-    return obs
-
-
-def _touchdowns(batch, eps: _Episodes) -> np.ndarray:
-    """Update touchdown times from new events; the phase reward (P, N) of each walker's new
-    right touchdowns: cos of its phase within the partner's current stride."""
-    P, N = eps.n_events.shape
-    out = np.zeros((P, N))
-    counts = batch.event_count().reshape(P, N)
-    for k in np.flatnonzero(counts > eps.n_events):  # walker k = p * N + i, in order
-        p, i = divmod(int(k), N)
-        new = batch.events_since(k, eps.n_events[p, i])
-        eps.n_events[p, i] = counts[p, i]
-        last_td, prev_td = eps.last_td[p], eps.prev_td[p]
-        for t, foot, kind in new[:, :3]:
-            if kind != 1.0:
-                continue
-            foot = int(foot)
-            if foot == 0:
-                j = (i + 1) % N
-                t_p, t_pp = last_td[j, 0], prev_td[j]
-                if t_pp == t_pp and t_p > 0:  # partner's stride known
-                    out[p, i] += math.cos(2 * math.pi * (t - t_p) / (t_p - t_pp))
-                prev_td[i] = last_td[i, 0]
-            last_td[i, foot] = t
-    return out
-
-
-def _step(cfg: "EntrainEnv", cb: CoupledBatch, eps: _Episodes, actions: np.ndarray):
-    """One step of P copies of the environment whose walkers are the batch ``cb``'s (copy p:
-    walkers p * N ...): actions (P, N, 4) of the agents still in (``eps.alive``). Returns
-    observations (P, N, N_OBS), rewards, terminations, truncations (P, N; meaningful where an
-    agent was in), the walkers' clocks and statuses (P, N), and the weighted reward terms
-    (name -> (P, N) float32; the rewards are their sums)."""
-    P, N = eps.alive.shape
-    b = cb.batch
-    alive = eps.alive.ravel()
-    was_running = b.statuses() == RUNNING
-    effort = np.empty(P * N)
-    _inputs(actions.reshape(P * N, 4), alive & was_running, eps.supraspinal.reshape(P * N, 12), effort)
-    if eps.drive:  # u0 changes (a task's moving drive): the input rows carry them, as u0 + supraspinal does
-        t_mid = b.times().reshape(P, N) + 0.5 * cfg.control_period
-        for p, per_walker in eps.drive.items():
-            for i, changes in enumerate(per_walker):
-                if changes:
-                    eps.supraspinal[p, i] += drive_offset(cb.systems[p].walkers[i].params.u0, changes, t_mid[p, i])
-    x_before = b.states()[:, HIP_X]
-    cb.run(cfg.control_period)
-    eps.cycles += 1
-    phase = _touchdowns(b, eps)
-    Y, T, status = b.states(), b.times(), b.statuses()
-    obs = _observations(Y, b.contacts(), T, N, eps.last_td.reshape(P * N, 2))
-    term = np.empty(P * N, dtype=np.bool_)
-    _ends(status, N, alive, cfg.terminate_on_fall == "all", term)
-    x = Y[:, HIP_X]
-    partner = np.arange(P * N).reshape(P, N)[:, np.r_[1:N, 0]].ravel()
-    terms = reward_terms(cfg.weights, StepFacts(x_before, x, x[partner], phase.ravel(), was_running,
-                                                status == RUNNING, effort, cfg.control_period))
-    r = np.zeros(P * N, dtype=np.float32)  # float32 on every path (SuperSuit's vector envs make them float32)
-    for v in terms.values():
-        r += v
-    trunc = (eps.cycles >= cfg.max_cycles)[:, None].repeat(N, axis=1)
-    terms = {k: v.reshape(P, N) for k, v in terms.items()}
-    return (obs.reshape(P, N, N_OBS), r.reshape(P, N), term.reshape(P, N), trunc, T.reshape(P, N),
-            status.reshape(P, N), terms)
-
-
-def _infos(walkers, T, status) -> list[dict]:
-    """Each walker's info: status ("ok", "fell", "diverged"), clock, and why it stopped."""
-    return [{"status": STATUS_NAMES[s], "t": float(t), **({"reason": w.trajectory.reason} if s != RUNNING else {})}
-            for w, t, s in zip(walkers, T, status)]
-
-
-def _check(name: str, value, tp, **rule) -> None:
+def check_option(name: str, value, tp, **rule) -> None:
     """A ParameterError (a ValueError) naming argument ``name`` if ``value`` is not of type ``tp``
     within ``rule`` (``walkers.fields`` rules: gt/ge/lt/le, choices)."""
     problem = value_problem(tp, Rule(**rule), value)
@@ -401,7 +130,7 @@ def _check(name: str, value, tp, **rule) -> None:
         raise ParameterError(f"{name} {problem}")
 
 
-def _checked_seed(seed) -> int | None:
+def checked_seed(seed) -> int | None:
     """A seed as a Python int (numpy integers too: gymnasium's spaces take Python ints only)."""
     if seed is not None and (isinstance(seed, (bool, np.bool_)) or not isinstance(seed, numbers.Integral) or seed < 0):
         raise ParameterError(f"seed must be a non-negative integer or None, got {seed!r}")
@@ -419,7 +148,7 @@ def _checked_ranges(randomize) -> dict | None:
         raise ParameterError(f"randomize: unknown keys {sorted(map(str, unknown))}; known: {sorted(DEFAULT_RANDOMIZE)}")
     out = {**DEFAULT_RANDOMIZE}
     for key, r in randomize.items():
-        _check(f"randomize[{key!r}]", r, tuple[float, float])
+        check_option(f"randomize[{key!r}]", r, tuple[float, float])
         if not r[0] <= r[1]:
             raise ParameterError(f"randomize[{key!r}] must be a range (low, high) with low <= high, got {tuple(r)!r}")
         out[key] = (float(r[0]), float(r[1]))
@@ -441,11 +170,12 @@ class EntrainEnv(ParallelEnv):
                  coupling: str | Coupling | None = "on", params: list[WalkerParams] | None = None,
                  starts: list[Start] | None = None, randomize: dict | None = DEFAULT_RANDOMIZE,
                  reward_weights: dict | None = None, terminate_on_fall: str = "all", dt: float = 2.5e-4,
-                 render_mode: str | None = None, rerun_path: str | None = None, recorder=None, perturb=None):
-        _check("n_walkers", n_walkers, int, ge=2, le=MAX_WALKERS, hint="MAX_WALKERS")
-        _check("max_cycles", max_cycles, int, ge=1, le=MAX_CYCLES, hint="MAX_CYCLES")
-        _check("control_period", control_period, float, gt=0)
-        _check("dt", dt, float, gt=0, le=MAX_STABLE_DT, hint="MAX_STABLE_DT")
+                 render_mode: str | None = None, rerun_path: str | None = None, recorder=None, perturb=None,
+                 floor: Platform | None = None):
+        check_option("n_walkers", n_walkers, int, ge=2, le=MAX_WALKERS, hint="MAX_WALKERS")
+        check_option("max_cycles", max_cycles, int, ge=1, le=MAX_CYCLES, hint="MAX_CYCLES")
+        check_option("control_period", control_period, float, gt=0)
+        check_option("dt", dt, float, gt=0, le=MAX_STABLE_DT, hint="MAX_STABLE_DT")
         steps = control_period / dt
         if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
             raise ParameterError(f"control_period ({control_period}) must be a positive multiple of dt ({dt})")
@@ -469,8 +199,8 @@ class EntrainEnv(ParallelEnv):
         if unknown:
             raise ParameterError(f"unknown reward weights {sorted(map(str, unknown))}; known: {sorted(DEFAULT_REWARDS)}")
         for k, w in (reward_weights or {}).items():
-            _check(f"reward_weights[{k!r}]", w, float)
-        _check("terminate_on_fall", terminate_on_fall, str, choices=("all", "agent"))
+            check_option(f"reward_weights[{k!r}]", w, float)
+        check_option("terminate_on_fall", terminate_on_fall, str, choices=("all", "agent"))
         if render_mode not in (None, "rgb_array", "human"):
             raise ParameterError(f"render_mode must be None, 'rgb_array' or 'human', got {render_mode!r}")
         if recorder is not None and rerun_path is not None:
@@ -480,6 +210,14 @@ class EntrainEnv(ParallelEnv):
         if perturb is not None and not callable(perturb):
             raise ParameterError(f"perturb must be callable (rng, n_walkers, seconds) -> [(pushes, drive)], "
                                  f"got {perturb!r}")
+        if isinstance(floor, Bridge):
+            raise ParameterError("floor must be a Platform or None: a Bridge's deck is driven by all the walkers on "
+                                 "it, which the environment's pairs do not share; got a Bridge")
+        if floor is not None and not isinstance(floor, Platform):
+            raise ParameterError(f"floor must be a Platform (walkers.floor) or None, got {floor!r}")
+        if (reward_weights or {}).get("floor_lock", 0.0) and not (floor is not None and isinstance(floor.motion, SineMotion)):
+            raise ParameterError("reward_weights['floor_lock'] needs a floor moving by a SineMotion (its phase), "
+                                 f"got floor={floor!r}")
         if rerun_path is not None:
             if not isinstance(rerun_path, (str, Path)):
                 raise ParameterError(f"rerun_path must be a file path, got {rerun_path!r}")
@@ -495,6 +233,8 @@ class EntrainEnv(ParallelEnv):
         self.terminate_on_fall = terminate_on_fall
         self.render_mode, self.rerun_path = render_mode, rerun_path
         self.perturb = perturb
+        self.floor = floor
+        self.floor_motion = floor.motion if floor is not None and isinstance(floor.motion, SineMotion) else None
         self.metadata = {**self.metadata, "render_fps": round(1.0 / control_period)}  # one frame per step
         if rerun_path is not None:
             from entrain.recording.rerun import EpisodeRecordings
@@ -512,7 +252,7 @@ class EntrainEnv(ParallelEnv):
         # concat_vec_envs_v1 clones it) must not share one generator's state and draw the same episodes
         self._rng: np.random.Generator | None = None
         self.system: CoupledSystem | None = None
-        self._eps, self._row = _Episodes.new(1, n_walkers), 0  # a vector environment gives each pair a row of its own
+        self._eps, self._row = Episodes.new(1, n_walkers), 0  # a vector environment gives each pair a row of its own
 
     # --- copies -------------------------------------------------------------------------------
     def __getstate__(self):
@@ -534,6 +274,11 @@ class EntrainEnv(ParallelEnv):
                 w._batch = None
                 w.supraspinal = s
 
+    def share_episodes(self, episodes: Episodes, row: int) -> None:
+        """Keep this environment's episode in row ``row`` of ``episodes`` (a vector environment's,
+        one row per pair), so that one ``step_copies`` steps every pair."""
+        self._eps, self._row = episodes, row
+
     @property
     def cycles(self) -> int:
         """Steps taken in this episode."""
@@ -547,7 +292,7 @@ class EntrainEnv(ParallelEnv):
 
     # --- episode ----------------------------------------------------------------------------
     def reset(self, seed=None, options=None):
-        seed = _checked_seed(seed)
+        seed = checked_seed(seed)
         if options is not None and not isinstance(options, dict):
             raise ParameterError(f"options must be a dict or None, got {type(options).__name__}")
         if options:  # PettingZoo's API test passes {"options": 1} and requires reset to accept it
@@ -555,13 +300,13 @@ class EntrainEnv(ParallelEnv):
 
             warnings.warn(f"reset(options=...): unknown keys {sorted(map(str, options))} ignored; reset takes none "
                           "(set randomize, params and starts on the environment)", stacklevel=2)
-        _warm_up(self.dt)
+        warm_up(self.dt, floor=self.floor)
         if seed is not None:
             self._rng = np.random.default_rng(seed)
             self._act_space.seed(seed)
         elif self._rng is None:
             self._rng = np.random.default_rng()  # fresh entropy: this copy's own episodes
-        self._write_recording()
+        self.write_recording()
         params, starts = list(self.base_params), list(self.base_starts)
         if self.randomize is not None:
             r = self.randomize
@@ -578,12 +323,14 @@ class EntrainEnv(ParallelEnv):
         pushes, drive = [()] * self.n_walkers, None
         if self.perturb is not None:
             pushes, drive = self._perturbations()
-        walkers = [Walker(p, FLOOR, s, dt=self.dt, record_interval=self.control_period, name=a, pushes=pu)
+        moving = {} if self.floor is None else {"locate_events": False}  # a moving floor takes contacts at step ends
+        walkers = [Walker(p, FLOOR, s, dt=self.dt, record_interval=self.control_period, name=a, pushes=pu, **moving)
                    for p, s, a, pu in zip(params, starts, self.possible_agents, pushes)]
         self._eps.start(self._row, drive)
         for w, s in zip(walkers, self._eps.supraspinal[self._row]):
             w.supraspinal = s  # the episode's row: a step writes every walker's input at once
-        self.system = CoupledSystem(walkers, self.coupling)
+        self.system = CoupledSystem(walkers, self.coupling) if self.floor is None \
+            else FloorSystem(walkers, self.floor, self.coupling)
         self.agents = list(self.possible_agents)
         self.episode += 1
         self._recorded = False
@@ -618,16 +365,16 @@ class EntrainEnv(ParallelEnv):
         unknown = [a for a in actions if a not in self.possible_agents]
         if unknown:
             raise ValueError(f"actions: unknown agent {unknown[0]!r}; agents are {self.possible_agents}")
-        A = np.zeros((1, self.n_walkers, 4))
+        A = np.zeros((1, self.n_walkers, N_ACT))
         for i, agent in enumerate(self.possible_agents):
             a = actions.get(agent)
             if a is not None and self.system.walkers[i].running:
                 A[0, i] = _checked_action(agent, a)
         alive = self._eps.alive[self._row].tolist()
-        obs, r, term, trunc, T, status, terms = _step(self, self.system.batch(), self._eps, A)
+        obs, r, term, trunc, T, status, terms = step_copies(self, self.own_batch(self.system), self._eps, A)
         idx = [i for i, live in enumerate(alive) if live]
         agents = [self.possible_agents[i] for i in idx]
-        infos = _infos([self.system.walkers[i] for i in idx], T[0, idx], status[0, idx])
+        infos = walker_infos([self.system.walkers[i] for i in idx], T[0, idx], status[0, idx])
         for name, v in terms.items():  # every weighted term, as a metric
             key, v = f"reward/{name}", v[0].tolist()
             for info, i in zip(infos, idx):
@@ -645,14 +392,18 @@ class EntrainEnv(ParallelEnv):
             self._eps.alive[self._row, out] = False
             self.agents = [a for a, i in zip(agents, idx) if not (term[i] or trunc[i])]
             if not self.agents:
-                self._write_recording()
+                self.write_recording()
         return observations, rewards, terminations, truncations, dict(zip(agents, infos))
+
+    def own_batch(self, system: CoupledSystem) -> CoupledBatch:
+        """The engine batch of one episode's ``system`` (with its moving floor, if any)."""
+        return system.batch(floor=system if self.floor is not None else None)
 
     def _observe(self):
         """Observations (N, N_OBS) now, from the walkers' states."""
         walkers = self.system.walkers
         states = [w.state for w in walkers]
-        return _observations(np.array([s.y for s in states]), np.array([s.active for s in states], dtype=float),
+        return observations(np.array([s.y for s in states]), np.array([s.active for s in states], dtype=float),
                              np.array([s.t for s in states]), self.n_walkers, self._eps.last_td[self._row])
 
     def state(self):
@@ -673,7 +424,7 @@ class EntrainEnv(ParallelEnv):
             return None
         return render_rgb(self.system.walkers)
 
-    def _write_recording(self):
+    def write_recording(self):
         """Hand the episode to the recorder once (at its end, or at reset/close if cut short)."""
         if self.recorder is not None and self.system is not None and self.cycles and not self._recorded:
             self._recorded = True
@@ -681,30 +432,32 @@ class EntrainEnv(ParallelEnv):
             self.recorder(self.episode, runs, self.system.walkers[0].terrain, self.system.signals)
 
     def close(self):
-        self._write_recording()
+        self.write_recording()
         self.recorder = None
 
 
-_WARM = set()  # (dt, threads) whose compiled code is loaded in this process
+_WARM = set()  # (dt, threads, floor) whose compiled code is loaded in this process
 
 
-def _warm_up(dt: float, threads: bool = False) -> None:
+def warm_up(dt: float, threads: bool = False, floor: Platform | None = None) -> None:
     """Load (or, the first time on a machine, compile) every compiled path an episode can take,
     with one step of a throwaway pair whose walker_1 starts with its thighs nearly flat (spread
     1.2 rad: the hip 0.4 m up) and falls at once: the coupled kernel, the step's own functions
     and the fall's record (``walker.record_row``, a further kernel entry, 37 s to compile on a
     loaded machine), so that no step() stalls, not even the first fall; with ``threads`` the
-    threaded kernel too (``PairsVectorEnv(threads=True)``). Says so when it compiles."""
-    if (dt, threads) in _WARM:
+    threaded kernel too (``PairsVectorEnv(threads=True)``); with a ``floor``, the moving floor's
+    kernel path. Says so when it compiles."""
+    key = (dt, threads, floor is not None)
+    if key in _WARM:
         return
-    _WARM.add((dt, threads))
+    _WARM.add(key)
     cache = Path(__file__).resolve().parent / "__pycache__"
     if not list(cache.glob("system.simulate_coupled-*.nbi")):
         print("entrain: compiling the simulation kernel (first use on this machine, up to a minute; later runs load it "
               "from the cache)", file=sys.stderr, flush=True)
-    env = EntrainEnv(dt=dt, control_period=dt, randomize=None, starts=[Start(), Start(x=-0.4, spread=1.2)])
+    env = EntrainEnv(dt=dt, control_period=dt, randomize=None, starts=[Start(), Start(x=-0.4, spread=1.2)], floor=floor)
     env.reset()
-    env.step({a: np.zeros(4, dtype=np.float32) for a in env.possible_agents})
+    env.step({a: np.zeros(N_ACT, dtype=np.float32) for a in env.possible_agents})
     if threads:
         from .system import CoupledBatch
 
@@ -746,7 +499,7 @@ def render_rgb(walkers, width=640, height=240) -> np.ndarray:
 def _checked_action(agent: str, a) -> np.ndarray:
     """An agent's action as 4 finite real numbers (shape (4,): no bools, strings or complex
     numbers), or a ValueError naming the agent. Values outside the bounds are clamped (step)."""
-    if isinstance(a, np.ndarray) and a.shape == (4,) and a.dtype.kind == "f":  # the usual: checked fast
+    if isinstance(a, np.ndarray) and a.shape == (N_ACT,) and a.dtype.kind == "f":  # the usual: checked fast
         if not math.isfinite(a.sum()) and not np.isfinite(a).all():
             raise ParameterError(f"action of {agent} must be finite, got {a.astype(float).tolist()}")
         return a
@@ -756,7 +509,7 @@ def _checked_action(agent: str, a) -> np.ndarray:
     arr = np.asarray(a) if isinstance(a, (np.ndarray, list, tuple)) else None
     if arr is None or arr.dtype.kind not in "fiu":
         raise ParameterError(f"action of {agent} must be 4 real numbers (hip, knee, ankle, turn), got {a!r}")
-    if arr.shape != (4,):
+    if arr.shape != (N_ACT,):
         raise ParameterError(f"action of {agent} must be 4 numbers (hip, knee, ankle, turn), shape (4,), "
                              f"got shape {arr.shape}")
     return _checked_action(agent, arr.astype(float))
