@@ -189,10 +189,7 @@ def _actions() -> str:
 def _rewards() -> str:
     from entrain.coupling import env
 
-    lines = ["| term | default weight | the term in one step (before its weight) |", "|---|---|---|"]
-    for name, w in env.DEFAULT_REWARDS.items():
-        lines.append(f"| `{name}` | {w:g} | {_cell(env.REWARD_TERMS[name])} |")
-    return "\n".join(lines)
+    return env.rewards_table()
 
 
 def _env_options() -> str:

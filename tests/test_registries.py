@@ -4,7 +4,7 @@ A registry is one line of ``REGISTRIES`` (where it lives and the contract its en
 ``test_entry_keeps_its_registry_contract`` runs that contract over every entry it holds when
 the tests run, so a new terrain, coupling rule, output or sweep figure is tested by adding it
 to its registry (diffrax's test/helpers.py + test_integrate.py pattern). A registry still to
-come (the env's reward terms) is one more line here and a ``contract_*``
+come is one more line here and a ``contract_*``
 function below.
 """
 
@@ -29,6 +29,7 @@ REGISTRIES = {
     "OUTPUTS": ("entrain.scenarios.outputs", "OUTPUTS", "contract_output"),
     "SWEEP_FIGURES": ("entrain.scenarios.sweep_figures", "SWEEP_FIGURES", "contract_sweep_figure"),
     "INTEGRATORS": ("entrain.walkers.integrators", "INTEGRATORS", "contract_integrator"),
+    "REWARDS": ("entrain.coupling.env_core", "REWARDS", "contract_reward_term"),
 }
 
 
@@ -456,3 +457,22 @@ def _converges_at_its_order(name, t):
     errs = [np.abs(_linear_steps(t, A, y0, 1.0 / n, n) - exact).max() for n in (40, 80)]
     order = math.log2(errs[0] / errs[1])
     assert t.order - 0.2 < order < t.order + 0.6, (name, errs, order)
+
+
+# --- reward terms ------------------------------------------------------------------------------------
+def contract_reward_term(name, term, tmp_path, request):
+    """A finite default weight and a doc (the docs' table row); its value per walker is finite,
+    float, one per walker, from a step's facts alone (a pure function of them); it is an
+    option of the env and a row of the table."""
+    from entrain.coupling import env_core
+
+    assert math.isfinite(term.weight) and term.doc.strip(), name
+    k = 4
+    rng = np.random.default_rng(1)
+    flags = ("was_running", "running")  # booleans; the step's seconds a number; the rest values per walker
+    facts = env_core.StepFacts(*[0.01 if f == "period" else (rng.random(k) > 0.3 if f in flags else rng.normal(size=k))
+                                 for f in env_core.StepFacts._fields])
+    v = np.asarray(term.term(facts), dtype=float)
+    assert v.shape == (k,) and np.all(np.isfinite(v)), name
+    assert np.array_equal(v, np.asarray(term.term(facts), dtype=float)), name
+    assert env_core.DEFAULT_REWARDS[name] == term.weight and f"| `{name}` |" in env_core.rewards_table()

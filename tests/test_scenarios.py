@@ -161,7 +161,7 @@ BAD = [  # (change to the good scenario, expected key path in the message, words
     ({"duration": float("inf")}, "duration", "finite number"),
     ({"duration": 1e9}, "duration", "MAX_STEPS"),
     ({"duration": "long"}, "duration", "valid number"),
-    ({"dt": 0.0}, "dt", "must be > 0"),
+    ({"dt": 0.0}, "dt", "must be >= 1e-07"),
     ({"dt": 0.01}, "dt", "not stable"),
     ({"walkers": []}, "walkers", "at least 1"),
     ({"walkers": [{"name": "a", "params": {"l3": 1.0}}]}, "walkers[0].params.l3", "unknown parameter 'l3'"),

@@ -28,6 +28,9 @@ from .terrain import TERRAINS, Flat, Terrain
 from .trajectory import Trajectory
 
 
+MAX_RECORD_INTERVAL = 1e6  # s between samples at most (11 days): beyond, record_interval / dt overflowed
+
+
 class Walker:
     """One walker.
 
@@ -49,7 +52,7 @@ class Walker:
         dt = check_argument("dt", dt, float)
         fall_height = check_argument("fall_height", fall_height, float)
         Integration(dt, method, locate_events, fall_height)  # ParameterError names a bad one
-        record_interval = check_argument("record_interval", record_interval, float, gt=0)
+        record_interval = check_argument("record_interval", record_interval, float, gt=0, le=MAX_RECORD_INTERVAL)
         pushes = check_argument("pushes", pushes, "sequence", items=Push)
         schedule = check_argument("schedule", schedule, "sequence", items=ParamChange)
         check_input_changes(pushes, schedule)
