@@ -39,7 +39,7 @@ def test_params_lists_every_declared_parameter_with_default_unit_and_bounds(caps
     for name, (cls, f) in parameter_fields().items():  # whatever groups params.py declares
         assert name in rows, f"{name} ({cls.__name__}) is missing"
     assert re.search(r"^\s+l1\s+0\.5\s+m\s+> 0\s+thigh length$", rows["l1"]), rows["l1"]
-    assert re.search(r"^\s+dt\s+0\.00025\s+s\s+> 0, ≤ 0\.002\s+RK step$", rows["dt"]), rows["dt"]
+    assert re.search(r"^\s+dt\s+0\.00025\s+s\s+≥ 1e-07, ≤ 0\.002\s+RK step$", rows["dt"]), rows["dt"]
     assert "b | a | printed" in rows["knee_stop"]
     assert "walkers[].params.NAME" in out and "coupling.tonic.NAME" in out
 

@@ -1,4 +1,4 @@
-# expect: error duration
+# expect: error dt
 name: t
 duration: 1000
 dt: 1e-12

@@ -156,7 +156,7 @@ raw = {
     "spread_past_horizontal": ("error walkers[0].start.spread",
                                "name: t\nduration: 1\nwalkers: [{name: a, start: {spread: 1.6}}]\n"),
     "dt_too_coarse": ("error dt", "name: t\nduration: 1\ndt: 0.01\nwalkers: [{name: a}]\n"),
-    "dt_tiny": ("error duration", "name: t\nduration: 1000\ndt: 1e-12\nwalkers: [{name: a}]\n"),
+    "dt_tiny": ("error dt", "name: t\nduration: 1000\ndt: 1e-12\nwalkers: [{name: a}]\n"),
     "method_unknown": ("error integration.method", "name: t\nduration: 1\nwalkers: [{name: a}]\n"
                        "integration: {method: euler}\n"),
     "locate_events_number": ("error integration.locate_events", "name: t\nduration: 1\nwalkers: [{name: a}]\n"
@@ -326,7 +326,7 @@ round3 = {
     "r3_duration_two_samples_ok": ("ok", {**SB, "duration": 0.02}),
     "r3_duration_short_log_rate": ("error duration", {**SB, "duration": 0.05, "output": {**SB["output"],
                                                                                       "log_rate": 10}}),
-    "r3_dt_subnormal": ("error duration", {**SB, "dt": 5e-324}),
+    "r3_dt_subnormal": ("error dt", {**SB, "dt": 5e-324}),
     "r3_continuation_hold_1e-3": ("error continuation.hold",
                                   sweep([U0], mode="continuation", continuation={"hold": 1e-3, "settle": 0.2})),
     "r3_continuation_settle_tiny": ("error continuation.settle",
