@@ -7,8 +7,6 @@ colour here and in the viewer. A legend naming more than a few series sits outsi
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import matplotlib
 import numpy as np
 from matplotlib.figure import Figure

@@ -59,17 +59,12 @@ def vector_rate(pairs: int, steps: int, repeats: int, threads: bool = False) -> 
     return statistics.median(rates)
 
 
-def adapter_rate(pairs: int, steps: int, repeats: int) -> float:
-    """Env steps per second of ``sb3.PairsSB3(PairsVectorEnv(pairs))`` (SB3's VecEnv contract,
-    without SB3 itself): the path ``bench_ppo.py --path adapter`` trains on."""
-    from entrain.coupling.sb3 import PairsSB3
-    from entrain.coupling.vector_env import PairsVectorEnv
-
+def _random_action_rate(make, pairs: int, steps: int, repeats: int) -> float:
+    """Pair-steps per second of the SB3-style vector env ``make(r)`` (made and reset for round r)
+    under random actions in [-0.3, 0.3], the median of ``repeats`` rounds."""
     rates = []
     for r in range(repeats):
-        venv = PairsSB3(PairsVectorEnv(pairs))
-        venv.seed(r)
-        venv.reset()
+        venv = make(r)
         rng = np.random.default_rng(r)
         n = max(20, steps // pairs)
         t = time.perf_counter()
@@ -77,6 +72,21 @@ def adapter_rate(pairs: int, steps: int, repeats: int) -> float:
             venv.step(rng.uniform(-0.3, 0.3, (2 * pairs, 4)).astype(np.float32))
         rates.append(n * pairs / (time.perf_counter() - t))
     return statistics.median(rates)
+
+
+def adapter_rate(pairs: int, steps: int, repeats: int) -> float:
+    """Env steps per second of ``sb3.PairsSB3(PairsVectorEnv(pairs))`` (SB3's VecEnv contract,
+    without SB3 itself): the path ``bench_ppo.py --path adapter`` trains on."""
+    from entrain.coupling.sb3 import PairsSB3
+    from entrain.coupling.vector_env import PairsVectorEnv
+
+    def make(r):
+        venv = PairsSB3(PairsVectorEnv(pairs))
+        venv.seed(r)
+        venv.reset()
+        return venv
+
+    return _random_action_rate(make, pairs, steps, repeats)
 
 
 def supersuit_rate(pairs: int, steps: int, repeats: int) -> float:
@@ -86,18 +96,13 @@ def supersuit_rate(pairs: int, steps: int, repeats: int) -> float:
 
     from entrain.coupling.env import parallel_env
 
-    rates = []
-    for r in range(repeats):
+    def make(r):
         venv = ss.concat_vec_envs_v1(ss.pettingzoo_env_to_vec_env_v1(parallel_env()), pairs, num_cpus=0,
                                      base_class="stable_baselines3")
         venv.venv.reset(seed=r)
-        rng = np.random.default_rng(r)
-        n = max(20, steps // pairs)
-        t = time.perf_counter()
-        for _ in range(n):
-            venv.step(rng.uniform(-0.3, 0.3, (2 * pairs, 4)).astype(np.float32))
-        rates.append(n * pairs / (time.perf_counter() - t))
-    return statistics.median(rates)
+        return venv
+
+    return _random_action_rate(make, pairs, steps, repeats)
 
 
 def mlp_policy(rng, sizes=(33, 64, 64, 4)):

@@ -40,7 +40,7 @@ from numba import njit, prange
 
 from . import floor_kernel, integrators, jitcache, kernel, lanes, layout, noise, terrain, trig
 from .integrators import NSTAGE
-from .layout import IN_ACT, IN_ANC, LANES, NAUX, NEVCOL, NIN, NNEURON, NSTATE, NTERRAIN_PARAM, RUNNING
+from .layout import IN_ACT, IN_ANC, LANES, NAUX, NEVCOL, NIN, NNEURON, NSTATE, NTERRAIN_PARAM
 
 jitcache.watch(__file__, kernel.__file__, lanes.__file__, floor_kernel.__file__, terrain.__file__, trig.__file__,
               layout.__file__, noise.__file__, integrators.__file__)

@@ -23,7 +23,7 @@ from numba import njit
 
 from . import jitcache, layout
 from .fields import ParameterError, check, param
-from .layout import NSHAPE, S_KIND, S_LEN, S_NMODE, S_RAMP, S_X0
+from .layout import S_KIND, S_LEN, S_RAMP, S_X0
 from .terrain import PackedOnce, bracket
 
 jitcache.watch(__file__, layout.__file__)  # layout's constants are compiled in
