@@ -10,6 +10,7 @@ full state there; on flat ground hip x is left out (the floor is invariant under
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -17,6 +18,8 @@ from entrain.walkers.kinematics import ankles
 from entrain.walkers.layout import (EV_FOOT, EV_KIND, EV_STATE, EV_T, EV_X, EV_Y, HIP_X, HIP_Y, LEFT, NSTATE, Q_SLOTS,
                                     RIGHT, THIGH_R, THIGH_R_RATE, TOUCHDOWN)
 from entrain.walkers.start import WalkerState
+
+from .summaries import Block, figure
 
 
 # --- observables -----------------------------------------------------------------------------
@@ -240,14 +243,32 @@ def walker_lyapunov(walker, z0, d0=LYAPUNOV_D0, n_strides=100, align=LYAPUNOV_AL
 
 
 # --- one gait, three signals ----------------------------------------------------------------------
+@dataclass
+class Dynamics(Block):
+    """What kind of gait a walker is on (``gait_dynamics``): periodic, quasi-periodic or chaotic."""
+    gait_class: str | None = figure("period-k, quasi-periodic or chaotic (None: not classified, see status)")
+    period: int | None = figure("strides after which the gait repeats, by recurrence (None: aperiodic)")
+    lyapunov_per_s: float | None = figure("largest Lyapunov exponent of the stride flow", "1/s")
+    leading_multiplier: float | None = figure("modulus of the largest Floquet multiplier of the k-stride map")
+    status: str = figure("ok; incomplete (a perturbed copy fell); too_few_strides; or the copy's fall",
+                         row=False, default="ok")
+    reason: str | None = figure("why it is not ok", row=False)
+    floquet_multipliers: list[list[float]] = figure("Floquet multipliers [re, im], largest modulus first, "
+                                                    "the flow's ~0 left out", row=False, default=[])
+    signals_agree: bool | None = figure("whether recurrence, multipliers and exponent agree (None: aperiodic)",
+                                        row=False)
+    n_strides: int | None = figure("strides the recurrence looked at", row=False)
+    stride_length_range: list[float] = figure("smallest and largest stride length seen", "m", row=False, default=[])
+    stride_observables: list[list[float]] = figure("per stride: time, stride length, period, hip height, thigh "
+                                                   "angle, its rate (for return maps)", row=False, default=[])
+
+
 def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAPUNOV_D0,
                   lyapunov_strides=1000, log=None):
     """Classify the gait a walker is on (from its current state; a copy runs at ``dt`` with
     located events): recurrence over ``n_strides`` after ``transient`` s, Floquet multipliers
     of the k-stride map (k = the period found, else 1) and the largest Lyapunov exponent.
-    Returns the summary.json keys gait_class, period, floquet_multipliers ([re, im], largest
-    modulus first, the flow's ~0 left out), lyapunov_per_s, with signals_agree, the stride
-    observables (for return maps) and the status. ``log(message)`` receives progress lines."""
+    ``log(message)`` receives progress lines."""
     say = log or (lambda m: None)
     say(f"{walker.name}: classifying the gait (recurrence over {n_strides} strides, Floquet multipliers, "
         f"Lyapunov exponent over {lyapunov_strides} strides; one to two minutes at the defaults)")
@@ -258,11 +279,10 @@ def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAP
         w.run(n_strides * 1.25)
     tr = w.trajectory
     if not w.running:
-        return {"status": tr.status, "gait_class": None, "reason": tr.reason}
+        return Dynamics(status=tr.status, reason=tr.reason)
     obs = stride_observables(tr)[-n_strides:]
     if len(obs) < 10:
-        return {"status": "too_few_strides", "gait_class": None,
-                "reason": f"{len(obs)} strides in {n_strides * 1.25:g} s: not walking"}
+        return Dynamics(status="too_few_strides", reason=f"{len(obs)} strides in {n_strides * 1.25:g} s: not walking")
     period = gait_period(obs, w.terrain)
     z0 = section_at_last_touchdown(tr)
     say(f"{walker.name}: recurrence period {period}; Floquet multipliers of the {period or 1}-stride map")
@@ -271,15 +291,16 @@ def gait_dynamics(walker, transient=20.0, n_strides=100, dt=ANALYSIS_DT, d0=LYAP
         lam, _ = walker_lyapunov(w, z0, d0, lyapunov_strides, report=lambda i, n, est: say(
             f"{walker.name}: Lyapunov exponent {i}/{n} strides, {est:+.4f}/s so far"))
     except RuntimeError as e:  # a perturbed copy fell: the gait is at the edge of its basin
-        return {"status": "incomplete", "gait_class": None, "period": period, "reason": str(e),
-                "n_strides": int(len(obs)), "observables": obs}
+        return Dynamics(status="incomplete", period=period, reason=str(e), n_strides=int(len(obs)),
+                        stride_observables=obs.tolist())
     mu = mu[np.abs(mu) > 1e-3]
     cls, agree = classify(period, mu, lam)
-    return {"status": "ok", "gait_class": cls, "period": period,
-            "floquet_multipliers": [[float(m.real), float(m.imag)] for m in mu[:8]],
-            "lyapunov_per_s": float(lam), "signals_agree": agree, "n_strides": int(len(obs)),
-            "stride_length_range": [float(obs[:, OB_LENGTH].min()), float(obs[:, OB_LENGTH].max())],
-            "observables": obs}
+    return Dynamics(gait_class=cls, period=period, lyapunov_per_s=float(lam),
+                    leading_multiplier=float(np.hypot(mu[0].real, mu[0].imag)) if len(mu) else None,
+                    floquet_multipliers=[[float(m.real), float(m.imag)] for m in mu[:8]], signals_agree=agree,
+                    n_strides=int(len(obs)),
+                    stride_length_range=[float(obs[:, OB_LENGTH].min()), float(obs[:, OB_LENGTH].max())],
+                    stride_observables=obs.tolist())
 
 
 # --- classification -------------------------------------------------------------------------------

@@ -19,16 +19,44 @@ phases θ_i (2π per stride between right touchdowns), and of their step phases 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from . import gait
-from .locking import BAND_DEG, MIN_BOUT, plateau_bouts
+from .locking import BAND_DEG, MIN_BOUT, near_bouts, plateau_bouts
+from .summaries import Block, figure
 from .sync import HUMAN_BAND_DEG, HUMAN_MIN_BOUT, circular_stats
-from .locking import near_bouts
 
-SUMMARY_KEYS = ("ratio", "events", "n_events", "relative_phase_deg", "phase_spread_deg", "plv",
-                "locked_fraction", "longest_locked_bout", "mean_bout", "locked")
+LOCK_PLV = 0.9  # a whole-window lock: PLV and locked fraction both at least this
+LOCK_FRACTION = 0.9
+
+
+@dataclass
+class FloorLock(Block):
+    """n:m synchrony of a walker's gait events with the floor (``locking``, ``walker_floor_sync``)."""
+    locked: bool = figure(f"a whole-window lock: PLV ≥ {LOCK_PLV} and locked fraction ≥ {LOCK_FRACTION}",
+                          default=False)
+    plv: float | None = figure("phase-locking value of the n:m relative phase (0–1)")
+    locked_fraction: float | None = figure("share of events inside locked bouts (phase plateaus)")
+    longest_locked_bout: int = figure("longest locked bout", "events", default=0)
+    relative_phase_deg: float | None = figure("circular mean n:m relative phase (0: floor rising through its "
+                                              "mean, 90: at its top)", "°")
+    ratio: str = figure("n:m, floor cycles per gait events", row=False, default="1:1")
+    events: str | None = figure("steps or strides", row=False)
+    n_events: int = figure("gait events in the window", row=False, default=0)
+    phase_spread_deg: float | None = figure("circular standard deviation of the relative phase", "°", row=False)
+    mean_bout: float | None = figure("mean locked bout", "events", row=False)
+
+
+@dataclass
+class FloorSteps(Block):
+    """A walker's steps with the floor as oscillating-treadmill studies count them (``human_floor_sync``)."""
+    n_events: int = figure("steps in the window", default=0, row=False)
+    relative_phase_deg: float | None = figure("the phase the walker holds (circular mean)", "°", row=False)
+    locked_fraction: float | None = figure("share of steps inside synchronized runs", row=False)
+    mean_bout: float | None = figure("mean synchronized run", "steps", row=False)
+    longest_locked_bout: int = figure("longest synchronized run", "steps", default=0, row=False)
 
 
 def wrap_deg(a):
@@ -70,10 +98,9 @@ def nm_phase(theta_at_events, m: int = 1):
 
 
 def locking(event_times, theta_at_events, n: int = 1, m: int = 1, band_deg: float = BAND_DEG,
-            min_bout: int = MIN_BOUT) -> dict:
+            min_bout: int = MIN_BOUT) -> FloorLock:
     """n:m synchrony of gait events with the floor: mean relative phase, spread, PLV, locked
-    fraction, longest and mean locked bout (in events). ``locked``: PLV >= 0.9 and locked
-    fraction >= 0.9 (a whole-window lock)."""
+    fraction, longest and mean locked bout (in events), and whether it is a whole-window lock."""
     if n < 1 or m < 1:
         raise ValueError(f"n:m locking needs positive integers, got {n}:{m}")
     psi = nm_phase(theta_at_events, m) if len(theta_at_events) else np.zeros(0)
@@ -81,17 +108,11 @@ def locking(event_times, theta_at_events, n: int = 1, m: int = 1, band_deg: floa
     mean, std, plv = circular_stats(psi)
     bouts = [b for b in plateau_bouts(psi, band_deg) if b >= min_bout] if len(psi) else []
     frac = float(sum(bouts) / len(psi)) if len(psi) else math.nan
-    return {
-        "ratio": f"{n}:{m}",
-        "n_events": int(len(psi)),
-        "relative_phase_deg": mean,
-        "phase_spread_deg": std,
-        "plv": plv,
-        "locked_fraction": frac,
-        "longest_locked_bout": int(max(bouts)) if bouts else 0,
-        "mean_bout": float(np.mean(bouts)) if bouts else 0.0,
-        "locked": bool(len(psi) >= min_bout and plv >= 0.9 and frac >= 0.9),
-    }
+    return FloorLock(
+        ratio=f"{n}:{m}", n_events=int(len(psi)), relative_phase_deg=mean, phase_spread_deg=std, plv=plv,
+        locked_fraction=frac, longest_locked_bout=int(max(bouts)) if bouts else 0,
+        mean_bout=float(np.mean(bouts)) if bouts else 0.0,
+        locked=bool(len(psi) >= min_bout and plv >= LOCK_PLV and frac >= LOCK_FRACTION))
 
 
 def step_times(tr):
@@ -104,7 +125,8 @@ def stride_times(tr, foot: int = 0):
     return c[np.isfinite(c[:, 0]), 0]
 
 
-def human_floor_sync(tr, t_from: float, t_to: float, *, frequency=None, phase=0.0, floor_t=None, floor_z=None) -> dict:
+def human_floor_sync(tr, t_from: float, t_to: float, *, frequency=None, phase=0.0, floor_t=None,
+                     floor_z=None) -> FloorSteps:
     """Steps with the floor as human oscillating-treadmill studies count them (as analysis.sync
     counts a pair's): a step is synchronized within ±HUMAN_BAND_DEG of the phase the walker
     holds (the window's circular mean: a platform entrains at its own phase, not at 0), in runs
@@ -114,20 +136,20 @@ def human_floor_sync(tr, t_from: float, t_to: float, *, frequency=None, phase=0.
     mean = circular_stats(psi)[0] if len(psi) else 0.0
     found = near_bouts(psi, mean, HUMAN_BAND_DEG, HUMAN_MIN_BOUT) if len(psi) else []
     lengths = [n for _, n in found]
-    return {"n_events": int(len(psi)), "relative_phase_deg": mean,
-            "locked_fraction": float(sum(lengths) / len(psi)) if len(psi) else math.nan,
-            "mean_bout": float(np.mean(lengths)) if lengths else 0.0,
-            "longest_locked_bout": int(max(lengths)) if lengths else 0}
+    return FloorSteps(n_events=int(len(psi)), relative_phase_deg=mean,
+                      locked_fraction=float(sum(lengths) / len(psi)) if len(psi) else math.nan,
+                      mean_bout=float(np.mean(lengths)) if lengths else 0.0,
+                      longest_locked_bout=int(max(lengths)) if lengths else 0)
 
 
 def walker_floor_sync(tr, t_from: float, t_to: float, *, frequency=None, phase=0.0, floor_t=None,
-                      floor_z=None, events: str = "steps", n: int = 1, m: int = 1, **kw) -> dict:
+                      floor_z=None, events: str = "steps", n: int = 1, m: int = 1, **kw) -> FloorLock:
     """``locking`` of one walker's steps or strides in [t_from, t_to] with the floor."""
     if events not in ("steps", "strides"):
         raise ValueError(f"events must be 'steps' or 'strides', got {events!r}")
     te, theta = _events_at_floor_phase(tr, t_from, t_to, events, frequency, phase, floor_t, floor_z)
     out = locking(te, theta, n, m, **kw)
-    out["events"] = events
+    out.events = events
     return out
 
 
@@ -232,29 +254,50 @@ def point_motion(floor, floor_record, x: float | None):
     return floor_record[:, 0], floor_record[:, 1:1 + nd] @ phi, floor_record[:, 1 + 2 * nd:1 + 3 * nd] @ phi
 
 
-def floor_summary(floor, floor_record, runs, t_from: float, t_to: float) -> dict:
-    """The ``floor`` block of summary.json: the response of the floor's most moving point and
-    each walker's synchrony with it over [t_from, t_to] (1:1 with steps and with strides), and
-    the crowd's order parameters. runs: list of (walker name, Trajectory)."""
+@dataclass
+class FloorWalker(Block):
+    """One walker's synchrony with the floor: 1:1 with its steps and with its strides, and its
+    steps as human studies count them."""
+    steps: FloorLock | None = figure("1:1 locking of its steps (either foot) with the floor", row=False)
+    strides: FloorLock | None = figure("1:1 locking of its strides (right foot) with the floor", row=False)
+    steps_human: FloorSteps | None = figure("its steps with the floor as oscillating-treadmill studies count them", row=False)
+
+
+@dataclass
+class FloorSummary(Block):
+    """The floor's response at its most moving point and the walkers' synchrony with it (``floor_summary``)."""
+    kind: str | None = figure("the floor's kind (platform, bridge, ...)", row=False)
+    point_x: float | None = figure("x of the point whose motion is reported (None: a platform moving everywhere)", "m", row=False)
+    response: dict[str, float | None] = figure("displacement (m) and acceleration (m/s²) of that point: mean, RMS, "
+                                               "peak", default={}, row=False)
+    phase_from: str | None = figure("how the floor's phase was found: its prescribed sine or its analytic signal", row=False)
+    walkers: dict[str, FloorWalker | None] = figure("per walker (None: no phase to measure against)", default={}, row=False)
+    crowd: dict[str, float | None] | None = figure("the crowd's Kuramoto order parameters of stride and step phases", row=False)
+
+
+def floor_summary(floor, floor_record, runs, t_from: float, t_to: float) -> FloorSummary:
+    """The response of the floor's most moving point and each walker's synchrony with it over
+    [t_from, t_to] (1:1 with steps and with strides), and the crowd's order parameters.
+    runs: list of (walker name, Trajectory)."""
     x = floor_point(floor)
     t, d, a = point_motion(floor, floor_record, x)
     motion = getattr(floor, "motion", None)
     freq = motion.frequency_hint() if motion is not None else None
     phase = motion.phase if freq is not None else 0.0
-    out = {"kind": type(floor).__name__.lower(), "point_x": x, "response": response(t, d, a, t_from, t_to),
-           "phase_from": "prescribed sine" if freq is not None else "analytic signal of the displacement",
-           "walkers": {}}
+    out = FloorSummary(kind=type(floor).__name__.lower(), point_x=x, response=response(t, d, a, t_from, t_to),
+                       phase_from="prescribed sine" if freq is not None else "analytic signal of the displacement")
     usable = freq is not None or (len(t) >= 8 and np.ptp(d) > 0)
     for name, tr in runs:
         if not usable or not len(tr.t):
-            out["walkers"][name] = None
+            out.walkers[name] = None
             continue
         kw = dict(frequency=freq, phase=phase) if freq is not None else dict(floor_t=t, floor_z=d)
-        out["walkers"][name] = {ev: walker_floor_sync(tr, t_from, t_to, events=ev, **kw) for ev in ("steps", "strides")}
-        out["walkers"][name]["steps_human"] = human_floor_sync(tr, t_from, t_to, **kw)
+        out.walkers[name] = FloorWalker(**{ev: walker_floor_sync(tr, t_from, t_to, events=ev, **kw)
+                                           for ev in ("steps", "strides")},
+                                        steps_human=human_floor_sync(tr, t_from, t_to, **kw))
     ok = [tr for _, tr in runs if tr.status == "ok"]
     if len(ok) > 1:
-        out["crowd"] = crowd_order(ok, t_from, t_to)
+        out.crowd = crowd_order(ok, t_from, t_to)
     return out
 
 

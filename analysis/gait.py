@@ -9,16 +9,35 @@ seconds of air are merged (a heel bounce is not a step).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from entrain.walkers.layout import EV_FOOT, EV_KIND, EV_T, EV_X, EV_Y, HIP_X, LIFTOFF, TOUCHDOWN
 
+from .summaries import Block, figure
+
 BOUNCE_GAP = 0.02  # s
 RUN_FLIGHT_FRACTION = 0.01  # a gait with flight phases above 1% of the stride is a run
 
-SUMMARY_KEYS = ("fell", "fall_time", "status", "speed", "stride_length", "stride_period",
-                "duty_factor", "double_support", "flight", "n_strides", "gait")
+
+
+@dataclass
+class Gait(Block):
+    """A walker's gait over an analysis window (``summary``): its outcome and stride figures."""
+    fell: bool = figure("whether the walker fell (any outcome but ok)", row=False)
+    status: str = figure("ok, fell (with its reason) or diverged", table=True)
+    fall_time: float | None = figure("when it fell or diverged", "s")
+    speed: float | None = figure("mean forward speed of the hip over whole strides", "m/s", table=True)
+    stride_length: float | None = figure("mean stride length of the right foot", "m", table=True)
+    stride_period: float | None = figure("mean stride period of the right foot", "s", table=True)
+    duty_factor: float | None = figure("share of the stride a foot is on the ground (both feet's mean)",
+                                       table=True)
+    double_support: float | None = figure("share of the time both feet are on the ground")
+    flight: float | None = figure("share of the time neither foot is on the ground")
+    n_strides: int = figure("whole strides in the window", table=True, default=0)
+    gait: str | None = figure(f"walk, or run when flight exceeds {RUN_FLIGHT_FRACTION:.0%} of the time",
+                              table=True)
 
 
 def contacts(tr, foot: int, t_end: float | None = None):
@@ -91,23 +110,22 @@ def _num(v):
     return None if v is None or not math.isfinite(v) else float(v)
 
 
-def summary(tr, t_from: float | None = None, t_to: float | None = None) -> dict:
-    """Gait figures over [t_from, t_to] (default: the second half of the run), with the
-    keys of ``SUMMARY_KEYS``. Figures are None where fewer than two strides exist."""
+def summary(tr, t_from: float | None = None, t_to: float | None = None) -> Gait:
+    """Gait figures over [t_from, t_to] (default: the second half of the run). Figures are
+    None where no whole stride lies in the window."""
     t_end = float(tr.t[-1]) if len(tr.t) else 0.0
     t_to = t_end if t_to is None else min(t_to, t_end)
     t_from = 0.5 * t_to if t_from is None else t_from
-    out = {"fell": tr.status != "ok", "fall_time": _num(tr.fall_time), "status": tr.status}
+    outcome = dict(fell=tr.status != "ok", fall_time=_num(tr.fall_time), status=tr.status)
     s = strides(tr, 0)
     s = s[(s[:, 0] >= t_from) & (s[:, 0] + s[:, 1] <= t_to + 1e-9)]
     if len(s) < 1:
-        out.update(speed=None, stride_length=None, stride_period=None, duty_factor=None,
-                   double_support=None, flight=None, n_strides=0, gait=None)
-        return out
+        return Gait(**outcome)
     a, b = s[0, 0], s[-1, 0] + s[-1, 1]
     both, none, right, left = support_fractions(tr, a, b)
     flight = none
-    out.update(
+    return Gait(
+        **outcome,
         speed=_num((_hip_x(tr, b) - _hip_x(tr, a)) / (b - a)),
         stride_length=_num(s[:, 2].mean()),
         stride_period=_num(s[:, 1].mean()),
@@ -117,7 +135,6 @@ def summary(tr, t_from: float | None = None, t_to: float | None = None) -> dict:
         n_strides=int(len(s)),
         gait="run" if flight > RUN_FLIGHT_FRACTION else "walk",
     )
-    return out
 
 
 def variability(tr, t_from: float = 0.0):

@@ -2,23 +2,37 @@
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import numpy as np
 
 from . import gait
+from .summaries import Block, figure
 
 RECOVERY_TOL = 0.05  # every later step within 5% of the steady step length and time
 
 
-def recovery(tr, push_start: float, tol: float = RECOVERY_TOL, n_ref: int = 6) -> dict:
+@dataclass
+class Recovery(Block):
+    """How a walker came back from a push (``recovery``)."""
+    push_onset: float | None = figure("the push's start (a gait-started push: its event's time plus delay)", "s")
+    recovered: bool = figure(f"every step from some step on within {RECOVERY_TOL:.0%} of the steady step's "
+                             "length and time", default=False)
+    steps_to_recover: int | None = figure("steps after the push until that sequence begins (0: none left the band)")
+    recovery_time: float | None = figure("from the push to the touchdown that begins it", "s")
+    max_step_deviation: float | None = figure("largest relative change of step length after the push")
+    steps_after: list[float] = figure("step lengths after the push relative to the steady one (a sweep row "
+                                      "keeps the first 15)", default=[])
+
+
+def recovery(tr, push_start: float, tol: float = RECOVERY_TOL, n_ref: int = 6) -> Recovery:
     """Steps after a push until every later step is within ``tol`` of the steady step (the mean
     of the ``n_ref`` steps before the push) in both length and time.
 
-    Returns recovered (bool), steps_to_recover (0 = no step left the band), recovery_time (s
-    from the push to the touchdown that begins the recovered sequence), max_step_deviation
-    (largest relative change of step length after the push) and the relative step lengths
-    after the push (for plots). A fall gives recovered False and None figures."""
-    out = {"recovered": False, "steps_to_recover": None, "recovery_time": None,
-           "max_step_deviation": None, "steps_after": []}
+    ``push_start`` inf: the push never came (its gait event did not occur). A fall gives
+    recovered False and None figures."""
+    out = Recovery(push_onset=push_start if math.isfinite(push_start) else None)
     st = gait.steps(tr)
     before = st[st[:, 0] <= push_start]
     after = st[st[:, 0] > push_start]
@@ -27,8 +41,8 @@ def recovery(tr, push_start: float, tol: float = RECOVERY_TOL, n_ref: int = 6) -
     L0, T0 = before[-n_ref:, 3].mean(), before[-n_ref:, 2].mean()
     dev_L = after[:, 3] / L0 - 1.0
     dev_T = after[:, 2] / T0 - 1.0
-    out["max_step_deviation"] = float(np.abs(dev_L).max())
-    out["steps_after"] = [float(v) for v in after[:, 3] / L0]
+    out.max_step_deviation = float(np.abs(dev_L).max())
+    out.steps_after = [float(v) for v in after[:, 3] / L0]
     if tr.status != "ok":
         return out
     ok = (np.abs(dev_L) <= tol) & (np.abs(dev_T) <= tol)
@@ -38,9 +52,9 @@ def recovery(tr, push_start: float, tol: float = RECOVERY_TOL, n_ref: int = 6) -
         k -= 1
     if k >= len(ok) - 2:
         return out
-    out["recovered"] = True
-    out["steps_to_recover"] = int(k)
+    out.recovered = True
+    out.steps_to_recover = int(k)
     t_back = after[k - 1, 0] if k > 0 else push_start
-    out["recovery_time"] = float(t_back - push_start)
+    out.recovery_time = float(t_back - push_start)
     return out
 

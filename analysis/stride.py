@@ -14,14 +14,15 @@ et al., J Appl Physiol 1996; 80:1448), a CV of 1–3 %.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from . import gait
+from .summaries import Block, figure
 
 DFA_MIN_BOX = 4
 DFA_MIN_SERIES = 64  # fewer intervals give α from too few boxes of the largest sizes
-SUMMARY_KEYS = ("n_strides", "stride_time_mean", "stride_time_sd", "stride_time_cv", "dfa_alpha")
 
 
 def stride_intervals(tr, foot: int = 0, t_from: float = 0.0, t_to: float = math.inf) -> np.ndarray:
@@ -59,17 +60,23 @@ def dfa(x, scales=None) -> tuple[float, np.ndarray, np.ndarray]:
     return alpha, scales, F
 
 
-def stride_dynamics(tr, t_from: float = 0.0, t_to: float = math.inf, foot: int = 0) -> dict:
-    """The ``stride_dynamics`` block: number of strides, mean, SD and CV of the stride time,
-    and DFA α (None below DFA_MIN_SERIES strides)."""
+@dataclass
+class StrideDynamics(Block):
+    """Stride-to-stride variability as human gait studies report it (``stride_dynamics``)."""
+    n_strides: int = figure("stride intervals in the window", row=False, default=0)
+    stride_time_mean: float | None = figure("mean stride time", "s", row=False)
+    stride_time_sd: float | None = figure("standard deviation of the stride time", "s", row=False)
+    stride_time_cv: float | None = figure("coefficient of variation of the stride time (SD / mean)")
+    dfa_alpha: float | None = figure(f"detrended fluctuation exponent α of the stride times (from "
+                                     f"{DFA_MIN_SERIES} strides)")
+
+
+def stride_dynamics(tr, t_from: float = 0.0, t_to: float = math.inf, foot: int = 0) -> StrideDynamics:
+    """Number of strides, mean, SD and CV of the stride time, and DFA α (None below
+    DFA_MIN_SERIES strides)."""
     x = stride_intervals(tr, foot, t_from, t_to)
     if len(x) < 2:
-        return {k: (len(x) if k == "n_strides" else None) for k in SUMMARY_KEYS}
+        return StrideDynamics(n_strides=len(x))
     mean, sd = float(x.mean()), float(x.std(ddof=1))
-    return {
-        "n_strides": int(len(x)),
-        "stride_time_mean": mean,
-        "stride_time_sd": sd,
-        "stride_time_cv": sd / mean,
-        "dfa_alpha": dfa(x)[0] if len(x) >= DFA_MIN_SERIES else None,
-    }
+    return StrideDynamics(n_strides=int(len(x)), stride_time_mean=mean, stride_time_sd=sd, stride_time_cv=sd / mean,
+                          dfa_alpha=dfa(x)[0] if len(x) >= DFA_MIN_SERIES else None)

@@ -10,10 +10,12 @@ surrounding right touchdowns t_k <= t < t_{k+1}, φ = 360°·(t − t_k)/(t_{k+1
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from . import gait, locking
+from .summaries import Block, figure
 
 LOCK_PLV = 0.95
 LOCK_PERIOD_RATIO = 0.005
@@ -86,8 +88,43 @@ def _hip_x_common(tr_a, tr_b):
     return tr_a.t[:n], tr_b.q[:n, 0] - tr_a.q[:n, 0]
 
 
-def pair_sync(tr_a, tr_b, t_from=None, t_to=None) -> dict:
-    """The ``sync`` block of summary.json for walkers a and b over [t_from, t_to] (default:
+@dataclass
+class StepSync(Block):
+    """Synchronization as human side-by-side studies count it, step by step (``human_sync``)."""
+    n_steps: int = figure("b's steps in the window", row=False, default=0)
+    percent_synchronized: float | None = figure("share of b's steps inside locked bouts", "%")
+    mean_bout_steps: float | None = figure("mean length of the locked bouts", "steps")
+    longest_bout_steps: int | None = figure("longest locked bout", "steps")
+    n_bouts: int | None = figure("number of locked bouts")
+    in_phase_share: float | None = figure("share of locked steps in in-phase bouts (same foot together)")
+    anti_phase_share: float | None = figure("share of locked steps in anti-phase bouts (opposite feet together)")
+
+
+@dataclass
+class PairSync(Block):
+    """Two walkers' synchrony over the analysis window (``pair_sync``): a's strides against b's."""
+    locked: bool = figure(f"a 1:1 phase lock at any phase: PLV ≥ {LOCK_PLV}, period ratio within "
+                          f"{LOCK_PERIOD_RATIO:.1%} of 1, drift ≤ {LOCK_DRIFT}°/stride", table=True, default=False)
+    in_step: bool = figure(f"in step side by side: locked, within ±{IN_STEP_PHASE:g}° of in-phase, late |Δx| "
+                           f"≤ {ABREAST_DX} m", table=True, default=False)
+    plv: float | None = figure("phase-locking value of b's right touchdowns in a's strides (0–1)", table=True)
+    relative_phase_deg: float | None = figure("circular mean relative phase (0 in-phase, 180 anti-phase)", "°",
+                                              table=True)
+    period_ratio: float | None = figure("b's mean stride period over a's", table=True)
+    dx_max_late: float | None = figure("largest |Δx| of the hips in the window", "m", table=True)
+    dx_final: float | None = figure("Δx of the hips (b − a) at the end", "m", row=False, table=True)
+    phase_spread_deg: float | None = figure("circular standard deviation of the relative phase", "°", row=False)
+    phase_drift_deg_per_stride: float | None = figure("slope of the unwrapped relative phase", "°/stride", row=False)
+    in_phase_fraction: float | None = figure("share of strides within 30° of in-phase", row=False)
+    anti_phase_fraction: float | None = figure("share of strides within 30° of anti-phase", row=False)
+    longest_locked_bout: int = figure("longest run of strides within 20° of the mean phase", "strides", row=False,
+                                      default=0)
+    n_phases: int = figure("relative phases measured in the window", row=False, default=0)
+    steps: StepSync | None = figure("the pair's synchrony as human studies count it", row=False)
+
+
+def pair_sync(tr_a, tr_b, t_from=None, t_to=None) -> PairSync:
+    """Walkers a and b's synchrony over [t_from, t_to] (default:
     the second half). ``locked`` (a 1:1 phase lock at any phase): phase-locking value ≥ 0.95,
     stride-period ratio within 0.5% of 1 and relative phase drifting by at most 0.5° per stride.
     ``in_step`` (walking in step side by side, the paper's criterion): locked, the relative
@@ -108,21 +145,12 @@ def pair_sync(tr_a, tr_b, t_from=None, t_to=None) -> dict:
     bouts = locked_bouts(phases[sel])
     dx_late = float(np.abs(dx[late]).max()) if late.any() else math.nan
     in_step = bool(locked and abs(mean) <= IN_STEP_PHASE and dx_late <= ABREAST_DX)
-    return {
-        "dx_final": float(dx[-1]) if len(dx) else math.nan,
-        "dx_max_late": dx_late,
-        "period_ratio": ratio,
-        "relative_phase_deg": mean,
-        "phase_spread_deg": std,
-        "plv": plv,
-        "phase_drift_deg_per_stride": drift,
-        "in_phase_fraction": fraction_near(phases[sel], 0.0),
-        "anti_phase_fraction": fraction_near(phases[sel], 180.0),
-        "longest_locked_bout": int(max(bouts)) if bouts else 0,
-        "n_phases": int(sel.sum()),
-        "locked": locked,
-        "in_step": in_step,
-    }
+    return PairSync(
+        dx_final=float(dx[-1]) if len(dx) else math.nan, dx_max_late=dx_late, period_ratio=ratio,
+        relative_phase_deg=mean, phase_spread_deg=std, plv=plv, phase_drift_deg_per_stride=drift,
+        in_phase_fraction=fraction_near(phases[sel], 0.0), anti_phase_fraction=fraction_near(phases[sel], 180.0),
+        longest_locked_bout=int(max(bouts)) if bouts else 0, n_phases=int(sel.sum()), locked=locked,
+        in_step=in_step)
 
 
 # --- synchronization as human studies measure it ----------------------------------------------
@@ -177,8 +205,8 @@ def stride_relative_phase_of_steps(tr_a, tr_b, times):
 
 
 def human_sync(tr_a, tr_b, t_from: float, t_to: float, band_deg: float = HUMAN_BAND_DEG,
-               min_bout: int = HUMAN_MIN_BOUT) -> dict:
-    """The ``sync_steps`` block: percentage of b's steps in [t_from, t_to] inside locked bouts,
+               min_bout: int = HUMAN_MIN_BOUT) -> StepSync:
+    """The percentage of b's steps in [t_from, t_to] inside locked bouts,
     the bouts' mean and longest lengths (steps), how many there are, and the share of locked steps
     in in-phase and in anti-phase bouts."""
     times, psi = step_relative_phase(tr_a, tr_b)
@@ -196,15 +224,12 @@ def human_sync(tr_a, tr_b, t_from: float, t_to: float, band_deg: float = HUMAN_B
             anti_phase += n
     lengths = [n for _, n in found]
     n_steps = len(psi)
-    return {
-        "n_steps": int(n_steps),
-        "percent_synchronized": 100.0 * locked / n_steps if n_steps else math.nan,
-        "mean_bout_steps": float(np.mean(lengths)) if lengths else 0.0,
-        "longest_bout_steps": int(max(lengths)) if lengths else 0,
-        "n_bouts": len(lengths),
-        "in_phase_share": in_phase / locked if locked else math.nan,
-        "anti_phase_share": anti_phase / locked if locked else math.nan,
-    }
+    return StepSync(
+        n_steps=int(n_steps), percent_synchronized=100.0 * locked / n_steps if n_steps else math.nan,
+        mean_bout_steps=float(np.mean(lengths)) if lengths else 0.0,
+        longest_bout_steps=int(max(lengths)) if lengths else 0, n_bouts=len(lengths),
+        in_phase_share=in_phase / locked if locked else math.nan,
+        anti_phase_share=anti_phase / locked if locked else math.nan)
 
 
 def locked_steps_mask(tr_a, tr_b, band_deg: float = HUMAN_BAND_DEG, min_bout: int = HUMAN_MIN_BOUT):

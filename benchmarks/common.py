@@ -63,5 +63,5 @@ def episode_verdict(task_name: str, runs) -> dict:
         block = {agent: floor_sync.walker_floor_sync(tr, 0.5 * t_end, t_end, frequency=motion.frequency,
                                                      phase=motion.phase) for agent, tr in runs}
     fell = a.status != "ok" or b.status != "ok"
-    return {"success": tasks.success(task_name, block, fell), "fell": fell, "phase": abs(s["relative_phase_deg"]),
+    return {"success": tasks.success(task_name, block, fell), "fell": fell, "phase": abs(s.relative_phase_deg),
             "sync": s, "block": block}

@@ -85,16 +85,16 @@ def platform_run(amplitude, frequency, duration=T_RUN, t_from=T_FROM):
     steps = af.walker_floor_sync(tr, t_from, duration, frequency=frequency, events="steps")
     strides = af.walker_floor_sync(tr, t_from, duration, frequency=frequency, events="strides")
     row.update(step_ratio=step_ratio, stride_ratio=stride_ratio,
-               steps=steps, strides=strides,
+               steps=steps.to_json(), strides=strides.to_json(),
                stride_length=float(sr[:, 2].mean()), stride_period=float(sr[:, 1].mean()),
                speed=float(sr[:, 4].mean()), clearance=_clearance(tr, system.floor_record, fl, t_from))
     # 1:1 with steps near the step frequency, 1:1 with strides near the stride frequency
     ev, ratio = (steps, step_ratio) if step_ratio < 1.5 else (strides, stride_ratio)
     row["lock"] = "1:1 steps" if step_ratio < 1.5 else "1:1 strides (1:2 steps)"
-    row["locked"] = bool(abs(ratio - 1.0) < LOCK_RATIO_TOL and ev["plv"] >= 0.9)
-    row["plv"] = ev["plv"]
-    row["locked_fraction"] = ev["locked_fraction"]
-    row["longest_locked_bout"] = ev["longest_locked_bout"]
+    row["locked"] = bool(abs(ratio - 1.0) < LOCK_RATIO_TOL and ev.plv >= 0.9)
+    row["plv"] = ev.plv
+    row["locked_fraction"] = ev.locked_fraction
+    row["longest_locked_bout"] = ev.longest_locked_bout
     return row
 
 
@@ -232,8 +232,8 @@ def crowd_run(n, zeta, coupled, f_deck, seed=1, duration=CROWD_T, t_from=CROWD_F
     order = af.crowd_order([w.trajectory for w in ok], t_from, duration) if ok else {}
     return {"n": n, "zeta": zeta, "coupled": coupled, "seed": seed, "deck_mass": deck_mass, "fell": n - len(ok),
             **resp, **order,
-            "floor_plv_mean": float(np.mean([s["plv"] for s in fl_sync])) if fl_sync else math.nan,
-            "floor_locked_fraction_mean": float(np.mean([s["locked_fraction"] for s in fl_sync])) if fl_sync else math.nan,
+            "floor_plv_mean": float(np.mean([s.plv for s in fl_sync])) if fl_sync else math.nan,
+            "floor_locked_fraction_mean": float(np.mean([s.locked_fraction for s in fl_sync])) if fl_sync else math.nan,
             "wall_s": wall}
 
 

@@ -64,7 +64,7 @@ def run(n: int, seed: int, noisy: bool) -> dict:
     return {"n": n, "seed": seed, "noise": noisy, "fell": n - len(ok), "wall_s": wall,
             "rms_acceleration_20_40": early["rms_acceleration"], "rms_acceleration": late["rms_acceleration"],
             **{k: order.get(k) for k in ("stride_order", "step_order")},
-            "floor_plv_mean": float(np.mean([s["plv"] for s in sync])) if sync else math.nan}
+            "floor_plv_mean": float(np.mean([s.plv for s in sync])) if sync else math.nan}
 
 
 def main(argv=None):

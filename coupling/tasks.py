@@ -80,21 +80,20 @@ def trunk_pushes(rng: np.random.Generator, n_walkers: int, seconds: float) -> li
     return out
 
 
-def in_step(s: dict) -> bool:
+def in_step(s) -> bool:
     """``pair_sync``'s in-step verdict: locked 1:1, within 30 deg of in-phase, late |dx| <= 0.2 m."""
-    return s["in_step"]
+    return s.in_step
 
 
 def floor_locked(s: dict) -> bool:
     """Both walkers' steps locked 1:1 with the floor (``analysis.floor.locking``: PLV >= 0.9 and
     locked fraction >= 0.9, at any phase)."""
-    return bool(len(s) == 2 and all(b["locked"] for b in s.values()))
+    return bool(len(s) == 2 and all(b.locked for b in s.values()))
 
 
-def anti_phase_abreast(s: dict) -> bool:
+def anti_phase_abreast(s) -> bool:
     """Locked 1:1 within 30 deg of anti-phase (the in-step band around 180 deg), late |dx| <= 0.2 m."""
-    return bool(s["locked"] and abs(abs(s["relative_phase_deg"]) - 180.0) <= PHASE_BAND
-                and s["dx_max_late"] <= ABREAST_DX)
+    return bool(s.locked and abs(abs(s.relative_phase_deg) - 180.0) <= PHASE_BAND and s.dx_max_late <= ABREAST_DX)
 
 
 # the weights the sync tasks share: stay abreast, in phase, upright, with little effort; no speed term
@@ -169,7 +168,7 @@ def vector_env(task: str, num_pairs: int = 1, threads: bool = False, **overrides
     return PairsVectorEnv(num_pairs, threads, **options(task, **overrides))
 
 
-def success(name: str, sync_block: dict, fell: bool = False) -> bool:
+def success(name: str, sync_block, fell: bool = False) -> bool:
     """The verdict on an episode of task ``name`` from ``analysis.sync.pair_sync``'s block of
     its two walkers over the episode's second half (a floor task: {agent:
     ``analysis.floor.walker_floor_sync``'s block}, module docstring); an episode cut short by a
@@ -177,10 +176,10 @@ def success(name: str, sync_block: dict, fell: bool = False) -> bool:
     t = task(name)
     if t.judged_on == "floor":
         if not (isinstance(sync_block, dict) and sync_block
-                and all(isinstance(b, dict) and "locked" in b for b in sync_block.values())):
+                and all(hasattr(b, "locked") and hasattr(b, "locked_fraction") for b in sync_block.values())):
             raise ParameterError(f"task {name!r} is judged on {{agent: analysis.floor.walker_floor_sync's block}}, "
                                  f"got {sync_block!r}")
-    elif not isinstance(sync_block, dict) or "locked" not in sync_block:
+    elif not (hasattr(sync_block, "locked") and hasattr(sync_block, "in_step")):
         raise ParameterError(f"success takes analysis.sync.pair_sync's block, got {sync_block!r}")
     return bool(not fell and t.success(sync_block))
 

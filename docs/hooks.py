@@ -254,6 +254,48 @@ def _outputs() -> str:
     return "\n".join(lines)
 
 
+def _summary_blocks() -> str:
+    """summary.json field by field: one table per block (``analysis.summaries``), the run's first,
+    each nested block after the first that holds it."""
+    import dataclasses
+    import typing
+
+    from entrain.analysis.summaries import BLOCK, MAPPING, Block
+    from entrain.scenarios.summary import RunSummary
+
+    def inner(tp):
+        """The block a field holds (itself, a mapping's values), or None."""
+        args = [a for a in typing.get_args(tp) if a is not type(None)]
+        tp = args[0] if typing.get_origin(tp) is not dict and len(args) == 1 else tp
+        tp = typing.get_args(tp)[-1] if typing.get_origin(tp) is dict else tp
+        for t in (tp, *typing.get_args(tp)):
+            if isinstance(t, type) and issubclass(t, Block):
+                return t
+        return None
+
+    order, i = [RunSummary], 0
+    while i < len(order):
+        for t in typing.get_type_hints(order[i]).values():
+            b = inner(t)
+            if b is not None and b not in order:
+                order.append(b)
+        i += 1
+    out = []
+    for b in order:
+        hints = typing.get_type_hints(b)
+        out += [f"**`{b.__name__}`**: {_cell(_doc(b))}", "", "| key | kind | unit | in sweep rows | what it is |",
+                "|---|---|---|---|---|"]
+        for f in dataclasses.fields(b):
+            kind = b.field_kind(f.name)
+            nested = inner(hints[f.name])
+            if nested is not None:
+                kind = f"`{nested.__name__}`" + (" per name" if kind == MAPPING else "")
+            row = "yes" if f.metadata.get("row") and kind not in (BLOCK, MAPPING) and nested is None else ""
+            out.append(f"| {_key(f.name)} | {kind} | {_cell(b.field_unit(f.name))} | {row} | {_cell(b.field_doc(f.name))} |")
+        out.append("")
+    return "\n".join(out)
+
+
 def _doc(obj) -> str:
     return " ".join((obj.__doc__ or "").split())
 
@@ -350,7 +392,7 @@ def _generate(what: str) -> str:
     return {"parameters": _parameters, "outputs": _outputs, "observations": _observations, "actions": _actions, "rewards": _rewards,
             "env_options": _env_options, "tasks": _tasks, "terrains": _terrains, "coupling_rules": _coupling_rules,
             "output_classes": _output_classes, "sweep_figures": _sweep_figures, "integrators": _integrators,
-            "modules": _modules,
+            "modules": _modules, "summary": _summary_blocks,
             "examples": _examples, "cli": _cli}[what]()
 
 

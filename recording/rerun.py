@@ -39,7 +39,6 @@ Entity layout (metres, seconds, radians unless named otherwise; heights are up-p
 from __future__ import annotations
 
 import datetime
-import json
 import math
 import os
 import uuid
@@ -443,12 +442,12 @@ class RunRecording:
 
     # --- the end -------------------------------------------------------------------------------
     def finish(self, runs, coupling_signals: dict | None = None, *, relative_phase: dict | None = None,
-               stride_periods: dict | None = None, summary: dict | None = None, floor: dict | None = None,
+               stride_periods: dict | None = None, summary: str | None = None, floor: dict | None = None,
                synchronized_steps: dict | None = None) -> None:
         """Log what is left, the derived series and the summary; store the layout fitted to the
         data; close the sinks and move the file into place. relative_phase: {(a, b): (times,
         degrees)}; stride_periods: {walker: (start times, periods)}; both from the analysis
-        layer. floor: the keyword arguments of ``floor_rerun.log_floor`` but the stream and
+        layer; summary: the summary as a Markdown document. floor: the keyword arguments of ``floor_rerun.log_floor`` but the stream and
         the lanes (floor, floor_record, terrain, x_from, x_to, floor_phases)."""
         rec = self.rec
         self.update(runs)
@@ -511,8 +510,7 @@ class RunRecording:
                                                  level="WARN"))
                 rec.reset_time()
         if summary is not None:
-            rec.log("docs/summary", rr.TextDocument(summary_markdown(self.name, summary, self.recording_id),
-                                                    media_type="text/markdown"), static=True)
+            rec.log("docs/summary", rr.TextDocument(summary, media_type="text/markdown"), static=True)
         bp = self._blueprint({k: v for k, v in ranges.items() if v is not None})
         if self._attached:  # live viewers: the fitted layout replaces the first one
             rr.send_blueprint(bp, make_active=True, make_default=True, recording=rec)
@@ -535,31 +533,6 @@ class RunRecording:
         self.rec.disconnect()
         if self._tmp is not None and self._tmp.exists():
             os.replace(self._tmp, self.path)
-
-
-def _fmt(v):
-    if isinstance(v, float):
-        return "–" if not math.isfinite(v) else f"{v:.4g}"
-    return "–" if v is None else str(v)
-
-
-def summary_markdown(name: str, summary: dict, recording_id: str = "") -> str:
-    """summary.json as a document: a table per walker and per pair, then the JSON itself."""
-    lines = [f"# {name}", "", f"recording id `{recording_id}`" if recording_id else "", ""]
-    walkers = summary.get("walkers", {})
-    keys = ("status", "speed", "stride_length", "stride_period", "duty_factor", "gait", "n_strides")
-    if walkers:
-        lines += ["| walker | " + " | ".join(keys) + " |", "|" + "---|" * (len(keys) + 1)]
-        lines += [f"| {w} | " + " | ".join(_fmt(s.get(k)) for k in keys) + " |" for w, s in walkers.items()]
-        lines += ["", "speed m/s, stride length m, stride period s (over the analysis window)", ""]
-    pairs = summary.get("sync", {})
-    pkeys = ("locked", "relative_phase_deg", "plv", "period_ratio", "dx_max_late", "dx_final")
-    if pairs:
-        lines += ["| pair | " + " | ".join(pkeys) + " |", "|" + "---|" * (len(pkeys) + 1)]
-        lines += [f"| {p} | " + " | ".join(_fmt(s.get(k)) for k in pkeys) + " |" for p, s in pairs.items()]
-        lines += ["", "relative phase in degrees, Δx in metres", ""]
-    lines += ["```json", json.dumps(summary, indent=2, default=str), "```"]
-    return "\n".join(lines)
 
 
 def write_recording(path: Path, name: str, runs, terrain, coupling_signals: dict | None = None, **derived) -> str:

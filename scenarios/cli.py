@@ -11,8 +11,15 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import signal
 import sys
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # the summary's types, for the annotations only (the CLI starts without numpy)
+    from entrain.analysis.sync import PairSync
+
+    from .summary import RunSummary
 
 EXIT_BAD_INPUT = 2
 EXIT_FAILED = 1
@@ -71,18 +78,18 @@ def _walk(args) -> int:
     tr = walker.run(args.duration, progress=None if args.json else Progress("walk", min_total=20))
     s = gait.summary(tr)
     if args.json:
-        print(json.dumps({"walker": walker.name, **s}))
+        print(json.dumps({"walker": walker.name, **s.to_json()}))
         return 0
     print(f"u0 = {args.u0}, dt = {args.dt} s, {args.duration} s, {args.lead} leg in front")
-    print(f"status: {s['status']}" + (f" — {tr.reason}" if tr.reason else ""))
-    if s["n_strides"]:
-        print(f"gait: {s['gait']}   (figures over the second half: {s['n_strides']} strides)")
-        print(f"  speed          {s['speed']:.3f} m/s")
-        print(f"  stride length  {s['stride_length']:.3f} m")
-        print(f"  stride period  {s['stride_period']:.3f} s")
-        print(f"  duty factor    {s['duty_factor']:.3f}")
-        print(f"  double support {100 * s['double_support']:.1f} % of the stride")
-        print(f"  flight         {100 * s['flight']:.1f} % of the stride")
+    print(f"status: {s.status}" + (f" — {tr.reason}" if tr.reason else ""))
+    if s.n_strides:
+        print(f"gait: {s.gait}   (figures over the second half: {s.n_strides} strides)")
+        print(f"  speed          {s.speed:.3f} m/s")
+        print(f"  stride length  {s.stride_length:.3f} m")
+        print(f"  stride period  {s.stride_period:.3f} s")
+        print(f"  duty factor    {s.duty_factor:.3f}")
+        print(f"  double support {100 * s.double_support:.1f} % of the stride")
+        print(f"  flight         {100 * s.flight:.1f} % of the stride")
     else:
         print("no complete stride in the second half of the run")
     return 0
@@ -369,7 +376,7 @@ def _run_one(scn, out, args, live) -> int:
         return EXIT_FAILED
     for line in about_run(scn, summary):
         print(line)
-    print(f"outputs in {out}/: " + ", ".join(summary["files"].values()) + ", summary.json")
+    print(f"outputs in {out}/: " + ", ".join(summary.files.values()) + ", summary.json")
     if live is not None and live.serving:
         print(f"the web viewer stays up at {live.web_url} — Ctrl-C to stop it", file=sys.stderr)
         live.wait()
@@ -377,71 +384,70 @@ def _run_one(scn, out, args, live) -> int:
 
 
 def _f(v, fmt: str, none: str = "n/a") -> str:
-    return none if v is None else format(v, fmt)
+    return none if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, fmt)
 
 
-def _pair_line(pair: str, s: dict) -> str:
-    """One pair's synchrony verdict from its ``sync`` block."""
+def _pair_line(pair: str, s: PairSync) -> str:
+    """One pair's synchrony verdict."""
     a, _, b = pair.partition("~")
-    if not s.get("n_phases"):
+    if not s.n_phases:
         return f"{a}–{b}: no relative phase in the analysis window (no strides of both there)"
-    verdict = ("locked, in step" if s.get("in_step") else "locked, not in step" if s.get("locked")
-               else "not locked")
-    steps = s.get("steps") or {}
-    n_bouts = steps.get("n_bouts") or 0
-    counted = (f"; steps synchronized {_f(steps.get('percent_synchronized'), '.0f')}% in "
-               f"{n_bouts} bout{'' if n_bouts == 1 else 's'} of {_f(steps.get('mean_bout_steps'), '.1f')} steps"
-               if steps.get("n_steps") else "")
-    return (f"{a}–{b}: {verdict} — relative phase {_f(s.get('relative_phase_deg'), '+.0f')}° "
-            f"(spread {_f(s.get('phase_spread_deg'), '.0f')}°, PLV {_f(s.get('plv'), '.2f')}), "
-            f"period ratio {_f(s.get('period_ratio'), '.3f')}, late |Δx| up to {_f(s.get('dx_max_late'), '.2f')} m"
+    verdict = "locked, in step" if s.in_step else "locked, not in step" if s.locked else "not locked"
+    steps = s.steps
+    n_bouts = (steps.n_bouts if steps else 0) or 0
+    counted = (f"; steps synchronized {_f(steps.percent_synchronized, '.0f')}% in "
+               f"{n_bouts} bout{'' if n_bouts == 1 else 's'} of {_f(steps.mean_bout_steps, '.1f')} steps"
+               if steps and steps.n_steps else "")
+    return (f"{a}–{b}: {verdict} — relative phase {_f(s.relative_phase_deg, '+.0f')}° "
+            f"(spread {_f(s.phase_spread_deg, '.0f')}°, PLV {_f(s.plv, '.2f')}), "
+            f"period ratio {_f(s.period_ratio, '.3f')}, late |Δx| up to {_f(s.dx_max_late, '.2f')} m"
             + counted)
 
 
 MAX_PAIR_LINES = 6  # more pairs than this: the neighbours in the list, and a count of all
 
 
-def about_run(scn, summary: dict) -> list[str]:
-    """What a run's end says, from summary.json's blocks: each walker's gait, a push's
+def about_run(scn, summary: RunSummary) -> list[str]:
+    """What a run's end says, from its summary's blocks: each walker's gait, a push's
     recovery, the pairs' synchrony (locked / in step, phase, late |Δx|) and the floor's
     response — what the scenario is about, not only per-walker gait."""
     lines = []
-    for name, s in summary["walkers"].items():
-        figs = (f"speed {s['speed']:.3f} m/s, stride {s['stride_length']:.3f} m / {s['stride_period']:.3f} s, "
-                f"{s['gait']}" if s.get("n_strides") else "no complete stride")
-        lines.append(f"{name}: {s['status']}" + (f" ({s['reason']})" if s.get("reason") else "") + f" — {figs}")
-        r = s.get("recovery")
+    for name, s in summary.walkers.items():
+        figs = (f"speed {s.speed:.3f} m/s, stride {s.stride_length:.3f} m / {s.stride_period:.3f} s, {s.gait}"
+                if s.n_strides else "no complete stride")
+        lines.append(f"{name}: {s.status}" + (f" ({s.reason})" if s.reason else "") + f" — {figs}")
+        r = s.recovery
         if r is not None:
             push = min(p.start for p in scn.perturbations if p.walker == name)
-            dev = _f(None if r.get("max_step_deviation") is None else 100 * r["max_step_deviation"], ".0f")
-            if r.get("recovered"):
-                lines.append(f"  push at {push:g} s: recovered after {r['steps_to_recover']} step(s), "
-                             f"{_f(r.get('recovery_time'), '.2f')} s (every later step within 5% of the steady "
+            dev = _f(None if r.max_step_deviation is None else 100 * r.max_step_deviation, ".0f")
+            if r.recovered:
+                lines.append(f"  push at {push:g} s: recovered after {r.steps_to_recover} step(s), "
+                             f"{_f(r.recovery_time, '.2f')} s (every later step within 5% of the steady "
                              f"one); the largest step change {dev}%")
             else:
                 lines.append(f"  push at {push:g} s: not recovered by the end (the largest step change {dev}%)")
-    sync = summary.get("sync") or {}
+    sync = summary.sync or {}
     if sync:
-        names = list(summary["walkers"])
+        names = list(summary.walkers)
         shown = list(sync) if len(sync) <= MAX_PAIR_LINES else [
             f"{a}~{b}" for a, b in zip(names[:-1], names[1:]) if f"{a}~{b}" in sync]
         coupled = f", coupled from {scn.coupling.start:g} s" if scn.coupling is not None else ", uncoupled"
         lines.append(f"synchrony over the analysis window{coupled}:")
         lines += ["  " + _pair_line(k, sync[k]) for k in shown]
         if len(shown) < len(sync):
-            n_locked = sum(bool(s.get("locked")) for s in sync.values())
-            n_step = sum(bool(s.get("in_step")) for s in sync.values())
+            n_locked = sum(s.locked for s in sync.values())
+            n_step = sum(s.in_step for s in sync.values())
             lines.append(f"  all {len(sync)} pairs: {n_locked} locked, {n_step} in step")
-    fl = summary.get("floor")
-    if fl:
-        r = fl.get("response") or {}
-        at = f", at x = {fl['point_x']:.1f} m" if fl.get("point_x") is not None else ""
-        lines.append(f"floor ({fl.get('kind')}{at}): displacement "
+    fl = summary.floor
+    if fl is not None:
+        r = fl.response
+        at = f", at x = {fl.point_x:.1f} m" if fl.point_x is not None else ""
+        lines.append(f"floor ({fl.kind}{at}): displacement "
                      f"rms {_f(_mm(r.get('rms_displacement')), '.1f')} mm, peak {_f(_mm(r.get('peak_displacement')), '.1f')} mm; "
                      f"acceleration rms {_f(r.get('rms_acceleration'), '.3f')} m/s², "
                      f"peak {_f(r.get('peak_acceleration'), '.3f')} m/s²")
-        locked = [n for n, w in (fl.get("walkers") or {}).items() if w and (w.get("steps") or {}).get("locked")]
-        crowd = fl.get("crowd") or {}
+        locked = [n for n, w in fl.walkers.items() if w is not None and w.steps is not None and w.steps.locked]
+        crowd = fl.crowd or {}
         lines.append(f"  walkers whose steps lock 1:1 to the floor: {', '.join(locked) if locked else 'none'}"
                      + (f"; crowd order (stride) {_f(crowd.get('stride_order'), '.2f')}" if crowd else ""))
     return lines

@@ -171,13 +171,13 @@ def run_continuation(sw, out_dir: Path, digest: str, progress=None, limit=None, 
                 s = gait.summary(walker.trajectory, t0 + 0.5 * hold, t0 + hold)
                 st = gait.strides(walker.trajectory, 0)
                 st = st[(st[:, 0] >= t0 + 0.5 * hold) & (st[:, 0] + st[:, 1] <= t0 + hold)]
-                row = {pname: value, "direction": direction, **{k: s[k] for k in GAIT_KEYS},
+                row = {pname: value, "direction": direction, **{k: getattr(s, k) for k in GAIT_KEYS},
                        "period": recurrence_period(st[:, 2]) if len(st) >= 4 else None,
                        "stride_lengths": [float(v) for v in st[:, 2]], "restarted_from": restarted_from}
                 if len(names) > 1:
                     pair = sync.pair_sync(system.walkers[0].trajectory, system.walkers[1].trajectory,
                                           t0 + 0.5 * hold, t0 + hold)
-                    row.update({f"sync.{k}": pair[k] for k in SYNC_KEYS})
+                    row.update({f"sync.{k}": getattr(pair, k) for k in SYNC_KEYS})
                 state["last"] = system.snapshot()
                 if all(w.running for w in system.walkers):
                     state["goods"] = state["goods"][-(MAX_FALLS - 1):] + [state["last"]]

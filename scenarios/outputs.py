@@ -7,7 +7,7 @@ file written under ``files``). Each file is written atomically.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +16,7 @@ from entrain.analysis import figures, gait, sync
 from entrain.recording.files import atomic_write_csv
 
 from .spec import Scenario
+from .summary import RunSummary
 
 
 @dataclass
@@ -24,7 +25,7 @@ class Run:
     coupled system (its coupling signals) and the floor."""
 
     scn: Scenario
-    summary: dict
+    summary: RunSummary
     runs: list
     system: object
     terrain: object
@@ -105,7 +106,7 @@ def _floor_phases(run: Run) -> dict:
     freq = motion.frequency_hint() if motion is not None else None
     phases = {}
     for name, tr in run.runs:
-        if run.summary["floor"]["walkers"].get(name) is None:
+        if run.summary.floor.walkers.get(name) is None:
             continue
         te = fa.step_times(tr)
         theta = fa.floor_phase_at(te, frequency=freq, phase=motion.phase if freq else 0.0, t=t, z=d) \
@@ -141,7 +142,8 @@ class RerunRecording:
                        relative_phase={(a, b): sync.relative_phase(trs[a], trs[b])
                                        for a, b in neighbour_pairs(list(trs))},
                        stride_periods={w: tuple(gait.strides(tr, 0)[:, :2].T) for w, tr in run.runs},
-                       summary={**run.summary, "files": {**run.summary["files"], **files}}, floor=floor,
+                       summary=replace(run.summary, files={**run.summary.files, **files}).markdown(
+                           run.scn.name, rec.recording_id), floor=floor,
                        synchronized_steps=_synchronized_steps(trs) if any(tr.params.noise.on for tr in trs.values())
                        else None)
         finally:
@@ -163,7 +165,7 @@ class FloorFigure:
         x = fa.floor_point(fl)
         t, d, a = fa.point_motion(fl, run.system.floor_record, x)
         figures.floor_plot(t, d, a, _floor_phases(run), [name for name, _ in run.runs], folder / "floor.png",
-                           title=f"{run.scn.name}: the {run.summary['floor']['kind']}"
+                           title=f"{run.scn.name}: the {run.summary.floor.kind}"
                            + (f" at x = {x:.1f} m" if x is not None else ""))
         return {"floor": "floor.png"}
 
@@ -198,8 +200,9 @@ class Figures:
             files[f"limit_cycle_{name}"] = f.name
             f = figures.convergence(name, tr, folder / f"steps_{name}.png")
             files[f"steps_{name}"] = f.name
-            obs = run.summary["walkers"][name].get("dynamics", {}).get("stride_observables")
-            if obs and len(obs) > 2:
+            dyn = run.summary.walkers[name].dynamics
+            obs = dyn.stride_observables if dyn is not None else []
+            if len(obs) > 2:
                 f = figures.return_map(name, np.array(obs), folder / f"return_map_{name}.png", terrain=terrain)
                 files[f"return_map_{name}"] = f.name
         return files

@@ -29,8 +29,12 @@ import yaml
 
 from entrain.recording.files import atomic_copy, atomic_write_json, atomic_write_text, open_append, real_folder
 
+from entrain.analysis.chaos import Dynamics
+from entrain.analysis.perturbation import Recovery
+
 from . import human
 from .results import read_rows
+from .summary import RunSummary, WalkerSummary
 
 EXAMPLES = Path(__file__).resolve().parent / "examples"
 
@@ -158,8 +162,13 @@ class Outputs:
             return [r for r in csv.DictReader(f)
                     if r["walker"] == walker and r["foot"] == foot and float(r["start_time"]) >= t_from]
 
-    def walker(self, name="a") -> dict:
-        return self.summary["walkers"][name]
+    @property
+    def run_summary(self) -> RunSummary:
+        """A run folder's summary.json, typed (``summary.RunSummary``)."""
+        return RunSummary.read(self.folder / "summary.json")
+
+    def walker(self, name="a") -> WalkerSummary:
+        return self.run_summary.walkers[name]
 
     def figure(self, name) -> Path | None:
         p = self.folder / name
@@ -194,9 +203,9 @@ def _walk(o: Outputs) -> Verdict:
     k = len(st)
     while k > 0 and abs(L[k - 1] / L0 - 1) <= 0.03 and abs(T[k - 1] / T0 - 1) <= 0.03:
         k -= 1
-    ok = s["status"] == "ok" and s["gait"] == "walk" and s["double_support"] > 0 and s["flight"] == 0
-    text = (f"walks 30 s: {s['speed']:.3f} m/s, stride {s['stride_length']:.3f} m / {s['stride_period']:.3f} s, "
-            f"duty factor {s['duty_factor']:.3f}, double support {100 * s['double_support']:.1f}% of the stride, "
+    ok = s.status == "ok" and s.gait == "walk" and s.double_support > 0 and s.flight == 0
+    text = (f"walks 30 s: {s.speed:.3f} m/s, stride {s.stride_length:.3f} m / {s.stride_period:.3f} s, "
+            f"duty factor {s.duty_factor:.3f}, double support {100 * s.double_support:.1f}% of the stride, "
             f"no flight; every stride from the {_ordinal(k + 1)} on (both feet in time order) within 3% "
             f"of the steady one")
     return Verdict(text, "agrees" if ok and k <= 6 else "differs", "" if ok else "not a walk",
@@ -216,10 +225,10 @@ def _limit_cycle(o: Outputs) -> Verdict:
 
 
 def _recovery_text(rec, T):
-    if not rec.get("recovered"):
+    if not rec.recovered:
         return "not recovered"
-    return (f"recovered in {rec['steps_to_recover']} steps, {rec['recovery_time']:.2f} s "
-            f"({rec['recovery_time'] / T:.1f} stride periods; every later step within 5% of the steady one)")
+    return (f"recovered in {rec.steps_to_recover} steps, {rec.recovery_time:.2f} s "
+            f"({rec.recovery_time / T:.1f} stride periods; every later step within 5% of the steady one)")
 
 
 def _swing_holding(o: Outputs, t0: float, t1: float, foot="left"):
@@ -234,21 +243,21 @@ def _swing_holding(o: Outputs, t0: float, t1: float, foot="left"):
 
 def _push_swing(o: Outputs) -> Verdict:
     s = o.walker()
-    rec = s.get("recovery", {})
-    ok = s["status"] == "ok" and rec.get("recovered")
-    T = s["stride_period"] or 1.12
-    onset = rec.get("push_onset")
+    rec = s.recovery or Recovery()
+    ok = s.status == "ok" and rec.recovered
+    T = s.stride_period or 1.12
+    onset = rec.push_onset
     swing = _swing_holding(o, onset, onset + 0.2) if onset is not None else None
-    quick = ok and rec["recovery_time"] <= 1.5 * T
+    quick = ok and rec.recovery_time <= 1.5 * T
     where = (f"pushed at {onset:.3f}–{onset + 0.2:.3f} s, inside the left swing ({swing[0]:.3f}–{swing[1]:.3f} s: "
              "the foot off the floor)" if swing else
              f"pushed at {onset:.3f} s, NOT within one left swing" if onset is not None else "never pushed")
-    text = (f"{where}; {s['status']}; largest step change {100 * (rec.get('max_step_deviation') or 0):.0f}%; "
+    text = (f"{where}; {s.status}; largest step change {100 * (rec.max_step_deviation or 0):.0f}%; "
             + _recovery_text(rec, T))
     reason = "" if quick and swing else (
         "the push did not land in the swing" if not swing else
-        f"back within the 5% band on step length and time after {rec['steps_to_recover']} steps "
-        f"({rec['recovery_time'] / T:.1f} stride periods), not the paper's \"about one step cycle\", which is "
+        f"back within the 5% band on step length and time after {rec.steps_to_recover} steps "
+        f"({rec.recovery_time / T:.1f} stride periods), not the paper's \"about one step cycle\", which is "
         "read from stick figures; the kick itself is Fig. 6a's, the left thigh thrown up to 88° from vertical, "
         "nearly horizontal (58° when a clock push at 10.0 s lands in stance; "
         "tests/test_studies.py::test_push_started_by_toe_off_lands_in_the_swing)" if ok else "")
@@ -258,14 +267,14 @@ def _push_swing(o: Outputs) -> Verdict:
 
 def _push_trunk(o: Outputs) -> Verdict:
     s = o.walker()
-    rec = s.get("recovery", {})
-    after = rec.get("steps_after") or []
-    T = s["stride_period"] or 1.12
+    rec = s.recovery or Recovery()
+    after = rec.steps_after or []
+    T = s.stride_period or 1.12
     shape = len(after) >= 3 and after[1] > 1.05 and after[2] < 0.95
-    ok = s["status"] == "ok" and rec.get("recovered")
+    ok = s.status == "ok" and rec.recovered
     steps = ", ".join(f"{v:.2f}" for v in after[:5])
-    text = f"{s['status']}; steps after the push / steady step: {steps}; " + _recovery_text(rec, T)
-    back = ok and rec["recovery_time"] <= 5.0 * T
+    text = f"{s.status}; steps after the push / steady step: {steps}; " + _recovery_text(rec, T)
+    back = ok and rec.recovery_time <= 5.0 * T
     verdict = "agrees" if shape and back else "partly" if ok else "differs"
     reason = "" if shape else "the step lengths after the push do not follow the longer-then-shorter order"
     return Verdict(text, verdict, reason, [("push_trunk", "steps_a.png"), ("push_trunk", "sticks.png")])
@@ -273,8 +282,8 @@ def _push_trunk(o: Outputs) -> Verdict:
 
 def _push_large(o: Outputs) -> Verdict:
     s = o.walker()
-    fell = s["status"] == "fell"
-    return Verdict(f"700 N for 0.2 s on the trunk: {s['status']}" + (f" ({s['reason']})" if s.get("reason") else ""),
+    fell = s.status == "fell"
+    return Verdict(f"700 N for 0.2 s on the trunk: {s.status}" + (f" ({s.reason})" if s.reason else ""),
                    "agrees" if fell else "differs", "", [("push_large", "sticks.png")])
 
 
@@ -340,8 +349,8 @@ def _slopes(o: Outputs, drive: Outputs) -> Verdict:
 
 def _uphill_downhill(o: Outputs) -> Verdict:
     s = o.walker()
-    return Verdict(f"a 5% rise over 10 m and a 5% descent: {s['status']}, {s['speed']:.2f} m/s on the flat after",
-                   "agrees" if s["status"] == "ok" else "differs", "", [("uphill_downhill", "sticks.png")])
+    return Verdict(f"a 5% rise over 10 m and a 5% descent: {s.status}, {s.speed:.2f} m/s on the flat after",
+                   "agrees" if s.status == "ok" else "differs", "", [("uphill_downhill", "sticks.png")])
 
 
 def _spans(values, grid):
@@ -449,15 +458,15 @@ def _hysteresis(o: Outputs) -> Verdict:
 
 def _running(o: Outputs, rest: Outputs) -> Verdict:
     s, r = o.walker(), rest.walker()
-    text = (f"u0 ramped 5.5 → 8.0: {s['gait']}, flight {100 * s['flight']:.0f}% of the stride, {s['speed']:.2f} m/s, "
-            f"stride {s['stride_length']:.2f} m; u0 8.3 from rest: {r['status']}"
-            + (f" ({r['reason']})" if r.get("reason") else ""))
-    runs = s["status"] == "ok" and s["gait"] == "run"
-    return Verdict(text, "agrees" if runs and r["status"] == "ok" else "partly" if runs else "differs",
-                   f"running is held at u0 8.0 ({100 * s['flight']:.0f}% flight), but at the paper's 8.3 it is not: "
-                   f"from rest it falls at {r.get('fall_time') or 0:.1f} s, and ramped up from the walk a left/right "
+    text = (f"u0 ramped 5.5 → 8.0: {s.gait}, flight {100 * s.flight:.0f}% of the stride, {s.speed:.2f} m/s, "
+            f"stride {s.stride_length:.2f} m; u0 8.3 from rest: {r.status}"
+            + (f" ({r.reason})" if r.reason else ""))
+    runs = s.status == "ok" and s.gait == "run"
+    return Verdict(text, "agrees" if runs and r.status == "ok" else "partly" if runs else "differs",
+                   f"running is held at u0 8.0 ({100 * s.flight:.0f}% flight), but at the paper's 8.3 it is not: "
+                   f"from rest it falls at {r.fall_time or 0:.1f} s, and ramped up from the walk a left/right "
                    "alternation of long and short steps grows until the fall (a flip instability of the "
-                   "step-to-step map, docs/studies/u0.md)" if runs and r["status"] != "ok" else "",
+                   "step-to-step map, docs/studies/u0.md)" if runs and r.status != "ok" else "",
                    [("running", "sticks.png"), ("running_8_3", "sticks.png")])
 
 
@@ -472,7 +481,7 @@ def _period(o: Outputs):
 
 
 def _dyn(o: Outputs):
-    return o.walker().get("dynamics") or {}
+    return o.walker().dynamics or Dynamics()
 
 
 def _chaos(p2: Outputs, p3: Outputs, ch: Outputs, cht: Outputs, res: Outputs | None) -> Verdict:
@@ -481,15 +490,15 @@ def _chaos(p2: Outputs, p3: Outputs, ch: Outputs, cht: Outputs, res: Outputs | N
                            ("4 cm floor, 4.25 m", ch, None), ("knee/ankle τ′ 0.5 s and u0 6.0, flat", cht, None)):
         s = o.walker()
         d = _dyn(o)
-        if d.get("gait_class"):  # the full run: the three signals of the classification
-            k, lam = d.get("period"), d.get("lyapunov_per_s")
-            parts.append(f"{label}: {s['status']}, classified {d['gait_class']} (Lyapunov exponent {lam:+.3f}/s)")
-            ok &= s["status"] == "ok" and (k == want if want else d["gait_class"] == "chaotic")
+        if d.gait_class:  # the full run: the three signals of the classification
+            k, lam = d.period, d.lyapunov_per_s
+            parts.append(f"{label}: {s.status}, classified {d.gait_class} (Lyapunov exponent {lam:+.3f}/s)")
+            ok &= s.status == "ok" and (k == want if want else d.gait_class == "chaotic")
         else:
             k, n = _period(o)
-            parts.append(f"{label}: {s['status']} for {o.summary['duration']:g} s, stride lengths repeat with period "
+            parts.append(f"{label}: {s.status} for {o.run_summary.duration:g} s, stride lengths repeat with period "
                          f"{k if k else 'none up to 16'} over the last {n} strides")
-            ok &= s["status"] == "ok" and (k == want if want else k is None)
+            ok &= s.status == "ok" and (k == want if want else k is None)
     figs = [(st, "return_map_a.png" if o.figure("return_map_a.png") else "steps_a.png")
             for st, o in (("period3", p3), ("chaotic", ch), ("chaotic_tau", cht))]
     if res is not None:
@@ -503,7 +512,7 @@ def _chaos(p2: Outputs, p3: Outputs, ch: Outputs, cht: Outputs, res: Outputs | N
                          f"period-{k} at {_spans(set(v), grid)} m" for k, v in sorted(periods.items()))
                      + "; no period elsewhere")
         figs = [("resonance", "bifurcation_diagram.png")] + figs
-    chaotic_checked = _dyn(ch).get("gait_class") is not None
+    chaotic_checked = _dyn(ch).gait_class is not None
     reason = ("" if chaotic_checked else
               "--quick checks the recurrence only: an aperiodic gait is called chaotic by its positive Lyapunov "
               "exponent, measured in the full run")
@@ -511,21 +520,21 @@ def _chaos(p2: Outputs, p3: Outputs, ch: Outputs, cht: Outputs, res: Outputs | N
 
 
 def _uncoupled(o: Outputs) -> Verdict:
-    p = o.summary["sync"]["a~b"]
+    p = o.run_summary.pair("a", "b")
     a, b = o.walker("a"), o.walker("b")
-    text = (f"b's legs 4% longer: strides {a['stride_length']:.3f} / {b['stride_length']:.3f} m, periods "
-            f"{a['stride_period']:.3f} / {b['stride_period']:.3f} s (ratio {p['period_ratio']:.4f}), final Δx "
-            f"{p['dx_final']:+.2f} m, PLV {p['plv']:.2f}: {'locked' if p['locked'] else 'not locked'}")
-    ok = abs(p["period_ratio"] - 1) > 0.005 and not p["locked"]
+    text = (f"b's legs 4% longer: strides {a.stride_length:.3f} / {b.stride_length:.3f} m, periods "
+            f"{a.stride_period:.3f} / {b.stride_period:.3f} s (ratio {p.period_ratio:.4f}), final Δx "
+            f"{p.dx_final:+.2f} m, PLV {p.plv:.2f}: {'locked' if p.locked else 'not locked'}")
+    ok = abs(p.period_ratio - 1) > 0.005 and not p.locked
     return Verdict(text, "agrees" if ok else "differs", "", [("pair_uncoupled", "sync.png")])
 
 
 def _coupled(o: Outputs) -> Verdict:
-    p = o.summary["sync"]["a~b"]
-    text = (f"coupled at 10 s (contact pulses + tonic u0 from Δx): relative phase {p['relative_phase_deg']:+.1f}°, "
-            f"PLV {p['plv']:.3f}, period ratio {p['period_ratio']:.4f}, late |Δx| ≤ {p['dx_max_late']:.3f} m: "
-            + ("in step, abreast" if p["in_step"] else "locked, not in step" if p["locked"] else "not locked"))
-    return Verdict(text, "agrees" if p["in_step"] else "differs", "",
+    p = o.run_summary.pair("a", "b")
+    text = (f"coupled at 10 s (contact pulses + tonic u0 from Δx): relative phase {p.relative_phase_deg:+.1f}°, "
+            f"PLV {p.plv:.3f}, period ratio {p.period_ratio:.4f}, late |Δx| ≤ {p.dx_max_late:.3f} m: "
+            + ("in step, abreast" if p.in_step else "locked, not in step" if p.locked else "not locked"))
+    return Verdict(text, "agrees" if p.in_step else "differs", "",
                    [("pair", "sync.png"), ("pair", "sticks.png")])
 
 

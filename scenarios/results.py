@@ -18,43 +18,42 @@ from pathlib import Path
 
 import numpy as np
 
+from entrain.analysis.chaos import Dynamics
+from entrain.analysis.floor import FloorLock
+from entrain.analysis.gait import Gait
+from entrain.analysis.perturbation import Recovery
+from entrain.analysis.stride import StrideDynamics
+from entrain.analysis.summaries import COUNT, FLAG, LIST, NUMBER, TEXT
+from entrain.analysis.sync import PairSync, StepSync
 from entrain.recording.files import atomic_write_bytes, open_append
 
 from .spec import Scenario
+from .summary import RunSummary
 
-GAIT_KEYS = ("status", "fall_time", "speed", "stride_length", "stride_period", "duty_factor",
-             "double_support", "flight", "n_strides", "gait")
-RECOVERY_KEYS = ("push_onset", "recovered", "steps_to_recover", "recovery_time", "max_step_deviation",
-                 "steps_after")  # push_onset: the first push's start (s), or its gait event's time + delay
-DYNAMICS_KEYS = ("gait_class", "period", "lyapunov_per_s", "leading_multiplier")  # with analysis.dynamics
-SYNC_KEYS = ("locked", "in_step", "plv", "relative_phase_deg", "period_ratio", "dx_max_late")
+# The result columns come from the summary blocks' row fields (``analysis.summaries``), in order.
+GAIT_KEYS = Gait.row_fields()  # status, fall_time, speed, stride_length, ..., gait
+RECOVERY_KEYS = Recovery.row_fields()  # of a pushed walker
+DYNAMICS_KEYS = Dynamics.row_fields()  # with analysis.dynamics
+SYNC_KEYS = PairSync.row_fields()
 # with analysis.variability: the measures of human gait studies (analysis.stride, sync.human_sync)
-VARIABILITY_KEYS = ("stride_time_cv", "dfa_alpha")
-SYNC_STEP_KEYS = ("percent_synchronized", "mean_bout_steps", "longest_bout_steps", "n_bouts", "in_phase_share",
-                  "anti_phase_share")
-FLOOR_KEYS = ("locked", "plv", "locked_fraction", "longest_locked_bout", "relative_phase_deg")  # 1:1 with steps
+VARIABILITY_KEYS = StrideDynamics.row_fields()
+SYNC_STEP_KEYS = StepSync.row_fields()
+FLOOR_KEYS = FloorLock.row_fields()  # 1:1 with steps
 STEPS_KEPT = 15  # relative step lengths after a push kept per row (for the recovery plot)
 
-# The type of each result column (by its name after any "walker." / "sync." prefix); any
-# other column (the swept axes) is a number.
-TEXT = ("status", "gait", "gait_class", "direction", "error")
-COUNTS = ("n_strides", "steps_to_recover", "period", "index", "longest_locked_bout", "longest_bout_steps", "n_bouts")
-FLAGS = ("recovered", "locked", "in_step")
+# A result column's kind (by its name after any "walker." / "sync." / "floor." prefix) is its
+# block field's; the swept axes are numbers, and a few columns are not block fields.
+_BLOCKS = (Gait, Recovery, Dynamics, StrideDynamics, PairSync, StepSync, FloorLock)
+_OTHER = {"direction": TEXT, "error": TEXT, "index": COUNT, "stride_lengths": LIST,
+          "percent_synchronized": NUMBER, "mean_bout_steps": NUMBER}  # floor.* of the human measures
+KINDS = {**{name: block.field_kind(name) for block in reversed(_BLOCKS) for name in block.row_fields()}, **_OTHER}
 LISTS = {"steps_after": "{:.5f}", "stride_lengths": "{:.6f}"}  # written with these digits
 CHECK = "check"  # the last column of every row
 
 
 def _kind(column: str) -> str:
     base = column.rsplit(".", 1)[-1] if column.split(".", 1)[0] != "walkers" else column
-    if base in TEXT:
-        return "text"
-    if base in COUNTS:
-        return "count"
-    if base in FLAGS:
-        return "flag"
-    if base in LISTS:
-        return "list"
-    return "number"
+    return KINDS.get(base, NUMBER)
 
 
 def encode(column: str, v) -> str:
@@ -62,12 +61,12 @@ def encode(column: str, v) -> str:
     if v is None:
         return ""
     kind = _kind(column)
-    if kind == "list":
+    if kind == LIST:
         fmt = LISTS[column.rsplit(".", 1)[-1]]
         return " ".join(fmt.format(x) for x in v)
-    if kind == "flag":
+    if kind == FLAG:
         return "True" if v else "False"
-    if kind == "text":
+    if kind == TEXT:
         return str(v)
     if isinstance(v, bool):
         return "True" if v else "False"
@@ -80,15 +79,15 @@ def encode(column: str, v) -> str:
 def decode(column: str, field: str):
     """A CSV field as its typed value (the inverse of ``encode``)."""
     kind = _kind(column)
-    if kind == "text":
+    if kind == TEXT:
         return field or None
     if field == "":
-        return [] if kind == "list" else None
-    if kind == "list":
+        return [] if kind == LIST else None
+    if kind == LIST:
         return [float(x) for x in field.split()]
-    if kind == "flag":
+    if kind == FLAG:
         return field == "True"
-    if kind == "count":
+    if kind == COUNT:
         return int(float(field))
     try:
         return float(field)
@@ -109,18 +108,17 @@ def _keys(scn: Scenario, name: str) -> list[str]:
             + (list(VARIABILITY_KEYS) if scn.analysis.variability else []))
 
 
-def _walker_values(scn, summary, name):
-    s = summary["walkers"][name]
+def _walker_values(scn, summary: RunSummary, name: str) -> dict:
+    s = summary.walkers[name]
+    out = {k: getattr(s, k) for k in GAIT_KEYS}
+    if any(p.walker == name for p in scn.perturbations):
+        rec = s.recovery or Recovery()
+        out.update({k: getattr(rec, k) for k in RECOVERY_KEYS}, steps_after=list(rec.steps_after[:STEPS_KEPT]))
     if scn.analysis.dynamics:
-        dyn = s.get("dynamics") or {}
-        mu = dyn.get("floquet_multipliers") or []
-        s = {**s, **{k: dyn.get(k) for k in ("gait_class", "period", "lyapunov_per_s")},
-             "leading_multiplier": float(np.hypot(*mu[0])) if mu else None}
+        dyn = s.dynamics or Dynamics()
+        out.update({k: getattr(dyn, k) for k in DYNAMICS_KEYS})
     if scn.analysis.variability:
-        s = {**s, **{k: s["stride_dynamics"][k] for k in VARIABILITY_KEYS}}
-    out = {k: (s["recovery"][k] if k in RECOVERY_KEYS else s[k]) for k in _keys(scn, name)}
-    if "steps_after" in out:
-        out["steps_after"] = list(out["steps_after"][:STEPS_KEPT])
+        out.update({k: getattr(s.stride_dynamics, k) for k in VARIABILITY_KEYS})
     return out
 
 
@@ -135,15 +133,16 @@ def result_columns(scn: Scenario) -> list[str]:
     return cols + _floor_columns(scn) + ["error"]
 
 
-def result_row(scn: Scenario, summary: dict) -> dict:
+def result_row(scn: Scenario, summary: RunSummary) -> dict:
+    """A sweep point's result columns (``result_columns``) from its run's summary."""
     names = [w.name for w in scn.walkers]
     if len(names) == 1:
         return {**_walker_values(scn, summary, names[0]), **_floor_values(scn, summary)}
     row = {f"{n}.{k}": v for n in names for k, v in _walker_values(scn, summary, n).items()}
-    pair = summary["sync"][f"{names[0]}~{names[1]}"]
-    row.update({f"sync.{k}": pair[k] for k in SYNC_KEYS})
+    pair = summary.pair(names[0], names[1])
+    row.update({f"sync.{k}": getattr(pair, k) for k in SYNC_KEYS})
     if scn.analysis.variability:
-        row.update({f"sync.{k}": pair["steps"][k] for k in SYNC_STEP_KEYS})
+        row.update({f"sync.{k}": getattr(pair.steps, k) for k in SYNC_STEP_KEYS})
     return {**row, **_floor_values(scn, summary)}
 
 
@@ -156,18 +155,19 @@ def _floor_columns(scn: Scenario) -> list[str]:
     return [f"floor.{k}" for k in FLOOR_KEYS] + ["floor.rms_acceleration"] + human
 
 
-def _floor_values(scn: Scenario, summary: dict) -> dict:
+def _floor_values(scn: Scenario, summary: RunSummary) -> dict:
     if scn.floor is None:
         return {}
-    block = summary["floor"]
-    steps = (block["walkers"].get(scn.walkers[0].name) or {}).get("steps") or {}
-    out = {**{f"floor.{k}": steps.get(k) for k in FLOOR_KEYS},
-           "floor.rms_acceleration": block["response"]["rms_acceleration"]}
+    block = summary.floor
+    walker = block.walkers.get(scn.walkers[0].name)
+    steps = walker.steps if walker is not None else None
+    out = {**{f"floor.{k}": getattr(steps, k) if steps is not None else None for k in FLOOR_KEYS},
+           "floor.rms_acceleration": block.response.get("rms_acceleration")}
     if scn.analysis.variability:
-        human = (block["walkers"].get(scn.walkers[0].name) or {}).get("steps_human") or {}
-        frac = human.get("locked_fraction")
+        human = walker.steps_human if walker is not None else None
+        frac = None if human is None else human.locked_fraction
         out["floor.percent_synchronized"] = None if frac is None else 100.0 * frac
-        out["floor.mean_bout_steps"] = human.get("mean_bout")
+        out["floor.mean_bout_steps"] = None if human is None else human.mean_bout
     return out
 
 

@@ -25,17 +25,7 @@ from .build import build_system
 from .folders import OutputFolderError, claim, digest, locked, output_folder, read_manifest, write_manifest
 from .outputs import OUTPUTS, Run, open_recording
 from .spec import Scenario
-
-
-def _clean(obj):
-    """JSON-safe: NaN/inf become None."""
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    return obj
+from .summary import RunSummary, WalkerSummary
 
 
 def scenario_digest(scn: Scenario) -> str:
@@ -60,41 +50,33 @@ def simulate_scenario(scn: Scenario, progress=None, log=None, recording=None):
     return summarise(scn, walkers, system, log), runs, system
 
 
-def summarise(scn: Scenario, walkers, system, log=None) -> dict:
+def summarise(scn: Scenario, walkers, system, log=None) -> RunSummary:
     """The summary of a scenario whose walkers have run (``build_system``, then advanced by
     ``duration``): per walker its gait (and recovery, dynamics), the floor, each pair's sync."""
     runs = [(w.name, w.trajectory) for w in walkers]
     t_end = scn.analysis.end
-    summary = {"scenario": scn.name, "duration": scn.duration, "dt": scn.dt, "seed": scn.seed,
-               "walkers": {}, "files": {}}
+    summary = RunSummary(scenario=scn.name, duration=scn.duration, dt=scn.dt, seed=scn.seed)
     for w, (name, tr) in zip(walkers, runs):
-        s = gait.summary(tr, scn.analysis.start, t_end)
-        s["reason"] = tr.reason
-        s["stride_dynamics"] = stride.stride_dynamics(tr, *_window(scn, tr))
+        g = gait.summary(tr, scn.analysis.start, t_end)
+        s = WalkerSummary(**vars(g), reason=tr.reason, stride_dynamics=stride.stride_dynamics(tr, *_window(scn, tr)))
         if w.pushes:  # recovery from the walker's first push (a gait-started one: from its onset found)
             onsets = [t for t in w.push_onsets() if t is not None]  # (none: its event never came)
-            s["recovery"] = {"push_onset": min(onsets) if onsets else None,
-                             **perturbation.recovery(tr, min(onsets) if onsets else math.inf)}
-        summary["walkers"][name] = s
-    if scn.analysis.dynamics:
-        for w in walkers:
-            if w.running:
-                dyn = chaos.gait_dynamics(w, log=log)
-                if "observables" in dyn:  # time, stride length, period, hip height, thigh angle, rate
-                    dyn["stride_observables"] = dyn.pop("observables").tolist()
-                summary["walkers"][w.name]["dynamics"] = dyn
+            s.recovery = perturbation.recovery(tr, min(onsets) if onsets else math.inf)
+        if scn.analysis.dynamics and w.running:
+            s.dynamics = chaos.gait_dynamics(w, log=log)
+        summary.walkers[name] = s
     if scn.floor is not None:
         t_from = scn.analysis.start if scn.analysis.start is not None else 0.5 * scn.duration
-        summary["floor"] = floor_analysis.floor_summary(system.floor, system.floor_record, runs, t_from,
-                                                          t_end if t_end is not None else scn.duration)
+        summary.floor = floor_analysis.floor_summary(system.floor, system.floor_record, runs, t_from,
+                                                     t_end if t_end is not None else scn.duration)
     if len(runs) > 1:
-        summary["sync"] = {}
+        summary.sync = {}
         for i, (na, ta) in enumerate(runs):
             for nb, tb in runs[i + 1:]:
                 pair = sync.pair_sync(ta, tb, scn.analysis.start, t_end)
-                pair["steps"] = sync.human_sync(ta, tb, *_window(scn, ta))
-                summary["sync"][f"{na}~{nb}"] = pair
-    return _clean(summary)
+                pair.steps = sync.human_sync(ta, tb, *_window(scn, ta))
+                summary.sync[f"{na}~{nb}"] = pair
+    return summary
 
 
 def _window(scn: Scenario, tr) -> tuple[float, float]:
@@ -104,7 +86,7 @@ def _window(scn: Scenario, tr) -> tuple[float, float]:
 
 
 def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print, fresh: bool = False,
-                 sinks=()) -> dict:
+                 sinks=()) -> RunSummary:
     """Run and write every output; returns the summary written to summary.json. Raises
     folders.FolderInUse when ``out_dir`` holds results of something else (``fresh`` moves
     them aside) or another process is writing it, folders.OutputFolderError when it cannot be
@@ -129,7 +111,7 @@ def run_scenario(scn: Scenario, out_dir: Path, progress=None, log=print, fresh: 
     return summary
 
 
-def _run_in(scn, stage: Path, out_dir: Path, what: str, progress, log, sinks) -> dict:
+def _run_in(scn, stage: Path, out_dir: Path, what: str, progress, log, sinks) -> RunSummary:
     recording = None
     try:
         if sinks:
@@ -142,8 +124,8 @@ def _run_in(scn, stage: Path, out_dir: Path, what: str, progress, log, sinks) ->
         run = Run(scn, summary, runs, system, system.walkers[0].terrain, recording)
         for output in OUTPUTS:
             if output.wanted(scn):
-                summary["files"].update(output.write(run, stage))
-        atomic_write_json(stage / "summary.json", summary)
+                summary.files.update(output.write(run, stage))
+        atomic_write_json(stage / "summary.json", summary.to_json())
         write_manifest(stage, "run", scn.name, what, "complete")
         return summary
     except BaseException as e:

@@ -54,12 +54,13 @@ def test_default_walk_is_period_1_by_all_three_signals():
     w = Walker()
     w.run(20.0)
     d = chaos.gait_dynamics(w, transient=10.0, n_strides=60, lyapunov_strides=25)
-    assert d["gait_class"] == "period-1" and d["period"] == 1
-    mods = np.hypot(*np.array(d["floquet_multipliers"]).T)
+    assert d.gait_class == "period-1" and d.period == 1
+    mods = np.hypot(*np.array(d.floquet_multipliers).T)
     assert mods.max() < 1.0 and 0.3 < mods.max() < 0.4  # a free run forgets ~0.36 per stride
+    assert d.leading_multiplier == mods.max()  # the sweep rows' column
     # the exponent is what the leading multiplier implies: ln|mu| per stride period (1.121 s)
-    assert d["lyapunov_per_s"] == pytest.approx(np.log(mods.max()) / 1.121, abs=0.12)
-    assert d["signals_agree"]
+    assert d.lyapunov_per_s == pytest.approx(np.log(mods.max()) / 1.121, abs=0.12)
+    assert d.signals_agree
 
 
 @pytest.fixture(scope="module")
@@ -123,21 +124,21 @@ def _shipped_gait(name, **kw):
 def test_period_2_window_knee_ankle_tau():
     """chaos_period2.yaml (knee/ankle tau raised to 0.062 s): period 2 by all three signals."""
     d = _shipped_gait("chaos_period2")
-    assert d["status"] == "ok" and d["period"] == 2 and d["gait_class"] == "period-2" and d["signals_agree"]
-    lo, hi = d["stride_length_range"]
+    assert d.status == "ok" and d.period == 2 and d.gait_class == "period-2" and d.signals_agree
+    lo, hi = d.stride_length_range
     assert hi - lo > 0.1  # a real alternation (1.11 / 1.26 m)
-    mods = np.hypot(*np.array(d["floquet_multipliers"]).T)
+    mods = np.hypot(*np.array(d.floquet_multipliers).T)
     assert mods.max() < 1.0
     # the exponent is what the 2-stride map's leading multiplier implies
-    assert d["lyapunov_per_s"] == pytest.approx(np.log(mods.max()) / (2 * 1.163), abs=0.05)
+    assert d.lyapunov_per_s == pytest.approx(np.log(mods.max()) / (2 * 1.163), abs=0.05)
 
 
 def test_quasi_periodic_window_on_flat_ground_at_low_u0():
     """chaos_low_u0.yaml (u0 lowered to 3.8): no period over 100 strides, exponent ~0."""
     d = _shipped_gait("chaos_low_u0")
-    assert d["status"] == "ok" and d["period"] is None
-    assert d["gait_class"] == "quasi-periodic" and abs(d["lyapunov_per_s"]) < chaos.LYAP_ZERO
-    lo, hi = d["stride_length_range"]
+    assert d.status == "ok" and d.period is None
+    assert d.gait_class == "quasi-periodic" and abs(d.lyapunov_per_s) < chaos.LYAP_ZERO
+    lo, hi = d.stride_length_range
     assert hi - lo > 0.02  # a modulated long/short alternation, not a converging period-1
 
 
@@ -145,9 +146,9 @@ def test_quasi_periodic_gait_on_a_sinusoidal_floor():
     """sinusoid_quasiperiodic.yaml (2 cm, 4 m): the gait never repeats, the stride length
     follows the floor phase, and the exponent is ~0."""
     d = _shipped_gait("sinusoid_quasiperiodic")
-    assert d["status"] == "ok" and d["period"] is None
-    assert d["gait_class"] == "quasi-periodic" and abs(d["lyapunov_per_s"]) < chaos.LYAP_ZERO
-    obs = d["observables"]
+    assert d.status == "ok" and d.period is None
+    assert d.gait_class == "quasi-periodic" and abs(d.lyapunov_per_s) < chaos.LYAP_ZERO
+    obs = np.array(d.stride_observables)
     phase = ((obs[:, 6] - 3.0) / 4.0) % 1.0
     order = np.argsort(phase)
     L = obs[order, 1]
@@ -167,18 +168,18 @@ def test_period_3_locked_to_a_sinusoidal_floor():
     """sinusoid_period3.yaml (4 cm, wavelength 4.3 m = three strides): period 3 by all three
     signals, the floor phase at touchdown repeating with the strides."""
     d = _shipped_gait("sinusoid_period3")
-    assert d["gait_class"] == "period-3" and d["signals_agree"]
-    assert d["lyapunov_per_s"] < 0
-    assert np.mean(d["observables"][:, 1]) == pytest.approx(4.3 / 3, abs=2e-3)  # locked: 3 strides a wave
+    assert d.gait_class == "period-3" and d.signals_agree
+    assert d.lyapunov_per_s < 0
+    assert np.mean(np.array(d.stride_observables)[:, 1]) == pytest.approx(4.3 / 3, abs=2e-3)  # locked: 3 strides a wave
 
 
 def test_chaotic_gait_inside_the_floor_resonance():
     """sinusoid_chaotic.yaml (4 cm, 4.25 m): locked on average, never repeating, and a positive
     exponent well above the quasi-periodic band."""
     d = _shipped_gait("sinusoid_chaotic", lyapunov_strides=300)
-    assert d["period"] is None and d["gait_class"] == "chaotic"
-    assert d["lyapunov_per_s"] > 1.5 * chaos.LYAP_ZERO
-    assert np.mean(d["observables"][:, 1]) == pytest.approx(4.25 / 3, abs=5e-3)
+    assert d.period is None and d.gait_class == "chaotic"
+    assert d.lyapunov_per_s > 1.5 * chaos.LYAP_ZERO
+    assert np.mean(np.array(d.stride_observables)[:, 1]) == pytest.approx(4.25 / 3, abs=5e-3)
 
 
 def test_a_perturbed_copy_that_falls_is_reported_not_raised(monkeypatch):
@@ -189,5 +190,5 @@ def test_a_perturbed_copy_that_falls_is_reported_not_raised(monkeypatch):
     w = Walker()
     w.run(10.0)
     d = chaos.gait_dynamics(w, transient=2.0, n_strides=12, dt=2.5e-4)
-    assert d["status"] == "incomplete" and d["gait_class"] is None and "fell" in d["reason"]
-    assert d["period"] == 1 and len(d["observables"]) == 12
+    assert d.status == "incomplete" and d.gait_class is None and "fell" in d.reason
+    assert d.period == 1 and len(d.stride_observables) == 12

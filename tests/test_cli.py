@@ -19,6 +19,7 @@ import pytest
 
 from entrain.scenarios import cli
 from entrain.scenarios.load import ScenarioError, load_scenario, parse_scenario
+from entrain.scenarios.summary import RunSummary
 from entrain.walkers.params import parameter_fields
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -179,10 +180,15 @@ def test_an_example_name_typo_is_suggested(capsys):
 
 
 # --- the end of a run -------------------------------------------------------------------------------
-def _summary(**blocks):
+def _summary(walkers=None, **blocks):
+    """A run's summary as summary.json would hold it, read back typed."""
     walker = {"status": "ok", "reason": None, "n_strides": 8, "speed": 1.38, "stride_length": 1.53,
               "stride_period": 1.11, "gait": "walk"}
-    return {"walkers": {"a": dict(walker), "b": dict(walker)}, **blocks}
+    return RunSummary.from_json({"walkers": walkers or {"a": dict(walker), "b": dict(walker)}, **blocks})
+
+
+WALKER = {"status": "ok", "reason": None, "n_strides": 8, "speed": 1.38, "stride_length": 1.53, "stride_period": 1.11,
+          "gait": "walk"}
 
 
 SYNC = {"dx_max_late": 0.02, "period_ratio": 1.0, "relative_phase_deg": 5.0, "phase_spread_deg": 0.4,
@@ -200,12 +206,11 @@ def test_the_end_of_a_pair_run_gives_its_synchrony_verdict():
 
 def test_the_end_of_a_push_run_gives_the_recovery():
     scn = load_scenario(ROOT / "scenarios" / "examples" / "push_trunk.yaml")
-    s = _summary()
-    s["walkers"] = {"a": dict(s["walkers"]["a"], recovery={"recovered": True, "steps_to_recover": 4,
-                                                           "recovery_time": 2.4, "max_step_deviation": 0.46})}
+    s = _summary({"a": dict(WALKER, recovery={"recovered": True, "steps_to_recover": 4, "recovery_time": 2.4,
+                                              "max_step_deviation": 0.46})})
     text = "\n".join(cli.about_run(scn, s))
     assert "push at 10 s: recovered after 4 step(s), 2.40 s" in text and "46%" in text
-    s["walkers"]["a"]["recovery"] = {"recovered": False, "max_step_deviation": 0.8}
+    s = _summary({"a": dict(WALKER, recovery={"recovered": False, "max_step_deviation": 0.8})})
     assert "not recovered" in "\n".join(cli.about_run(scn, s))
 
 
@@ -224,8 +229,7 @@ def test_many_pairs_show_the_neighbours_and_a_count():
     names = [w.name for w in scn.walkers]
     sync = {f"{x}~{y}": dict(SYNC, locked=i == 0, in_step=False)
             for i, (x, y) in enumerate((x, y) for k, x in enumerate(names) for y in names[k + 1:])}
-    summary = {"walkers": {n: _summary()["walkers"]["a"] for n in names}, "sync": sync}
-    lines = cli.about_run(scn, summary)
+    lines = cli.about_run(scn, _summary({n: WALKER for n in names}, sync=sync))
     assert sum("–" in line and "locked" in line for line in lines) == len(names) - 1
     assert lines[-1] == f"  all {len(sync)} pairs: 1 locked, 0 in step"
 

@@ -32,8 +32,8 @@ def test_uncoupled_drift_apart_out_of_step(kind, lead):
     ta, tb, _ = _pair(kind, lead, None)
     assert ta.status == tb.status == "ok"
     s = sync.pair_sync(ta, tb, t_from=15.0)
-    assert abs(s["period_ratio"] - 1) >= 0.005
-    assert not s["locked"]
+    assert abs(s.period_ratio - 1) >= 0.005
+    assert not s.locked
     t, dx = ta.t, tb.q[:, 0] - ta.q[:, 0]
     late = [np.mean(dx[(t > t0) & (t < t0 + 3)]) for t0 in (12.0, 18.0, 24.0)]
     assert abs(late[2] - late[1]) > 0.05 and np.sign(late[2] - late[1]) == np.sign(late[1] - late[0])
@@ -45,11 +45,11 @@ def test_both_mechanisms_lock_side_by_side_within_15s(kind, lead):
     ta, tb, system = _pair(kind, lead, Coupling(start=SWITCH_ON))
     assert ta.status == tb.status == "ok"
     s = sync.pair_sync(ta, tb, t_from=SWITCH_ON + 15.0)
-    assert s["dx_max_late"] < 0.05
-    assert abs(s["period_ratio"] - 1) < 0.005
-    assert s["plv"] > 0.95
-    assert abs(np.radians(s["relative_phase_deg"])) < 0.3
-    assert s["locked"] and s["in_step"]
+    assert s.dx_max_late < 0.05
+    assert abs(s.period_ratio - 1) < 0.005
+    assert s.plv > 0.95
+    assert abs(np.radians(s.relative_phase_deg)) < 0.3
+    assert s.locked and s.in_step
     sig = system.signals["b"]
     assert sig[:, 1].max() > 0 and np.abs(sig[:, 2]).max() > 0  # pulses and u0 adjustment recorded
 
@@ -57,17 +57,17 @@ def test_both_mechanisms_lock_side_by_side_within_15s(kind, lead):
 def test_pulse_alone_locks_phase_but_drifts_apart():
     ta, tb, _ = _pair("u0_plus_0.4", "right", Coupling(tonic=None, start=SWITCH_ON))
     s = sync.pair_sync(ta, tb, t_from=SWITCH_ON + 15.0)
-    assert s["locked"] and abs(s["relative_phase_deg"]) < 20
-    assert s["dx_max_late"] > 0.5
-    assert not s["in_step"]  # in phase but not abreast
+    assert s.locked and abs(s.relative_phase_deg) < 20
+    assert s.dx_max_late > 0.5
+    assert not s.in_step  # in phase but not abreast
 
 
 def test_tonic_alone_holds_position_at_another_phase():
     ta, tb, _ = _pair("legs_4pct_longer", "right", Coupling(pulse=None, start=SWITCH_ON))
     s = sync.pair_sync(ta, tb, t_from=SWITCH_ON + 15.0)
-    assert s["dx_max_late"] < 0.1
-    assert abs(s["relative_phase_deg"]) > 45
-    assert not s["in_step"]  # abreast, perhaps locked, but not in phase
+    assert s.dx_max_late < 0.1
+    assert abs(s.relative_phase_deg) > 45
+    assert not s.in_step  # abreast, perhaps locked, but not in phase
 
 
 def test_identical_uncoupled_walkers_stay_identical():
@@ -136,10 +136,10 @@ def test_chain_of_four_locks_every_neighbour_pair():
 
     scn = load_scenario(Path(__file__).resolve().parents[1] / "scenarios" / "examples" / "chain_of_four.yaml")
     summary, _, _ = simulate_scenario(scn)
-    assert all(s["status"] == "ok" for s in summary["walkers"].values())
+    assert all(s.status == "ok" for s in summary.walkers.values())
     for pair in ("w0~w1", "w1~w2", "w2~w3"):
-        s = summary["sync"][pair]
-        assert s["locked"] and abs(s["relative_phase_deg"]) < 20 and s["dx_max_late"] < 0.1, (pair, s)
+        s = summary.sync[pair]
+        assert s.locked and abs(s.relative_phase_deg) < 20 and s.dx_max_late < 0.1, (pair, s)
 
 
 def test_entrainment_map_short(tmp_path):
@@ -172,6 +172,6 @@ def test_one_way_pulse_latency_sets_the_followers_phase():
         c = Coupling(pulse=PulseRule(latency=lat), tonic=TonicRule(), edges=tuple(leader_follower(["a", "b"], "a")))
         CoupledSystem([a, b], c).run(30.0)
         p = sync.pair_sync(a.trajectory, b.trajectory, 20.0, 30.0)
-        assert p["locked"] and p["dx_max_late"] < 0.15
-        phases[lat] = p["relative_phase_deg"]
+        assert p.locked and p.dx_max_late < 0.15
+        phases[lat] = p.relative_phase_deg
     assert abs(phases[0.2]) < 20 and phases[0.0] < -35

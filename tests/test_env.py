@@ -76,13 +76,13 @@ def test_zero_actions_with_coupling_reproduce_the_coupled_walk():
         np.testing.assert_array_equal(we.trajectory.event_rows, wd.trajectory.event_rows)
     s_env = sync.pair_sync(w_env[0].trajectory, w_env[1].trajectory, t_from=20.0)
     s_direct = sync.pair_sync(a.trajectory, b.trajectory, t_from=20.0)
-    assert s_env == s_direct and s_env["locked"] and s_env["dx_max_late"] < 0.05
+    assert s_env == s_direct and s_env.locked and s_env.dx_max_late < 0.05
 
 
 def test_zero_actions_without_coupling_drift_apart():
     w = _episode("off", 3000)
     s = sync.pair_sync(w[0].trajectory, w[1].trajectory, t_from=15.0)
-    assert not s["locked"] and abs(s["period_ratio"] - 1) > 0.005
+    assert not s.locked and abs(s.period_ratio - 1) > 0.005
 
 
 def test_fall_terminates_and_is_penalized():
@@ -190,7 +190,7 @@ def test_training_example_improves_synchronization():
     assert history[-1] > history[0] + 5.0
     _, env = mod.episode_return(best, 20.0)
     ws = env.system.walkers
-    assert sync.pair_sync(ws[0].trajectory, ws[1].trajectory, t_from=14.0)["plv"] > 0.95
+    assert sync.pair_sync(ws[0].trajectory, ws[1].trajectory, t_from=14.0).plv > 0.95
 
 
 def test_bad_action_named():

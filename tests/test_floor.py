@@ -140,35 +140,35 @@ def test_locked_events_score_full_plv_and_one_long_bout():
     f = 1.8
     tk = 0.2 + np.arange(40) / f + np.random.default_rng(0).normal(0, 0.005, 40)
     s = af.locking(tk, af.floor_phase_at(tk, frequency=f))
-    assert s["plv"] > 0.99 and s["locked_fraction"] == 1.0 and s["longest_locked_bout"] == 40 and s["locked"]
-    assert s["relative_phase_deg"] == pytest.approx(360 * f * 0.2, abs=3)
+    assert s.plv > 0.99 and s.locked_fraction == 1.0 and s.longest_locked_bout == 40 and s.locked
+    assert s.relative_phase_deg == pytest.approx(360 * f * 0.2, abs=3)
 
 
 def test_a_drifting_phase_breaks_into_bouts_of_band_over_drift_events():
     f_floor, f_step = 1.8, 1.8 * (1 + 4 / 360)  # 4 degrees of drift per step
     tk = np.arange(200) / f_step
     s = af.locking(tk, af.floor_phase_at(tk, frequency=f_floor))
-    assert s["plv"] < 0.2 and not s["locked"]
-    assert s["longest_locked_bout"] in (10, 11)  # a 40-degree band holds 40/4 + 1 events
-    assert s["locked_fraction"] > 0.98  # a drift below band/min_bout = 8 deg per step is a plateau
+    assert s.plv < 0.2 and not s.locked
+    assert s.longest_locked_bout in (10, 11)  # a 40-degree band holds 40/4 + 1 events
+    assert s.locked_fraction > 0.98  # a drift below band/min_bout = 8 deg per step is a plateau
     tk = np.arange(200) / (1.8 * (1 + 12 / 360))  # 12 degrees per step: bouts of 4 events
     s = af.locking(tk, af.floor_phase_at(tk, frequency=f_floor))
-    assert s["longest_locked_bout"] == 0 and s["locked_fraction"] == 0.0
+    assert s.longest_locked_bout == 0 and s.locked_fraction == 0.0
 
 
 def test_random_events_are_not_locked():
     tk = np.sort(np.random.default_rng(1).uniform(0, 100, 180))
     s = af.locking(tk, af.floor_phase_at(tk, frequency=1.8))
-    assert s["plv"] < 0.2 and s["locked_fraction"] < 0.2 and not s["locked"]
+    assert s.plv < 0.2 and s.locked_fraction < 0.2 and not s.locked
 
 
 def test_two_to_one_lock_of_steps_with_a_floor_at_the_stride_frequency():
     f_floor = 0.9  # one floor cycle per two steps: floor phases alternate by 180 degrees
     tk = np.arange(60) / (2 * f_floor)
     theta = af.floor_phase_at(tk, frequency=f_floor)
-    assert af.locking(tk, theta, 1, 1)["plv"] < 0.01
+    assert af.locking(tk, theta, 1, 1).plv < 0.01
     s = af.locking(tk, theta, 1, 2)
-    assert s["plv"] > 0.999 and s["locked"] and s["ratio"] == "1:2"
+    assert s.plv > 0.999 and s.locked and s.ratio == "1:2"
 
 
 def test_touchdown_phase_from_a_recorded_floor_signal():
@@ -178,7 +178,7 @@ def test_touchdown_phase_from_a_recorded_floor_signal():
     tk = 0.05 + np.arange(50) / 1.8
     theta = af.floor_phase_at(tk, t=t, z=z)
     s = af.locking(tk[(tk > 3) & (tk < 27)], theta[(tk > 3) & (tk < 27)])
-    assert s["relative_phase_deg"] == pytest.approx(360 * 1.8 * 0.05, abs=2)
+    assert s.relative_phase_deg == pytest.approx(360 * 1.8 * 0.05, abs=2)
 
 
 def test_order_parameter_one_for_identical_phases_near_zero_for_a_splay():

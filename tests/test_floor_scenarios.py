@@ -61,17 +61,16 @@ def test_floor_block_builds_the_domain_objects_with_their_defaults():
 def test_platform_scenario_writes_floor_synchrony_and_response(tmp_path):
     scn = parse_scenario(yaml.safe_dump(PLATFORM))
     summary = run_scenario(scn, tmp_path, log=lambda m: None)
-    block = summary["floor"]
-    assert block["kind"] == "platform" and block["phase_from"] == "prescribed sine"
-    steps = block["walkers"]["a"]["steps"]
-    for key in af.SUMMARY_KEYS:
-        assert key in steps
-    assert steps["plv"] > 0.95 and steps["locked"]  # 1 cm at the free step frequency locks
-    r = block["response"]
+    block = summary.floor
+    assert block.kind == "platform" and block.phase_from == "prescribed sine"
+    steps = block.walkers["a"].steps
+    assert isinstance(steps, af.FloorLock) and steps.events == "steps" and steps.ratio == "1:1"
+    assert steps.plv > 0.95 and steps.locked  # 1 cm at the free step frequency locks
+    r = block.response
     assert r["peak_displacement"] == pytest.approx(0.01, rel=1e-2)
     assert r["peak_acceleration"] == pytest.approx(0.01 * (2 * np.pi * 1.784) ** 2, rel=1e-2)
     # the floor is in the walkers' recording (tests/test_rerun.py reads it), no second file
-    assert summary["files"]["rerun"] == "platform.rrd" and not (tmp_path / "platform_floor.rrd").exists()
+    assert summary.files["rerun"] == "platform.rrd" and not (tmp_path / "platform_floor.rrd").exists()
 
 
 def test_bridge_scenario_reports_the_deck_and_the_crowd(tmp_path):
@@ -81,10 +80,10 @@ def test_bridge_scenario_reports_the_deck_and_the_crowd(tmp_path):
                            "walkers": [{"name": "a"}, {"name": "b", "start": {"x": -0.6, "lead": "left"}}],
                            "analysis": {"start": 4.0}, "output": {"rerun": False, "figures": False}})
     summary = run_scenario(parse_scenario(text), tmp_path, log=lambda m: None)
-    block = summary["floor"]
-    assert block["kind"] == "bridge" and block["point_x"] == 13.0
-    assert block["response"]["rms_acceleration"] > 0.01
-    assert set(block["walkers"]) == {"a", "b"} and "stride_order" in block["crowd"]
+    block = summary.floor
+    assert block.kind == "bridge" and block.point_x == 13.0
+    assert block.response["rms_acceleration"] > 0.01
+    assert set(block.walkers) == {"a", "b"} and "stride_order" in block.crowd
 
 
 BRIDGE_CONT = {"name": "c", "kind": "sweep", "mode": "continuation",
@@ -115,11 +114,11 @@ def test_a_continuation_holds_its_walkers_on_the_moving_floor_and_resumes_with_i
     on_bridge = build_system(parse_scenario(yaml.safe_dump(BRIDGE_CONT["base"])))
     on_bridge.run(8.0)
     first = gait.summary(on_bridge.walkers[0].trajectory, 5.0, 8.0)
-    assert float(whole[0]["speed"]) == first["speed"] and float(whole[0]["stride_length"]) == first["stride_length"]
+    assert float(whole[0]["speed"]) == first.speed and float(whole[0]["stride_length"]) == first.stride_length
     assert np.abs(on_bridge.floor_record[:, 1]).max() > 1e-3  # the deck moved under it
     still = build_system(parse_scenario(yaml.safe_dump({**BRIDGE_CONT["base"], "floor": None})))
     still.run(8.0)
-    assert gait.summary(still.walkers[0].trajectory, 5.0, 8.0)["speed"] != first["speed"]
+    assert gait.summary(still.walkers[0].trajectory, 5.0, 8.0).speed != first.speed
     run_sweep(parse_scenario(yaml.safe_dump(BRIDGE_CONT)), tmp_path / "resumed", limit=1)
     run_sweep(parse_scenario(yaml.safe_dump(BRIDGE_CONT)), tmp_path / "resumed")
     assert _csv(tmp_path / "resumed" / "rows.csv") == whole

@@ -1,5 +1,6 @@
 """The standard walk against the published figures (docs/model.md, What it gives), and the gait metrics themselves."""
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -13,13 +14,13 @@ from entrain.walkers import Start, Walker, WalkerParams
 
 def test_standard_walk_figures(standard_walk):
     s = gait.summary(standard_walk)
-    assert s["status"] == "ok" and not s["fell"]
-    assert s["speed"] == pytest.approx(1.32, abs=0.03)
-    assert s["stride_length"] == pytest.approx(1.48, abs=0.03)
-    assert s["stride_period"] == pytest.approx(1.12, abs=0.02)
-    assert 0.08 <= s["double_support"] <= 0.16
-    assert s["flight"] == 0.0 and s["gait"] == "walk"
-    assert s["duty_factor"] == pytest.approx(0.56, abs=0.02)
+    assert s.status == "ok" and not s.fell
+    assert s.speed == pytest.approx(1.32, abs=0.03)
+    assert s.stride_length == pytest.approx(1.48, abs=0.03)
+    assert s.stride_period == pytest.approx(1.12, abs=0.02)
+    assert 0.08 <= s.double_support <= 0.16
+    assert s.flight == 0.0 and s.gait == "walk"
+    assert s.duty_factor == pytest.approx(0.56, abs=0.02)
     assert standard_walk.t[-1] >= 119.9  # walked the whole 120 s without falling
     hip = standard_walk.q[standard_walk.t > 30, 1]
     assert 0.97 < hip.min() and hip.max() < 1.08
@@ -42,22 +43,22 @@ def test_runge_kutta_gill_gives_the_same_gait(standard_walk):
     gill = gait.summary(Walker(method="gill").run(60.0), 30.0, 60.0)
     rk4 = gait.summary(standard_walk, 30.0, 60.0)
     for key in ("speed", "stride_length", "stride_period"):
-        assert gill[key] == pytest.approx(rk4[key], rel=1e-3)
+        assert getattr(gill, key) == pytest.approx(getattr(rk4, key), rel=1e-3)
 
 
 def test_other_leg_in_front_same_gait(standard_walk):
     left = gait.summary(Walker(start=Start(lead="left")).run(120.0))
     right = gait.summary(standard_walk)
     for key in ("speed", "stride_length", "stride_period", "double_support"):
-        assert left[key] == pytest.approx(right[key], rel=1e-3)
+        assert getattr(left, key) == pytest.approx(getattr(right, key), rel=1e-3)
 
 
 def test_dt_convergence():
     """dt = 2.5e-4 and dt = 1e-4 agree within 0.5% in speed and stride length."""
     coarse = gait.summary(Walker(dt=2.5e-4).run(30.0))
     fine = gait.summary(Walker(dt=1e-4).run(30.0))
-    assert coarse["speed"] == pytest.approx(fine["speed"], rel=5e-3)
-    assert coarse["stride_length"] == pytest.approx(fine["stride_length"], rel=5e-3)
+    assert coarse.speed == pytest.approx(fine.speed, rel=5e-3)
+    assert coarse.stride_length == pytest.approx(fine.stride_length, rel=5e-3)
 
 
 def test_event_location_gives_exact_regular_touchdowns():
@@ -79,7 +80,7 @@ def test_fall_is_reported_with_time_and_reason():
     assert "hip" in tr.reason and f"{tr.fall_time:.4f}" in tr.reason
     assert tr.t[-1] == pytest.approx(tr.fall_time)  # the trajectory is kept up to the fall
     s = gait.summary(tr)
-    assert s["fell"] and s["fall_time"] == pytest.approx(tr.fall_time)
+    assert s.fell and s.fall_time == pytest.approx(tr.fall_time)
 
 
 def test_divergence_is_reported():
@@ -93,7 +94,8 @@ def test_cli_walk_json():
     out = subprocess.run([sys.executable, "-m", "entrain", "walk", "--duration", "12", "--json"],
                          capture_output=True, text=True, check=True).stdout
     rec = json.loads(out.strip().splitlines()[-1])
-    assert set(gait.SUMMARY_KEYS) <= set(rec)
+    assert {f.name for f in dataclasses.fields(gait.Gait)} <= set(rec)
+    assert gait.Gait.from_json({k: v for k, v in rec.items() if k != "walker"}) == gait.summary(Walker().run(12.0))
     assert rec["stride_period"] == pytest.approx(1.12, abs=0.02)
 
 
@@ -101,10 +103,10 @@ def test_running_gait_is_classified_as_run():
     """A gait with flight phases is a run. u0 = 8.3 from rest gives flight in this model."""
     tr = Walker(WalkerParams(u0=8.3)).run(6.0)
     s = gait.summary(tr, t_from=2.0)
-    if s["n_strides"] and s["flight"] > gait.RUN_FLIGHT_FRACTION:
-        assert s["gait"] == "run"
+    if s.n_strides and s.flight > gait.RUN_FLIGHT_FRACTION:
+        assert s.gait == "run"
     else:
-        assert s["gait"] in ("walk", None)
+        assert s.gait in ("walk", None)
 
 
 def test_running_at_8_is_held_and_8_3_from_rest_falls():
@@ -114,7 +116,7 @@ def test_running_at_8_is_held_and_8_3_from_rest_falls():
 
     tr = Walker(schedule=[ParamChange(2.0, {"u0": 8.0}, 8.0)]).run(30.0)
     s = gait.summary(tr, 18.0, 30.0)
-    assert tr.status == "ok" and s["gait"] == "run" and s["flight"] > 0.1 and s["double_support"] == 0.0
-    assert s["speed"] > 1.8 and s["stride_length"] > 1.7 and s["stride_period"] < 1.0
+    assert tr.status == "ok" and s.gait == "run" and s.flight > 0.1 and s.double_support == 0.0
+    assert s.speed > 1.8 and s.stride_length > 1.7 and s.stride_period < 1.0
     rest = Walker(WalkerParams(u0=8.3)).run(5.0)
     assert rest.status == "fell" and rest.fall_time < 2.5

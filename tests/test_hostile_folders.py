@@ -200,7 +200,7 @@ def test_run_folders_never_mix_two_runs(tmp_path, monkeypatch):
     marked = [p for p in tmp_path.iterdir() if p.name.startswith("w.interrupted-")]
     assert len(marked) == 1 and json.loads((marked[0] / "run.json").read_text())["status"] == "interrupted"
     monkeypatch.undo()
-    assert run_scenario(_parse(SCN), out, log=lambda m: None) == first  # same scenario: the same numbers
+    assert run_scenario(_parse(SCN), out, log=lambda m: None).to_json() == first.to_json()  # same scenario: the same numbers
     assert not [p for p in tmp_path.iterdir() if ".partial-" in p.name or ".replaced-" in p.name]
 
 

@@ -203,5 +203,5 @@ def test_accepted_generated_scenarios_run_to_a_summary(data):
     assume(scn is not None)
     with tempfile.TemporaryDirectory() as d:
         summary = run_scenario(scn, Path(d) / "out", log=lambda m: None)
-    assert set(summary["walkers"]) == {w.name for w in scn.walkers}
-    assert all(s["status"] in ("ok", "fell", "diverged") for s in summary["walkers"].values())
+    assert set(summary.walkers) == {w.name for w in scn.walkers}
+    assert all(s.status in ("ok", "fell", "diverged") for s in summary.walkers.values())

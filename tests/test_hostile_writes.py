@@ -85,7 +85,7 @@ def test_a_second_writer_into_a_locked_folder_is_refused_and_nothing_is_lost(tmp
         with pytest.raises(FolderInUse, match="being written"):
             run_sweep(_parse(SWEEP), out, workers=1)
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
-    assert run_scenario(_parse(SCN), out, **QUIET) == first  # the lock ended with its holder's block
+    assert run_scenario(_parse(SCN), out, **QUIET).to_json() == first.to_json()  # the lock ended with its holder's block
 
 
 def test_two_sweeps_into_one_folder_are_serialised_by_the_lock(tmp_path):

@@ -22,8 +22,8 @@ def rk4_walk():
 @pytest.mark.parametrize("name", METHODS)
 def test_a_walker_stepped_by_it_walks_the_default_gait(name, rk4_walk):
     g = gait.summary(Walker(method=name).run(30.0), 15.0, 30.0)
-    assert g["speed"] == pytest.approx(rk4_walk["speed"], rel=2e-3), name
-    assert g["stride_length"] == pytest.approx(rk4_walk["stride_length"], rel=2e-3), name
+    assert g.speed == pytest.approx(rk4_walk.speed, rel=2e-3), name
+    assert g.stride_length == pytest.approx(rk4_walk.stride_length, rel=2e-3), name
 
 
 def test_a_bad_tableau_is_refused_with_its_name():

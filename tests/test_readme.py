@@ -58,7 +58,7 @@ def test_readme_coupled_pair_locks_in_step(capsys):
     scope = {"__name__": "readme_pair"}
     exec(compile(pair, "README.md", "exec"), scope)
     s = scope["s"]
-    assert s["locked"] and s["in_step"] and abs(s["relative_phase_deg"]) < 30 and s["dx_max_late"] < 0.2
+    assert s.locked and s.in_step and abs(s.relative_phase_deg) < 30 and s.dx_max_late < 0.2
     assert capsys.readouterr().out.startswith("True True")
 
 

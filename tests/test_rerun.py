@@ -51,7 +51,7 @@ def test_each_run_is_its_own_recording_of_one_application(coupled_run):
     ids = {e[0].recording_id for e in entries}
     assert len(ids) == 2  # opened together they stay two recordings
     assert {e[0].application_id for e in entries} == {rec_rerun.APPLICATION_ID}
-    assert summary["files"]["rerun"] == "c.rrd"
+    assert summary.files["rerun"] == "c.rrd"
 
 
 def test_every_walker_signal_and_the_pair_series_are_present(coupled_run):
@@ -206,8 +206,8 @@ def test_a_walker_blowing_up_with_rerun_on_is_a_result_and_every_output_is_writt
     scn = parse_scenario("name: blowup\nduration: 1.0\ndt: 0.001\n"
                          "walkers: [{name: a, params: {kg: 1.0e7, bg: 1.0e5}}]\n")
     summary = run_scenario(scn, tmp_path / "out", log=lambda m: None)
-    a = summary["walkers"]["a"]
-    assert a["status"] in ("fell", "diverged") and a["reason"] and a["fall_time"] < 0.1
+    a = summary.walkers["a"]
+    assert a.status in ("fell", "diverged") and a.reason and a.fall_time < 0.1
     assert (tmp_path / "out" / "blowup.rrd").stat().st_size > 0
     assert {"blowup.rrd", "sticks.png", "summary.json"} <= {p.name for p in (tmp_path / "out").iterdir()}
 

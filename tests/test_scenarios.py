@@ -67,10 +67,10 @@ def test_example_validates_and_short_version_runs(path, tmp_path):
     short.output.rerun = False
     short.output.figures = False
     summary = run_scenario(short, tmp_path, log=lambda m: None)
-    assert set(summary["walkers"]) == {w.name for w in scn.walkers}
-    for s in summary["walkers"].values():
-        assert s["status"] in ("ok", "fell", "diverged")
-    assert json.loads((tmp_path / "summary.json").read_text()) == summary
+    assert set(summary.walkers) == {w.name for w in scn.walkers}
+    for s in summary.walkers.values():
+        assert s.status in ("ok", "fell", "diverged")
+    assert json.loads((tmp_path / "summary.json").read_text()) == summary.to_json()
 
 
 @pytest.fixture(scope="module")
@@ -96,7 +96,7 @@ def test_outputs_written_and_no_temporary_files_left(two_walker_run):
     assert not [n for n in names if ".tmp" in n]
     for key in ("fell", "fall_time", "status", "speed", "stride_length", "stride_period", "duty_factor",
                 "double_support", "flight", "n_strides", "gait"):
-        assert key in summary["walkers"]["a"] and key in summary["walkers"]["b"]
+        assert key in summary.to_json()["walkers"]["a"] and key in summary.to_json()["walkers"]["b"]
 
 
 def test_phase_csv_holds_the_pairs_relative_phase_per_stride(two_walker_run):
@@ -108,7 +108,7 @@ def test_phase_csv_holds_the_pairs_relative_phase_per_stride(two_walker_run):
     import numpy as np
 
     out, summary = two_walker_run
-    assert summary["files"]["phase"] == "phase.csv"
+    assert summary.files["phase"] == "phase.csv"
     rows = list(csv.DictReader(open(out / "phase.csv")))
     assert rows and list(rows[0]) == ["walker", "partner", "stride", "time", "relative_phase_deg"]
     assert {(r["walker"], r["partner"]) for r in rows} == {("a", "b")}
@@ -116,10 +116,10 @@ def test_phase_csv_holds_the_pairs_relative_phase_per_stride(two_walker_run):
     phases = np.array([float(r["relative_phase_deg"]) for r in rows])
     assert times == sorted(times) and np.all((phases > -180) & (phases <= 180))
     late = phases[np.array(times) >= 0.5 * 3.0]
-    block = summary["sync"]["a~b"]
-    assert len(late) == block["n_phases"] > 0
+    block = summary.pair("a", "b")
+    assert len(late) == block.n_phases > 0
     z = np.exp(1j * np.radians(late)).mean()
-    assert math.degrees(math.atan2(z.imag, z.real)) == pytest.approx(block["relative_phase_deg"], abs=1e-9)
+    assert math.degrees(math.atan2(z.imag, z.real)) == pytest.approx(block.relative_phase_deg, abs=1e-9)
 
 
 def test_rrd_holds_entities_with_one_row_per_logged_state(two_walker_run):
@@ -148,7 +148,7 @@ def test_same_scenario_twice_gives_identical_numbers(tmp_path):
     scn.output.rerun = scn.output.figures = False
     a = run_scenario(scn, tmp_path / "1", log=lambda m: None)
     b = run_scenario(scn, tmp_path / "2", log=lambda m: None)
-    assert a == b
+    assert a.to_json() == b.to_json()
     assert (tmp_path / "1" / "strides.csv").read_text() == (tmp_path / "2" / "strides.csv").read_text()
 
 
@@ -231,8 +231,8 @@ walkers:
   - {name: a, start: {spread: 0.45}}
 """
     summary = run_scenario(parse_scenario(text), tmp_path, log=lambda m: None)
-    s = summary["walkers"]["a"]
-    assert s["fell"] and s["status"] == "fell" and 0 < s["fall_time"] < 6.0 and "hip" in s["reason"]
+    s = summary.walkers["a"]
+    assert s.fell and s.status == "fell" and 0 < s.fall_time < 6.0 and "hip" in s.reason
     assert (tmp_path / "fall.rrd").exists() and (tmp_path / "sticks.png").exists()
 
 
@@ -267,7 +267,7 @@ def test_coupled_scenario_writes_sync_block_and_coupling_signals(tmp_path):
     scn = parse_scenario(yaml.safe_dump({**COUPLED, "duration": 4.0, "coupling": {"start": 1.0},
                                          "output": {"log_rate": 50}}))
     summary = run_scenario(scn, tmp_path, log=lambda m: None)
-    block = summary["sync"]["a~b"]
+    block = summary.to_json()["sync"]["a~b"]
     for key in ("dx_final", "dx_max_late", "period_ratio", "relative_phase_deg", "plv", "locked"):
         assert key in block
     rows = {}

@@ -67,24 +67,24 @@ def test_stride_statistics_of_a_known_series():
     jitter = np.cumsum(rng.normal(0, 0.01, 200))  # stride times 1.1 + N(0, 0.01) (differences)
     tr = _walker(1.1, jitter=jitter)
     out = stride.stride_dynamics(tr)
-    assert out["n_strides"] == 199
-    assert abs(out["stride_time_mean"] - 1.1) < 0.003
-    assert abs(out["stride_time_sd"] - 0.01) < 0.002
-    assert abs(out["dfa_alpha"] - 0.5) < 0.2
+    assert out.n_strides == 199
+    assert abs(out.stride_time_mean - 1.1) < 0.003
+    assert abs(out.stride_time_sd - 0.01) < 0.002
+    assert abs(out.dfa_alpha - 0.5) < 0.2
 
 
 def test_a_pair_stepping_together_is_synchronized_the_whole_trial_in_one_bout():
     a, b = _walker(1.1), _walker(1.1, phase=0.03)  # 20° of a 0.55 s step
     out = sync.human_sync(a, b, 0.0, 200.0)
-    assert out["percent_synchronized"] == 100.0 and out["n_bouts"] == 1
-    assert out["in_phase_share"] == 1.0 and out["anti_phase_share"] == 0.0
+    assert out.percent_synchronized == 100.0 and out.n_bouts == 1
+    assert out.in_phase_share == 1.0 and out.anti_phase_share == 0.0
 
 
 def test_anti_phase_is_synchronized_and_classified_as_such():
     a, b = _walker(1.1), _walker(1.1, phase=0.55 + 0.02)  # b's right lands with a's left
     out = sync.human_sync(a, b, 0.0, 200.0)
-    assert out["percent_synchronized"] == 100.0
-    assert out["anti_phase_share"] == 1.0 and out["in_phase_share"] == 0.0
+    assert out.percent_synchronized == 100.0
+    assert out.anti_phase_share == 1.0 and out.in_phase_share == 0.0
 
 
 def test_a_drifting_pair_is_synchronized_only_while_its_phase_passes_zero():
@@ -93,9 +93,9 @@ def test_a_drifting_pair_is_synchronized_only_while_its_phase_passes_zero():
     in bouts of ~9 steps — a slow drift is not a lock (phase plateaus would count it all)."""
     a, b = _walker(1.1), _walker(1.12)
     out = sync.human_sync(a, b, 0.0, 200.0)
-    assert 10.0 < out["percent_synchronized"] < 25.0
-    assert 7 <= out["mean_bout_steps"] <= 11
-    assert sum(n for _, n in locking.bouts(sync.step_relative_phase(a, b)[1], 40.0, 3)) > 0.9 * out["n_steps"]
+    assert 10.0 < out.percent_synchronized < 25.0
+    assert 7 <= out.mean_bout_steps <= 11
+    assert sum(n for _, n in locking.bouts(sync.step_relative_phase(a, b)[1], 40.0, 3)) > 0.9 * out.n_steps
 
 
 def test_near_bouts_are_runs_inside_the_band_around_a_phase():

@@ -50,8 +50,8 @@ def test_swing_shank_push_survived_at_every_onset_in_swing_and_recovers(tmp_path
     rec = perturbation.recovery(mirrored.run(25.0), mirrored.push_onsets()[0])
     row = next(r for r in rows if float(r["delay"]) == 0.1)
     assert mirrored._swing_sides == {0: "right"}
-    assert rec["steps_to_recover"] == int(row["steps_to_recover"])
-    assert rec["recovery_time"] == pytest.approx(float(row["recovery_time"]), abs=2e-3)
+    assert rec.steps_to_recover == int(row["steps_to_recover"])
+    assert rec.recovery_time == pytest.approx(float(row["recovery_time"]), abs=2e-3)
 
 
 def test_swing_leg_is_the_foot_off_the_floor():
@@ -83,7 +83,7 @@ def test_large_push_falls_with_its_time():
     tr = Walker(pushes=[Push("trunk", (700.0, 0.0), 10.0, 0.2)]).run(20.0)
     assert tr.status == "fell" and 10.0 < tr.fall_time < 13.0 and f"{tr.fall_time:.4f}" in tr.reason
     rec = perturbation.recovery(tr, 10.0)
-    assert rec["recovered"] is False and rec["steps_to_recover"] is None
+    assert rec.recovered is False and rec.steps_to_recover is None
 
 
 @pytest.mark.parametrize("grade", [-0.05, 0.05])

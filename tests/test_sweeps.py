@@ -147,16 +147,17 @@ def test_sweep_rows_carry_the_gait_class_and_draw_it(tmp_path):
     multiplier's modulus; a one-axis sweep draws dynamics.png."""
     from entrain.scenarios.spec import Scenario
     from entrain.scenarios.results import result_columns, result_row
+    from entrain.scenarios.summary import RunSummary
     from entrain.analysis.figures import dynamics_profile
 
     scn = Scenario.model_validate({**BASE, "analysis": {"dynamics": True}})
     assert result_columns(scn)[-5:] == ["gait_class", "period", "lyapunov_per_s", "leading_multiplier", "error"]
     walker = {"status": "ok", "fall_time": None, "speed": 1.3, "stride_length": 1.4, "stride_period": 1.1,
               "duty_factor": 0.56, "double_support": 0.12, "flight": 0.0, "n_strides": 9, "gait": "walk",
-              "dynamics": {"gait_class": "period-3", "period": 3, "lyapunov_per_s": -0.06,
+              "dynamics": {"gait_class": "period-3", "period": 3, "lyapunov_per_s": -0.06, "leading_multiplier": 1.0,
                            "floquet_multipliers": [[0.6, 0.8], [0.1, 0.0]]}}
-    row = result_row(scn, {"walkers": {"a": walker}})
-    assert row["gait_class"] == "period-3" and row["period"] == 3 and row["leading_multiplier"] == pytest.approx(1.0)
+    row = result_row(scn, RunSummary.from_json({"walkers": {"a": walker}}))
+    assert row["gait_class"] == "period-3" and row["period"] == 3 and row["leading_multiplier"] == 1.0
     records = [{"x": 4.3, "status": "ok", "gait_class": "period-3", "lyapunov_per_s": -0.06, "stride_length": 1.44},
                {"x": 4.25, "status": "ok", "gait_class": "chaotic", "lyapunov_per_s": 0.1, "stride_length": None},
                {"x": 4.2, "status": "fell", "gait_class": None, "lyapunov_per_s": None, "stride_length": None}]

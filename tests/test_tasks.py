@@ -1,6 +1,8 @@
 """The task suite: every task passes PettingZoo's own tests, is registered, carries its reward
 and perturbations, and its success verdict tells the paper's coupling from walkers left alone."""
 
+import dataclasses
+
 import numpy as np
 import pettingzoo
 import pytest
@@ -50,11 +52,11 @@ def test_the_success_verdict_tells_the_builtin_coupling_from_walkers_left_alone(
         assert a.status == b.status == "ok"
         verdicts[row] = sync.pair_sync(a, b)
     assert not tasks.success("sync_no_builtin", verdicts["zero actions"])
-    assert tasks.success("sync_no_builtin", verdicts["built-in coupling"]) and verdicts["built-in coupling"]["in_step"]
+    assert tasks.success("sync_no_builtin", verdicts["built-in coupling"]) and verdicts["built-in coupling"].in_step
     assert not tasks.success("sync_no_builtin", verdicts["built-in coupling"], fell=True)
     assert not tasks.success("anti_phase", verdicts["built-in coupling"])  # in phase is not anti-phase
-    mirrored = {**verdicts["built-in coupling"], "relative_phase_deg": 178.0}
-    assert tasks.success("anti_phase", mirrored) and not tasks.success("sync_no_builtin", {**mirrored, "in_step": False})
+    mirrored = dataclasses.replace(verdicts["built-in coupling"], relative_phase_deg=178.0)
+    assert tasks.success("anti_phase", mirrored) and not tasks.success("sync_no_builtin", dataclasses.replace(mirrored, in_step=False))
 
 
 def test_the_anti_phase_verdict_uses_the_analysis_bands():
@@ -170,8 +172,8 @@ def test_the_floor_task_puts_its_walkers_on_the_oscillating_floor_and_judges_the
     block = {w.name: floor_sync.walker_floor_sync(w.trajectory, 7.5, 15.0, frequency=motion.frequency)
              for w in env.system.walkers}
     assert not tasks.success("lock_to_floor", block)
-    assert tasks.success("lock_to_floor", {k: {**v, "locked": True} for k, v in block.items()})
-    assert not tasks.success("lock_to_floor", {k: {**v, "locked": True} for k, v in block.items()}, fell=True)
+    assert tasks.success("lock_to_floor", {k: dataclasses.replace(v, locked=True) for k, v in block.items()})
+    assert not tasks.success("lock_to_floor", {k: dataclasses.replace(v, locked=True) for k, v in block.items()}, fell=True)
     with pytest.raises(ValueError, match="judged on {agent: analysis.floor.walker_floor_sync"):
         tasks.success("lock_to_floor", sync.pair_sync(a, b))
 

@@ -1,0 +1,66 @@
+"""A run's summary (summary.json) as typed blocks: per walker its gait, stride dynamics, push
+recovery and gait dynamics; the floor's; each pair's synchrony.
+
+The blocks are declared by the analyses that compute them (``analysis.summaries``); this
+module puts them together. summary.json is ``RunSummary.to_json()``; ``RunSummary.read``
+takes it back (data only, each value checked against its field).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from entrain.analysis.chaos import Dynamics
+from entrain.analysis.floor import FloorSummary
+from entrain.analysis.gait import Gait
+from entrain.analysis.perturbation import Recovery
+from entrain.analysis.stride import StrideDynamics
+from entrain.analysis.summaries import Block, figure, markdown_table
+from entrain.analysis.sync import PairSync
+
+
+@dataclass
+class WalkerSummary(Gait):
+    """One walker's figures over the analysis window."""
+    reason: str | None = figure("why it fell or diverged", row=False)
+    stride_dynamics: StrideDynamics | None = figure("stride-time variability (with analysis.variability in rows)",
+                                                    row=False)
+    recovery: Recovery | None = figure("recovery from its first push (pushed walkers only)", row=False)
+    dynamics: Dynamics | None = figure("its gait's class (with analysis.dynamics)", row=False)
+
+
+@dataclass
+class RunSummary(Block):
+    """What summary.json holds for one run."""
+    scenario: str = figure("the scenario's name", default="", row=False)
+    duration: float | None = figure("simulated time", "s", row=False)
+    dt: float | None = figure("integration step", "s", row=False)
+    seed: int | None = figure("the scenario's seed", row=False)
+    walkers: dict[str, WalkerSummary] = figure("per walker, by name", default={}, row=False)
+    files: dict[str, str] = figure("the output files written, by output", default={}, row=False)
+    floor: FloorSummary | None = figure("the moving floor's response and the walkers' synchrony with it", row=False)
+    sync: dict[str, PairSync] | None = figure("per pair of walkers, keyed 'a~b'", row=False)
+
+    def pair(self, a: str, b: str) -> PairSync:
+        """The synchrony of walkers a and b (KeyError when the run has no such pair)."""
+        return (self.sync or {})[f"{a}~{b}"]
+
+    def markdown(self, title: str, recording_id: str = "") -> str:
+        """summary.json as a document (Rerun's docs/summary): a table per walker and per pair,
+        then the JSON itself."""
+        lines = [f"# {title}", "", f"recording id `{recording_id}`" if recording_id else "", ""]
+        if self.walkers:
+            lines += markdown_table("walker", self.walkers, WalkerSummary) + ["", "over the analysis window", ""]
+        if self.sync:
+            lines += markdown_table("pair", self.sync, PairSync) + [""]
+        return "\n".join(lines + ["```json", json.dumps(self.to_json(), indent=2), "```"])
+
+    @classmethod
+    def read(cls, path: Path) -> RunSummary:
+        """A summary.json file (ValueError names the file and the key path of a wrong value)."""
+        try:
+            return cls.from_json(json.loads(Path(path).read_text()), where=str(path))
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{path}: not JSON ({e})") from None
