@@ -125,9 +125,11 @@ def to_json(v):
 
 def _read(tp, v, where: str):
     """A JSON value as a field of type ``tp`` (checked; ints read as floats where floats are due)."""
-    if v is None:
-        return None
     inner = _strip_none(tp)
+    if v is None:
+        if inner is tp:  # not optional
+            raise ValueError(f"{where}: null, but it must be a {kind_of(tp)}")
+        return None
     kind = kind_of(inner)
     bad = ValueError(f"{where}: {v!r:.60} is not a valid {kind}")
     if kind == FLAG:

@@ -5,6 +5,7 @@ key path; the sweep rows' columns and their CSV types come from the blocks."""
 import dataclasses
 import json
 import math
+import typing
 
 import pytest
 
@@ -13,7 +14,7 @@ from entrain.analysis.floor import FloorLock, FloorSteps, FloorSummary, FloorWal
 from entrain.analysis.gait import Gait
 from entrain.analysis.perturbation import Recovery
 from entrain.analysis.stride import StrideDynamics
-from entrain.analysis.summaries import BLOCK, MAPPING, Block, kind_of, to_json
+from entrain.analysis.summaries import BLOCK, MAPPING, Block, _strip_none, kind_of, to_json
 from entrain.analysis.sync import PairSync, StepSync
 from entrain.scenarios import results
 from entrain.scenarios.summary import RunSummary, WalkerSummary
@@ -25,8 +26,10 @@ BLOCKS = [Gait, Recovery, StrideDynamics, PairSync, StepSync, Dynamics, FloorLoc
 @pytest.mark.parametrize("block", BLOCKS, ids=lambda b: b.__name__)
 def test_every_figure_has_a_kind_a_doc_and_a_default(block):
     assert issubclass(block, Block) and dataclasses.is_dataclass(block)
-    block()  # every figure has a default: a block can be made before it is measured
+    made = block()  # every figure has a default: a block can be made before it is measured
     for f in dataclasses.fields(block):
+        optional = _strip_none(typing.get_type_hints(block)[f.name]) is not typing.get_type_hints(block)[f.name]
+        assert optional or getattr(made, f.name) is not None, f"{block.__name__}.{f.name}: a None default, not optional"
         assert block.field_kind(f.name) and block.field_doc(f.name), f"{block.__name__}.{f.name} has no kind or doc"
 
 
@@ -59,6 +62,8 @@ def test_nan_and_inf_are_written_as_null():
     ({"walkers": {"a": {"recovery": {"recovered": "yes"}}}}, "walkers.a.recovery.recovered"),
     ({"sync": {"a~b": {"steps": {"n_bouts": True}}}}, "sync.a~b.steps.n_bouts"),
     ({"walkers": []}, "walkers"),
+    ({"walkers": None}, "walkers"),
+    ({"sync": {"a~b": {"locked": None}}}, "sync.a~b.locked"),
     ({"floor": {"walkers": {"a": {"steps": 3}}}}, "floor.walkers.a.steps"),
     ({"walkers": {"a": {"dynamics": {"floquet_multipliers": [[0.5, "x"]]}}}}, "walkers.a.dynamics.floquet_multipliers[0][1]"),
 ])
