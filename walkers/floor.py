@@ -47,7 +47,7 @@ BRIDGE_SHAPES = ("simply_supported", "rigid")
 # compiled evaluation
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def _ramp(s):
     """Raised cosine from 0 (s <= 0) to 1 (s >= 1), with zero slope at both ends."""
     if s <= 0.0:
@@ -57,7 +57,7 @@ def _ramp(s):
     return 0.5 * (1.0 - math.cos(math.pi * s))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def floor_shape(x, shape, j):
     """phi_j(x): the weight of floor degree of freedom j at x (0 off the moving stretch)."""
     if shape[S_KIND] == WINDOW:
@@ -79,7 +79,7 @@ def floor_shape(x, shape, j):
     return math.sin((j + 1) * math.pi * s)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def prescribed_motion(t, code, mp, mt, mz, ms):
     """(z, z', z'') of a prescribed motion at time t. mp = (onset, fade, ...): at rest before
     ``onset`` (s), then faded in over ``fade`` s by a raised cosine. SINE: mp[2:5] =

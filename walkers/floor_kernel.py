@@ -59,7 +59,7 @@ def floor_values(t, kind, FS, mcode, mp, mt, mz, ms, zv):
         zv[0, 0], zv[1, 0], zv[2, 0] = prescribed_motion(t, mcode, mp, mt, mz, ms)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", forceinline=True)
 def moving_height(x, f, fl, fa):
     """H(x) of the static floor f plus the moving floor with its degrees of freedom at fa.zv[0]."""
     h = lanes.floor_at(x, f, fl)

@@ -114,7 +114,7 @@ def compile_needed(entries, leave_out=()) -> bool:
         for d in cached_closure(entries, leave_out):
             cache = getattr(d, "_cache", None)
             if cache is None or type(cache).__name__ == "NullCache" or d.targetoptions.get("inline") == "always":
-                continue  # not cached, or compiled into its callers (inline="always"): no entry of its own
+                continue  # not cached, or compiled into its callers at numba's IR level: no entry of its own
             if not cache._cache_file._load_index():  # {} when absent or stale
                 return True
         return False

@@ -32,10 +32,13 @@ HALF_PI = 0.5 * math.pi
 
 # Compiled code that takes arrays and allocates none, for the per-lane hot paths: without
 # numba's reference counting (``_nrt=False``), a call costs nothing once LLVM inlines it (with
-# it, every call, or every inline="always" expansion with branches, kept two atomic calls per
-# array: ~40 ns a floor height), and nothing is inlined at numba's IR level (whose deep copies
-# of the callee made the first compile minutes long).
+# it, every call kept two atomic calls per array: ~40 ns a floor height). Nothing is inlined
+# at numba's IR level (inline="always": a deep copy of the callee at every call site, typed
+# again with its caller, was 20 s of the first walk's 35 s compile): the right-hand side's
+# pieces are ``lane_inline``, compiled once each and inlined by LLVM (``forceinline``: its
+# alwaysinline attribute), so the loop over lanes is still one body that LLVM vectorises.
 lane_code = njit(cache=True, error_model="numpy", _nrt=False)
+lane_inline = njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 W = LANES  # row stride of every per-lane array (see layout)
 
 
@@ -73,7 +76,7 @@ def pack_params(p: WalkerParams) -> np.ndarray:
     return out
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_inline
 def _pos(u):
     return u if u > 0.0 else 0.0
 
@@ -84,7 +87,7 @@ def _pos(u):
 # a parameter, and so on (see layout).
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_inline
 def _passive(t, s, td, sd, X, l):
     """Hip viscosity and knee stop torques of one leg (docs/model.md, Passive joints); the parameter's reading
     is chosen per lane by selects."""
@@ -102,7 +105,7 @@ def _passive(t, s, td, sd, X, l):
     return hip, knee
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_inline
 def _leg(ct, st, cs, ss, td, sd, tau_t, tau_s, fgx, fgy, etx, ety, esx, esy, X, l):
     """One leg's blocks of the reduced mass matrix and generalized forces.
 
@@ -134,7 +137,7 @@ def _leg(ct, st, cs, ss, td, sd, tau_t, tau_s, fgx, fgy, etx, ety, esx, esy, X, 
             -c1 * st, -c2 * ss, -c1 * ct, -c2 * cs, ft, fs, fx, fy)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_inline
 def _eliminate(leg, s11, s12, s22, r1, r2):
     """Subtract one leg's Schur complement B A^-1 B^T (and B A^-1 f) from the hip block."""
     a11, a12, a22, bxt, bxs, byt, bys, ft, fs = leg[0], leg[1], leg[2], leg[3], leg[4], leg[5], leg[6], leg[7], leg[8]
@@ -146,7 +149,7 @@ def _eliminate(leg, s11, s12, s22, r1, r2):
             r1 - (kxt * ft + kxs * fs), r2 - (kyt * ft + kys * fs))
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_inline
 def _leg_angles(leg, xdd, ydd):
     """Back-substitution: a leg's angle accelerations given the hip acceleration."""
     gt = leg[7] - leg[3] * xdd - leg[5] * ydd
@@ -154,7 +157,7 @@ def _leg_angles(leg, xdd, ydd):
     return leg[0] * gt + leg[1] * gs, leg[1] * gt + leg[2] * gs
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_inline
 def _body_accelerations(S, l, trig8, fg, tr, X):
     """Generalized accelerations q'' (6-tuple) of lane l. trig8: cos/sin of the thighs and
     shanks (ctR, stR, ctL, stL, csR, ssR, csL, ssL); fg: Fg1..Fg4; tr: Tr1..Tr6; the external
@@ -187,7 +190,7 @@ def _body_accelerations(S, l, trig8, fg, tr, X):
     return xdd, ydd, tRdd, tLdd, sRdd, sLdd
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_inline
 def _ankle(S, l, foot, X, st, ct, ss, cs):
     """Ankle position and velocity (x, y, x', y') of foot 0 (right) or 1 (left) of lane l, given
     the sin and cos of its thigh (st, ct) and shank (ss, cs) angles."""
@@ -197,7 +200,7 @@ def _ankle(S, l, foot, X, st, ct, ss, cs):
             S[l + HIP_VX * W] - l1 * st * td - l2 * ss * sd, S[l + HIP_VY * W] - l1 * ct * td - l2 * cs * sd)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_inline
 def _ground(S, X, l, foot, st, ct, ss, cs, moving):
     """Ground reaction (fx, fy) on the ankle of foot 0 (right) or 1 (left) of lane l
     (docs/model.md, Ground): a spring-damper to the foot's anchor while its contact flag is set;
@@ -216,7 +219,7 @@ def _ground(S, X, l, foot, st, ct, ss, cs, moving):
     return (fx if on else 0.0), (fy if on else 0.0)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_inline
 def _neuron(S, l, i, syn, fb, yi, X, D):
     """du_i/dt and dv_i/dt (docs/model.md (Neural rhythm generator)): tau u' = -u + syn - beta v + drive + feedback,
     tau' v' = -v + y; the drive includes the neuron's input noise (0.0 without noise: the same numbers)."""
@@ -226,20 +229,20 @@ def _neuron(S, l, i, syn, fb, yi, X, D):
     D[(V + i) * W + l] = (-v + yi) / X[(IN_P + P_TAUP + i) * W + l]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_inline
 def rhs_lane(S, X, D, l):
     """dy/dt of lane l (see rhs_lanes): inlined into the callers' loops over lanes."""
     _rhs_lane(S, X, D, l, False)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_inline
 def rhs_lane_moving(S, X, D, l):
     """``rhs_lane`` on a moving floor: the contact anchors move at the rates in the lane
     inputs' IN_ANC_RATE rows (``floor_kernel`` sets them at every stage)."""
     _rhs_lane(S, X, D, l, True)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_inline
 def _rhs_lane(S, X, D, l, moving):
     """The right-hand side of lane l, written once for a still and a moving floor."""
     b = l
@@ -335,7 +338,7 @@ def rhs_lanes_moving(n, S, X, D):
         rhs_lane_moving(S, X, D, l)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@lane_inline
 def ankle_lane(S, l, foot, X):
     """Ankle position and velocity (x, y, x', y') of foot 0 (right) or 1 (left) of lane l
     (straight-line code: inlined, so that a loop of it over lanes is vectorised)."""

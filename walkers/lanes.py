@@ -34,7 +34,7 @@ GENERIC_STAGE = GILL_RESULT  # the generic kinds follow: GENERIC_STAGE + s, s = 
 GENERIC_RESULT = GENERIC_STAGE + NSTAGE
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", forceinline=True)
 def stage_kind(method, s):
     """The ``combine`` kind of the input of stage s (1..3) of an integrator."""
     if method == FUSED_RK4 or (method == FUSED_GILL and s == 1):
@@ -44,7 +44,7 @@ def stage_kind(method, s):
     return GENERIC_STAGE + s
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", forceinline=True)
 def result_kind(method):
     """The ``combine`` kind of an integrator's step result."""
     return RK4_RESULT if method == FUSED_RK4 else (GILL_RESULT if method == FUSED_GILL else GENERIC_RESULT)
@@ -134,7 +134,7 @@ def gap(S, l, foot, x, f, fl):
     return ya - floor_at(xa, f, fl)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", forceinline=True)
 def live(status, step, end, n_events, b, l, ev_cap):
     """Whether lane l of block b takes the next step (status, step, end, n_events: (blocks, W)):
     running, before its end, and with room for events (``batch.EVENT_MARGIN``): the one test
@@ -142,7 +142,7 @@ def live(status, step, end, n_events, b, l, ev_cap):
     return status[b, l] == RUNNING and step[b, l] < end[b, l] and n_events[b, l] < ev_cap
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", forceinline=True)
 def changed(g, on):
     return (on == 0.0 and g < 0.0) or (on != 0.0 and g > 0.0)
 

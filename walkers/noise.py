@@ -49,7 +49,7 @@ _SQRT3 = math.sqrt(3.0)
 INITIAL = 2 ** 62  # the counter of the stationary draw a fresh walker starts from (intervals are fewer)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", forceinline=True)
 def _mix(z):
     """SplitMix64's finaliser: a bijection of 64-bit words with full avalanche."""
     z = (z ^ (z >> _S30)) * _M1

@@ -33,7 +33,7 @@ SN_AMP, SN_LENGTH, SN_START, SN_FLAT = range(len(SINUSOID_SLOTS))
 MAX_TERRAIN_SAMPLES = 1_000_000  # floor points the kernel holds (16 per bump); 16 MB of arrays
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def bracket(xs, x, lo, hi):
     """(a, a + 1) with xs[a] <= x < xs[a + 1], by bisection of the sorted xs[lo:hi + 1]
     (xs[lo] <= x < xs[hi])."""
@@ -46,7 +46,7 @@ def bracket(xs, x, lo, hi):
     return lo, hi
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def floor_height(x, code, tp, t0, px, py, lo, hi):
     """Floor height at x of a floor given by its code, its parameters tp[t0:] and its profile
     points px[lo:hi], py[lo:hi] (the batch engine keeps all its floors in shared arrays)."""
@@ -71,7 +71,7 @@ def floor_height(x, code, tp, t0, px, py, lo, hi):
     return py[a] + w * (py[b] - py[a])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def terrain_height(x, code, tp, px, py):
     """Floor height at x. code SLOPE: tp = SLOPE_SLOTS (grade, start, flat_before, entry);
     SINUSOID: tp = SINUSOID_SLOTS (amplitude, wavelength, start, flat_before); the shape is

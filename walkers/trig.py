@@ -29,7 +29,7 @@ _C1, _C2, _C3 = 4.16666666666666019037e-02, -1.38888888888741095749e-03, 2.48015
 _C4, _C5, _C6 = -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.13596475577881948265e-11
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def sincos(x):
     """(sin x, cos x)."""
     fn = (x * _TWO_OVER_PI + _ROUND) - _ROUND  # nearest integer to x / (π/2)
@@ -59,11 +59,11 @@ def sincos(x):
     return sin_x, cos_x
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def sin(x):
     return sincos(x)[0]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def cos(x):
     return sincos(x)[1]
