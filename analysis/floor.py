@@ -121,6 +121,8 @@ def step_times(tr):
 
 
 def stride_times(tr, foot: int = 0):
+    """Touchdown times (s) of one foot's contacts (0: the right foot), the stride starts; a contact already
+    down at the start, with no touchdown, is left out."""
     c = gait.contacts(tr, foot)
     return c[np.isfinite(c[:, 0]), 0]
 

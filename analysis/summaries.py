@@ -83,10 +83,12 @@ class Block:
 
     @classmethod
     def field_unit(cls, name: str) -> str:
+        """The unit of field ``name`` ("" if it has none)."""
         return next(f.metadata.get("unit", "") for f in dataclasses.fields(cls) if f.name == name)
 
     @classmethod
     def field_doc(cls, name: str) -> str:
+        """What field ``name`` is: the meaning its ``figure`` declares."""
         return next(f.metadata.get("doc", "") for f in dataclasses.fields(cls) if f.name == name)
 
     def to_json(self) -> dict:

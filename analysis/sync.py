@@ -30,6 +30,7 @@ ABREAST_DX = 0.2  # m
 
 
 def touchdowns(tr, foot=0):
+    """Touchdown times (s) of one foot's contacts (0: the right foot); a contact down from the start is left out."""
     c = gait.contacts(tr, foot)
     return c[np.isfinite(c[:, 0]), 0]
 
@@ -51,6 +52,7 @@ def circular_stats(phases_deg):
 
 
 def fraction_near(phases_deg, target_deg, eps_deg=30.0):
+    """Share of the phases (degrees) within ±eps_deg of target_deg, wrapped around the circle; NaN if there are none."""
     if len(phases_deg) == 0:
         return math.nan
     d = (np.asarray(phases_deg) - target_deg + 180.0) % 360.0 - 180.0

@@ -285,13 +285,18 @@ class EntrainEnv(ParallelEnv):
         return int(self._eps.cycles[self._row])
 
     def observation_space(self, agent):
+        """An agent's observation space: a float32 Box of 33 within OBS_LOW and OBS_HIGH, the same for every agent."""
         return self._obs_space
 
     def action_space(self, agent):
+        """An agent's action space: a float32 Box of 4, each in [−2, 2], the same for every agent."""
         return self._act_space
 
     # --- episode ----------------------------------------------------------------------------
     def reset(self, seed=None, options=None):
+        """Begin an episode: the last one's recording written, new walkers made (drawn from ``randomize`` when
+        set; ``seed`` seeds the draws); (observations, infos) per agent. ``options`` takes no keys
+        (unknown ones warn)."""
         seed = checked_seed(seed)
         if options is not None and not isinstance(options, dict):
             raise ParameterError(f"options must be a dict or None, got {type(options).__name__}")
@@ -358,6 +363,9 @@ class EntrainEnv(ParallelEnv):
         return pushes, drive
 
     def step(self, actions):
+        """Advance every walker by ``control_period`` (s), each agent's action clamped (no action, or a
+        fallen walker: zeros); PettingZoo's (observations, rewards, terminations, truncations, infos)
+        of the agents still in the episode before the step."""
         if not self.agents:
             raise RuntimeError("step() called on a finished episode; call reset()")
         if not isinstance(actions, dict):
@@ -407,6 +415,7 @@ class EntrainEnv(ParallelEnv):
                              np.array([s.t for s in states]), self.n_walkers, self._eps.last_td[self._row])
 
     def state(self):
+        """All agents' observations concatenated (for centralized critics); RuntimeError before the first reset."""
         if self.system is None:
             raise RuntimeError("state() called before reset()")
         return self._observe().ravel()
@@ -432,6 +441,7 @@ class EntrainEnv(ParallelEnv):
             self.recorder(self.episode, runs, self.system.walkers[0].terrain, self.system.signals)
 
     def close(self):
+        """Write the episode's recording if it is not yet written, and drop the recorder."""
         self.write_recording()
         self.recorder = None
 

@@ -95,12 +95,15 @@ class Episodes:
 
     @classmethod
     def new(cls, copies: int, n: int) -> "Episodes":
+        """``copies`` copies of ``n`` walkers' episodes, none begun (no touchdowns, no walker alive)."""
         return cls(np.full((copies, n, 2), -1e9), np.full((copies, n), np.nan), np.zeros((copies, n), dtype=np.int64),
                    np.zeros((copies, n), dtype=bool), np.zeros(copies, dtype=np.int64), np.zeros((copies, n, NNEURON)), {},
                    np.zeros((copies, n, FLOOR_LOCK_STEPS)), np.zeros((copies, n), dtype=np.int64),
                    np.full((copies, n), -1e9))
 
     def start(self, p: int, drive=None) -> None:
+        """Begin copy ``p``'s episode: touchdowns, events, steps and inputs cleared, every walker alive,
+        and its walkers' u0 changes ``drive`` kept if there are any."""
         self.last_td[p], self.prev_td[p], self.n_events[p], self.n_steps[p], self.step_t[p] = -1e9, np.nan, 0, 0, -1e9
         self.alive[p], self.cycles[p], self.supraspinal[p] = True, 0, 0.0
         self.drive.pop(p, None)

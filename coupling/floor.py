@@ -57,6 +57,7 @@ class FloorSystem(CoupledSystem):
         return floor_kernel.floor_args(self.floor, self.floor_state, n_lanes, rows)
 
     def keep_floor_record(self, fa: floor_kernel.FloorArgs) -> None:
+        """Keep the floor record rows a kernel call wrote into ``fa`` (``floor_args``), if it wrote any."""
         if fa.n_frec[0]:
             self._floor_chunks.append(fa.FREC[:fa.n_frec[0]].copy())
 

@@ -53,6 +53,7 @@ class CouplingRule:
     SLOTS: ClassVar[tuple[int, ...]]
 
     def slot_values(self) -> tuple:
+        """The values of this rule's ``SLOTS``, in order (each rule gives its own)."""
         raise NotImplementedError
 
     def pack_into(self, c: np.ndarray) -> None:
@@ -84,10 +85,13 @@ class PulseRule(CouplingRule):
         check(self, "pulse")
 
     def slot_values(self) -> tuple:
+        """On-flag 1, amplitude, latency, duration and shape index (0 rect, 1 hann), in ``SLOTS`` order."""
         return 1.0, self.amplitude, self.latency, self.duration, SHAPES.index(self.shape)
 
     @property
     def targets(self) -> np.ndarray:
+        """The own hip neurons (0-based) a partner's right / left touchdown excites, one row each, as
+        ``locking`` asks (same leg or opposite leg)."""
         return IN_PHASE_TARGETS if self.locking == "in_phase" else ANTI_PHASE_TARGETS
 
 
@@ -117,6 +121,8 @@ class TonicRule(CouplingRule):
             raise ParameterError(f"tonic u0_min must be <= u0_max, got {self.u0_min} > {self.u0_max}")
 
     def slot_values(self) -> tuple:
+        """On-flag 1, kx, kv, speed_tau, ramp, u0_min, u0_max and the target (1.0 all, 0.0 hip), in
+        ``SLOTS`` order."""
         return (1.0, self.kx, self.kv, self.speed_tau, self.ramp, self.u0_min, self.u0_max,
                 1.0 if self.target == "all" else 0.0)
 

@@ -56,10 +56,14 @@ class PairsSB3:
         return self._seeds
 
     def set_options(self, options=None) -> None:
+        """The options of the next reset: one dict for every slot, or a list of one per slot (the reset
+        passes slot 0's to ``PairsVectorEnv.reset``)."""
         self._options = [dict(options or {}) for _ in range(self.num_envs)] if not isinstance(options, list) \
             else [dict(o) for o in options]
 
     def reset(self) -> np.ndarray:
+        """Reset every pair with the seeds and options set for it (used once) and return the observations
+        only; ``reset_infos`` and the episodes' reward term sums start empty."""
         seed = self._seeds[0]
         options = self._options[0] or None
         obs, _ = self.venv.reset(seed=seed, options=options)
@@ -70,9 +74,12 @@ class PairsSB3:
         return obs
 
     def step_async(self, actions: np.ndarray) -> None:
+        """Keep the actions for the next ``step_wait``."""
         self._actions = actions
 
     def step_wait(self):
+        """Step every pair with the actions of ``step_async``: observations, float32 rewards, dones
+        (terminated or truncated) and one info dict per slot (module docstring)."""
         if self._actions is None:
             raise RuntimeError("step_wait() called without step_async(actions)")
         actions, self._actions = self._actions, None
@@ -93,10 +100,12 @@ class PairsSB3:
         return obs, rewards.astype(np.float32, copy=False), dones, out
 
     def step(self, actions: np.ndarray):
+        """``step_async`` then ``step_wait``."""
         self.step_async(actions)
         return self.step_wait()
 
     def close(self) -> None:
+        """Close the vector environment (each pair's recording written)."""
         self.venv.close()
 
     # --- attributes of the slots' environments (slot i is agent i % 2 of pair i // 2) ------------
@@ -108,19 +117,24 @@ class PairsSB3:
         return [int(i) for i in indices]
 
     def get_attr(self, attr_name: str, indices=None) -> list:
+        """Attribute ``attr_name`` of each slot's pair environment (both slots of a pair share one)."""
         return [getattr(self.venv.envs[i // 2], attr_name) for i in self._indices(indices)]
 
     def set_attr(self, attr_name: str, value, indices=None) -> None:
+        """Set attribute ``attr_name`` of each slot's pair environment (both slots of a pair share one)."""
         for i in self._indices(indices):
             setattr(self.venv.envs[i // 2], attr_name, value)
 
     def env_method(self, method_name: str, *args, indices=None, **kwargs) -> list:
+        """Call ``method_name`` on each slot's pair environment: the results, one per slot."""
         return [getattr(self.venv.envs[i // 2], method_name)(*args, **kwargs) for i in self._indices(indices)]
 
     def env_is_wrapped(self, wrapper_class, indices=None) -> list:
+        """False for every slot: the slots are no gymnasium.Env, so none is wrapped."""
         return [False] * len(self._indices(indices))  # the slots are no gymnasium.Env to wrap
 
     def get_images(self) -> list:
+        """None per slot: the slots render no images."""
         return [None] * self.num_envs
 
 

@@ -288,9 +288,12 @@ class CoupledSystem:
 
     @property
     def names(self):
+        """The walkers' names, in order."""
         return [w.name for w in self.walkers]
 
     def run(self, duration: float, progress: Callable | None = None) -> None:
+        """Advance the walkers in lockstep by ``duration`` s, coupled at every step, on the system's own
+        batch; ``progress(t, t_end)``, if given, is told how far the run is."""
         duration = check_argument("duration", duration, float, ge=0)
         if progress is not None and not callable(progress):
             raise ParameterError(f"argument progress must be a function (t, t_end) or None, got {progress!r}")
@@ -419,6 +422,8 @@ class CoupledBatch(batch.Stepper):
         self._take(k, system)
 
     def run(self, duration: float, progress: Callable | None = None) -> "CoupledBatch":
+        """Advance every system by ``duration`` s (each one's coupling state taken first where another
+        batch held it); returns the batch."""
         for k, s in enumerate(self.systems):
             if s._owner is not self:
                 self._take(k, s)
@@ -430,6 +435,7 @@ class CoupledBatch(batch.Stepper):
         self.batch.sync()
 
     def close(self) -> None:
+        """Sync and let the walkers go; no system takes its coupling state from this batch any more."""
         self.batch.close()
         for s in self.systems:
             if s._owner is self:

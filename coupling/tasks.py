@@ -114,6 +114,7 @@ class Task:
 
     @property
     def env_id(self) -> str:
+        """The task's environment id, ``entrain/<name>-v0`` (its environment's metadata name)."""
         return f"entrain/{self.name}-v0"
 
 
@@ -138,6 +139,7 @@ TASKS = {t.name: t for t in (
 
 
 def task(name: str) -> Task:
+    """The task named ``name`` (``TASKS``); ParameterError listing the tasks otherwise."""
     if not isinstance(name, str) or name not in TASKS:
         raise ParameterError(f"task must be one of {', '.join(map(repr, TASKS))}, got {name!r}")
     return TASKS[name]

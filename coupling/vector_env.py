@@ -57,10 +57,12 @@ class PairBatches:
         self.batch = self
 
     def replace(self, p: int, system) -> None:
+        """Put pair p's new ``system`` (its next episode) in its place, with a batch of its own."""
         self.systems[p] = system
         self.batches[p] = self.envs[p].own_batch(system)
 
     def run(self, duration: float) -> None:
+        """Advance every pair's batch by ``duration`` s, one after the other."""
         for b in self.batches:
             b.run(duration)
 
@@ -68,25 +70,32 @@ class PairBatches:
         return np.concatenate([getattr(b.batch, method)() for b in self.batches])
 
     def states(self):
+        """(walkers, NSTATE): every walker's state now, pairs in order."""
         return self._joined("states")
 
     def contacts(self):
+        """(walkers, 2): every walker's contact flags now (1.0: foot on the floor), pairs in order."""
         return self._joined("contacts")
 
     def times(self):
+        """(walkers,): every walker's clock (s), pairs in order."""
         return self._joined("times")
 
     def statuses(self):
+        """Every walker's status in its batch, pairs in order."""
         return self._joined("statuses")
 
     def event_count(self):
+        """Every walker's number of events so far, pairs in order."""
         return self._joined("event_count")
 
     def events_since(self, k: int, n: int):
+        """Walker k's events (k = 2 pair + agent) from its n-th on, from its pair's batch."""
         p, i = divmod(k, 2)
         return self.batches[p].batch.events_since(i, n)
 
     def sync(self) -> None:
+        """Copy every pair's batch out to its walkers and coupling signals."""
         for b in self.batches:
             b.sync()
 
@@ -151,6 +160,8 @@ class PairsVectorEnv(VectorEnv):
         return np.stack([o[a] for a in self.agents_per_pair])
 
     def reset(self, *, seed=None, options=None):
+        """Reset every pair (pair p seeded ``seed + p``) and batch their walkers anew; the slots' first
+        observations (2 num_pairs, 33) and an empty info dict."""
         seed = checked_seed(seed)
         warm_up(self.envs[0].dt, self.threads, self.envs[0].floor)
         self._batch = None
@@ -160,6 +171,8 @@ class PairsVectorEnv(VectorEnv):
         return obs, {}
 
     def step(self, actions):
+        """Step every pair with the slots' actions (2 num_pairs, 4), the physics in the batch engine: observations,
+        rewards, terminations, truncations and infos per slot, with autoreset and black death (module docstring)."""
         if self._batch is None:
             raise RuntimeError("step() called before reset()")
         shape = (self.num_envs,) + self.single_action_space.shape
@@ -213,5 +226,6 @@ class PairsVectorEnv(VectorEnv):
         return obs, rewards, terms, truncs, infos
 
     def close(self, **kwargs):
+        """Close every pair's environment (its recording written)."""
         for env in self.envs:
             env.close()

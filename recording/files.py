@@ -32,6 +32,8 @@ def _exclusive_temporary(path: Path, suffix: str = "") -> tuple[int, Path]:
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically: into an exclusive temporary file beside it, synced to
+    disk, then renamed onto ``path`` (the temporary file removed if anything fails)."""
     path = Path(path)
     fd, tmp = _exclusive_temporary(path)
     try:
@@ -46,14 +48,18 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
 
 
 def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` (UTF-8) to ``path`` atomically (``atomic_write_bytes``)."""
     atomic_write_bytes(path, text.encode())
 
 
 def atomic_write_json(path: Path, obj) -> None:
+    """Write ``obj`` to ``path`` atomically as JSON, indented by 2 and ending in a newline; NaN and inf
+    are refused (ValueError)."""
     atomic_write_bytes(path, (json.dumps(obj, indent=2, allow_nan=False) + "\n").encode())
 
 
 def atomic_write_csv(path: Path, header: list[str], rows) -> None:
+    """Write ``header`` and ``rows`` to ``path`` atomically as CSV (lines ending in a bare newline)."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(header)

@@ -87,6 +87,7 @@ MAX_FLOOR_POINTS = 200_000  # 10 km at 5 cm
 
 
 def new_recording_id() -> str:
+    """A fresh random recording id (a UUID4 as text), for a recording given none."""
     return str(uuid.uuid4())
 
 
@@ -647,6 +648,7 @@ class LiveViewers:
 
     @property
     def serving(self) -> bool:
+        """Whether a web viewer server this started is still running."""
         return any(p.poll() is None for p in self._procs)
 
     def wait(self) -> None:
@@ -660,6 +662,8 @@ class LiveViewers:
             self.close()
 
     def close(self) -> None:
+        """End the web viewer servers this started, each its whole process group (SIGTERM, then SIGKILL if
+        it has not ended within 5 s)."""
         # `python -m rerun` runs the viewer binary as its child: end the whole process group
         # (each server was started in a session of its own), or the binary outlives us
         import os
@@ -687,6 +691,7 @@ class EpisodeRecordings:
         self.path = Path(path)
 
     def file_of(self, episode: int) -> Path:
+        """Episode ``episode``'s file: ``run.rrd`` -> run-0001.rrd, ... (.rrd when the path has no suffix)."""
         return self.path.with_name(f"{self.path.stem}-{episode:04d}{self.path.suffix or '.rrd'}")
 
     def __call__(self, episode: int, runs, terrain, coupling_signals=None) -> None:

@@ -24,6 +24,8 @@ def build_system(scn: Scenario) -> CoupledSystem:
 
 
 def build_terrain(scn: Scenario) -> Terrain:
+    """The scenario's terrain, of its type (``TERRAINS``); a terrain that takes a seed and is given
+    none gets the scenario's ``seed``."""
     cls = TERRAINS[scn.terrain.type]
     fixed = {}
     if "seed" in cls.__dataclass_fields__ and scn.terrain.seed is None:
@@ -32,6 +34,8 @@ def build_terrain(scn: Scenario) -> Terrain:
 
 
 def build_walkers(scn: Scenario) -> list[Walker]:
+    """The scenario's walkers on its terrain, each with its own pushes and parameter schedule,
+    recording a row every 1 / ``output.log_rate`` s."""
     terrain = build_terrain(scn)
     record_interval = 1.0 / scn.output.log_rate
     out = []
@@ -47,6 +51,8 @@ def build_walkers(scn: Scenario) -> list[Walker]:
 
 
 def build_coupling(scn: Scenario) -> Coupling | None:
+    """The scenario's Coupling: its rules and edges (given, or from its topology: mutual,
+    leader_follower, chain or chain_one_way); None when it has no coupling block."""
     c = scn.coupling
     if c is None:
         return None

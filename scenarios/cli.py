@@ -712,6 +712,7 @@ def _override(text: str) -> str:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``entrain`` command line: walk, run, validate, params, view, examples, reproduce, runs, schema."""
     import entrain
     from entrain.walkers.params import Integration
 
@@ -819,6 +820,8 @@ class _PipeSafe:
 
 
 def main(argv=None) -> int:
+    """Run the ``entrain`` command ``argv`` (default: the process's arguments); its exit code. SIGTERM
+    ends it as Ctrl-C does, and a reader closing the output pipe does not stop it."""
     args = build_parser().parse_args(argv)
     import matplotlib
 

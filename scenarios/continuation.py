@@ -33,6 +33,8 @@ SNAPSHOT = "snapshot.npz"
 
 
 def continuation_header(sw, base: Scenario) -> list[str]:
+    """The columns of a continuation sweep's rows: index, the continued parameter, direction, the
+    gait figures, period, stride_lengths, restarted_from and, with two walkers or more, ``sync.*``."""
     _, pname = continued_parameter(sw.vary[0].paths[0], base)
     # restarted_from: the value whose standing state this hold started from, when the hold before
     # it fell (empty: from the state the previous hold reached)
@@ -96,6 +98,9 @@ def _set_aside(out_dir: Path, why: str) -> None:
 
 
 def run_continuation(sw, out_dir: Path, digest: str, progress=None, limit=None, log=None) -> dict:
+    """Run continuation sweep ``sw`` into ``out_dir``, resuming from its snapshot.npz, at most
+    ``limit`` new holds; its summary, also written to summary.json (with the bifurcation figures
+    once every value is done)."""
     base = Scenario.model_validate(sw.base)
     wi, pname = continued_parameter(sw.vary[0].paths[0], base)
     points = continuation_values(sw)

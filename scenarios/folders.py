@@ -49,6 +49,7 @@ class FolderInUse(OutputFolderError):
 
 
 def code_version() -> str:
+    """The code's version (``entrain.__version__``), part of every digest and manifest."""
     return entrain.__version__
 
 
@@ -178,6 +179,8 @@ def claim(folder: Path, kind: str, what_digest: str, fresh: bool = False) -> str
 
 
 def write_manifest(folder: Path, kind: str, name: str, what_digest: str, status: str, **extra) -> None:
+    """Write the folder's manifest ``<kind>.json`` atomically: kind, name, digest, entrain's version,
+    status and any ``extra`` keys."""
     atomic_write_json(Path(folder) / f"{kind}.json",
                       {"kind": kind, "name": name, "digest": what_digest, "entrain": code_version(),
                        "status": status, **extra})

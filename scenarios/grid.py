@@ -43,6 +43,7 @@ def completed(base: dict) -> dict:
 
 
 def point_data(base_data: dict, assignment: dict) -> dict:
+    """``base_data`` with each path of ``assignment`` set to its value (``with_path``), not validated."""
     data = base_data
     for path, value in assignment.items():
         data = with_path(data, path, value)

@@ -107,15 +107,19 @@ def dynamics(rows, axis, walker) -> list[dict]:
 
 
 def fmt(v, spec=".2f", none="–"):
+    """``v`` formatted by ``spec``, or ``none`` (a dash) when it is None."""
     return none if v is None else format(v, spec)
 
 
 def pm(m, sd, spec=".1f"):
+    """``m ± sd`` formatted by ``spec``: ``m`` alone without an SD, a dash without a mean."""
     return "–" if m is None else (f"{m:{spec}} ± {sd:{spec}}" if sd is not None else f"{m:{spec}}")
 
 
 # --- the page's tables ------------------------------------------------------------------------
 def calibration_table(rows) -> str:
+    """The calibration's Markdown table: per noise level, walkers, falls, stride-time CV (%) and
+    DFA α (mean ± SD), then the people's row."""
     lines = ["| noise level: drive_sd (neural_sd 0.2 ×, motor_sd 2 × it, N·m) | walkers | fell in 10 min | "
              "stride-time CV (%) | DFA α |",
              "|---|---|---|---|---|"]
@@ -140,6 +144,9 @@ def sources_table(rows) -> str:
 
 
 def sync_table(rows, axis, label, human_percent, human_bout, prefix="sync", phases=True) -> str:
+    """A study's Markdown table of synchronization: per value of ``axis`` (headed ``label``), members,
+    % of steps synchronized, mean locked bout (steps), members above 99% and, with ``phases``, the
+    in-phase / anti-phase shares of locked steps; then the people's row."""
     head = f"| {label} | members | % of steps synchronized | mean locked bout (steps) | > 99% of the trial |"
     rule = "|---|---|---|---|---|"
     if phases:
@@ -177,6 +184,8 @@ CALIBRATED_LEVEL = 0.5  # human_calibration's level whose noise every other stud
 
 
 def judge_calibration(rows):
+    """The calibration's report row (text, verdict, reason): the calibrated level's stride-time CV
+    and DFA α against the people's ranges."""
     at = {c["level"]: c for c in calibration(rows)}
     c, off = at.get(CALIBRATED_LEVEL), at.get(0.0)
     if c is None or c["cv"] is None:
@@ -199,6 +208,8 @@ def _closest(entries, target):
 
 
 def judge_side_by_side(rows):
+    """The side-by-side study's report row (text, verdict, reason): each pulse amplitude's
+    synchrony; judged on % of steps synchronized and bout length at the amplitude closest to the people's %."""
     entries = synchronization(rows, "pulse_amplitude")
     parts = [f"pulse {e['pulse_amplitude']:g}: {pm(e['percent'], e['percent_sd'])}% of steps synchronized, bouts "
              f"{fmt(e['bout_steps'], '.1f')} steps, {e['above_99']}/{e['n_measured']} pairs > 99%, locked steps "
@@ -218,6 +229,8 @@ def judge_side_by_side(rows):
 
 
 def judge_platform(rows, side_rows=None):
+    """The platform study's report row (text, verdict, reason): each floor amplitude's % of steps
+    synchronized and bouts; judged on both at the amplitude closest to the people's %."""
     entries = synchronization(rows, "amplitude", prefix="floor")
     parts = [f"{100 * e['amplitude']:g} cm: {pm(e['percent'], e['percent_sd'])}% of steps synchronized, bouts "
              f"{fmt(e['bout_steps'], '.1f')} steps" + (f" ({e['fell']} fell)" if e["fell"] else "") for e in entries]
@@ -244,6 +257,9 @@ def _near(v, target, factor=1.5):
 
 
 def judge_dynamics(metronome_rows, paired_rows):
+    """The gait dynamics study's report row (text, verdict, reason): DFA α, stride-time CV and %
+    synchronized solo, paired, forced and paced by a metronome, against the people's ordering (α
+    similar solo and paired, lower forced or paced; CV higher then)."""
     met = {d["pulse_amplitude"]: d for d in dynamics(metronome_rows, "pulse_amplitude", "b")}
     pair = {d["pulse_amplitude"]: d for d in dynamics(paired_rows, "pulse_amplitude", "a")}
     solo, weak, forced, metro = met.get(0.0), pair.get(0.5), pair.get(2.0), met.get(1.5)

@@ -52,6 +52,7 @@ def escape(text: str, limit: int = 300) -> str:
 
 
 def fmt_loc(loc) -> str:
+    """A location (keys and list indices) as one key path, e.g. ``walkers[0].start.x``; "(top level)" if empty."""
     parts = []
     for p in loc:
         if isinstance(p, int):

@@ -36,9 +36,12 @@ class StridesCsv:
     """strides.csv: every stride of every walker and foot."""
 
     def wanted(self, scn):
+        """Always: every run writes strides.csv."""
         return True
 
     def write(self, run: Run, folder: Path) -> dict:
+        """Write strides.csv: walker, foot, start time (s), period (s), length (m), stance time (s) and
+        speed (m/s) of each stride; its key and file name."""
         rows = []
         for name, tr in run.runs:
             for foot in (0, 1):
@@ -55,9 +58,12 @@ class PhaseCsv:
     in-phase, 180 = anti-phase; see analysis.sync)."""
 
     def wanted(self, scn):
+        """With two walkers or more."""
         return len(scn.walkers) > 1
 
     def write(self, run: Run, folder: Path) -> dict:
+        """Write phase.csv: walker, partner, stride number, time (s) and relative phase (degrees) for
+        each pair of walkers; its key and file name."""
         rows = []
         for i, (na, ta) in enumerate(run.runs):
             for nb, tb in run.runs[i + 1:]:
@@ -121,9 +127,12 @@ class RerunRecording:
     and summary as documents."""
 
     def wanted(self, scn):
+        """When the scenario's output asks for it (``output.rerun``)."""
         return scn.output.rerun
 
     def write(self, run: Run, folder: Path) -> dict:
+        """Finish and close the run's recording (the live one, else a new <name>.rrd): coupling
+        signals, relative phases, stride periods, summary and any moving floor; its key and file name."""
         from entrain.analysis import floor as fa
         from entrain.recording.rerun import coupling_series, neighbour_pairs
 
@@ -156,9 +165,11 @@ class FloorFigure:
     the run, and each walker's phase to it at its steps."""
 
     def wanted(self, scn):
+        """With figures on (``output.figures``) and a moving floor."""
         return scn.output.figures and scn.floor is not None
 
     def write(self, run: Run, folder: Path) -> dict:
+        """Draw floor.png; its key and file name."""
         from entrain.analysis import floor as fa
 
         fl = run.system.floor
@@ -175,9 +186,12 @@ class Figures:
     with analysis.dynamics, return maps."""
 
     def wanted(self, scn):
+        """When the scenario's output asks for figures (``output.figures``)."""
         return scn.output.figures
 
     def write(self, run: Run, folder: Path) -> dict:
+        """Draw the run's figures: stick strips, sync.png with two walkers or more, and each walker's
+        traces, limit cycles, steps and (with dynamics) return map; their keys and file names."""
         scn, runs, terrain, files = run.scn, run.runs, run.terrain, {}
         t_last = max(tr.t[-1] for _, tr in runs)
         figures.stick_strip(runs, folder / "sticks.png", max(0.0, t_last - 3.0), t_last, 0.1, terrain,

@@ -51,6 +51,8 @@ class Study:
     estimate_s: tuple[float, float] = (5.0, 5.0)  # wall seconds (quick, full), ESTIMATES_MEASURED_ON
 
     def scenario(self, quick: bool) -> dict | None:
+        """The study's scenario data in this mode: the shipped example with the mode's fields set, or
+        None when the study is not run in it."""
         changes = self.quick if quick else self.full
         if changes is None:
             return None
@@ -151,6 +153,7 @@ class Outputs:
 
     @property
     def summary(self) -> dict:
+        """The folder's summary.json as plain JSON data (``run_summary``: typed)."""
         return json.loads((self.folder / "summary.json").read_text())
 
     def rows(self) -> list[dict]:
@@ -158,6 +161,8 @@ class Outputs:
         return read_rows(self.folder / "rows.csv")
 
     def strides(self, walker="a", foot="right", t_from=0.0) -> list[dict]:
+        """strides.csv's rows (as text) of one walker's foot ("right" or "left"), those starting at
+        ``t_from`` s or later."""
         with open(self.folder / "strides.csv", newline="") as f:
             return [r for r in csv.DictReader(f)
                     if r["walker"] == walker and r["foot"] == foot and float(r["start_time"]) >= t_from]
@@ -168,15 +173,19 @@ class Outputs:
         return RunSummary.read(self.folder / "summary.json")
 
     def walker(self, name="a") -> WalkerSummary:
+        """Walker ``name``'s summary from summary.json, typed (``summary.WalkerSummary``)."""
         return self.run_summary.walkers[name]
 
     def figure(self, name) -> Path | None:
+        """The path of file ``name`` in the folder, or None when it is not there."""
         p = self.folder / name
         return p if p.exists() else None
 
 
 @dataclass
 class Verdict:
+    """A claim's judgement: what entrain measures (``entrain``), the verdict, why, and the figures to
+    show as (study, file name)."""
     entrain: str
     verdict: str  # "agrees", "partly", "differs", "extends" (no figure in the paper to compare)
     reason: str = ""
@@ -185,6 +194,8 @@ class Verdict:
 
 @dataclass(frozen=True)
 class Claim:
+    """One claim of the paper: where (``section``), what it shows and its figure, the studies it reads
+    and ``judge``, which gives the verdict from their outputs."""
     key: str
     section: str  # where in the paper
     paper: str  # what the paper shows
@@ -631,6 +642,8 @@ def _human(judge, *outputs) -> Verdict:
 
 # --- running ------------------------------------------------------------------------------------
 class ReproduceError(Exception):
+    """``entrain reproduce`` cannot go on: a study failed, or a study's scenario file in the output folder is a
+    link or holds another scenario."""
     pass
 
 
@@ -764,6 +777,8 @@ def _dur(s):
 
 
 def judge(outputs: dict) -> list[tuple[Claim, Verdict]]:
+    """Every claim whose studies' outputs are given, judged: (claim, verdict) pairs; a judge that
+    raises gives a "could not be judged" verdict (differs)."""
     out = []
     for c in CLAIMS:
         args = [outputs.get(name) for name in c.studies]

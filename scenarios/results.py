@@ -255,6 +255,7 @@ class RowsFile:
         atomic_write_bytes(self.path, (_line(self.header) + body).encode())
 
     def add(self, index: int, values: dict):
+        """Append row ``index`` (its values encoded, its check last) to the rows file, flushed to disk."""
         fields = [str(index)] + [encode(h, values.get(h)) for h in self.header[1:-1]]
         row = fields + [self._check(fields)]
         self.rows[index] = row
@@ -263,6 +264,7 @@ class RowsFile:
         os.fsync(self._f.fileno())
 
     def close(self):
+        """Close the rows file and rewrite it atomically, its rows sorted by index."""
         self._f.close()
         self._rewrite()  # sorted by index
 

@@ -29,6 +29,7 @@ from .summary import RunSummary, WalkerSummary
 
 
 def scenario_digest(scn: Scenario) -> str:
+    """The digest of the validated scenario's data with the code's version (``folders.digest``)."""
     return digest(scn.model_dump(mode="json"))
 
 

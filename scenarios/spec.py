@@ -267,6 +267,7 @@ SineMotionSpec = model_of(floors.SineMotion, "SineMotionSpec", (floors.SineMotio
 
 
 def build_motion(m) -> floors.Motion:
+    """The domain object of a validated motion block (a sine, or a table of times and heights)."""
     cls = floors.MOTION_KINDS[m.type]
     if m.type == "table":
         return cls(**domain_kwargs(m, cls, times=tuple(m.times), heights=tuple(m.heights)))
@@ -497,6 +498,8 @@ class Distribution(Strict):
         return self
 
     def sample(self, rng):
+        """One value drawn with ``rng``: a choice, or a normal or uniform number clipped to min and max
+        and rounded to 12 decimals."""
         if self.choice is not None:
             return self.choice[int(rng.integers(len(self.choice)))]
         v = float(rng.normal(*self.normal)) if self.normal is not None else float(rng.uniform(*self.uniform))
@@ -584,15 +587,19 @@ class Vary(Strict):
 
     @property
     def paths(self) -> list[str]:
+        """The fields this axis sets: its path or paths, or its cohort's drawn paths."""
         if self.cohort is not None:
             return list(self.cohort.draw)
         return [self.path] if isinstance(self.path, str) else list(self.path)
 
     @property
     def column(self) -> str:
+        """The axis' column in the rows: its label, else "member" for a cohort, else its first path."""
         return self.label or ("member" if self.cohort is not None else self.paths[0])
 
     def size(self) -> int:
+        """The number of values on this axis: the cohort's size, the values given, or the steps from
+        ``from`` to ``to``."""
         if self.cohort is not None:
             return self.cohort.size
         if self.values is not None:
@@ -611,6 +618,8 @@ class Vary(Strict):
         return {p: (value if s == 1.0 else s * value) for p, s in zip(self.paths, scale)}
 
     def grid(self) -> list:
+        """The axis' values: a cohort's member numbers, the values given, or from ``from`` by ``step`` up to
+        ``to`` (rounded to 12 decimals)."""
         if self.cohort is not None:
             return list(range(self.cohort.size))
         if self.values is not None:
@@ -649,6 +658,7 @@ class Sweep(Strict):
         return self
 
     def n_points(self) -> int:
+        """The number of points of the grid: the product of the axes' sizes."""
         return math.prod(v.size() for v in self.vary)
 
 

@@ -57,9 +57,12 @@ class CohortMap:
     name = "cohort_map.png"
 
     def applies(self, res: SweepResult) -> bool:
+        """A cohort with two other axes or more, whose rows have a cohort figure."""
         return res.cohort_axis is not None and len(res.others) >= 2 and bool(res.cohort_keys())
 
     def draw(self, res: SweepResult, folder: Path) -> str | None:
+        """Draw cohort_map.png over the first two other axes, coloured by each group's cohort mean of
+        the first cohort figure (marked fell where no member has it); its file name."""
         (x, y), key = res.others[:2], res.cohort_keys()[0]
         agg = [{x: g[x], y: g[y], key: g["mean"].get(key), "status": "ok" if g["n"].get(key) else "fell"}
                for g in res.groups]
@@ -76,9 +79,11 @@ class CohortProfile:
     name = "cohort.png"
 
     def applies(self, res: SweepResult) -> bool:
+        """A cohort with at most one other axis, whose rows have a cohort figure."""
         return res.cohort_axis is not None and len(res.others) < 2 and bool(res.cohort_keys())
 
     def draw(self, res: SweepResult, folder: Path) -> str | None:
+        """Draw cohort.png from the rows that ran; its file name, or None when nothing was drawn."""
         x = res.others[0] if res.others else res.columns[res.cohort_axis]
         drawn = figures.cohort_profile(res.ok, x, res.cohort_keys(), folder / self.name, res.name,
                                        members_only=not res.others)
@@ -99,9 +104,12 @@ class OutcomeMap:
     name = "map.png"
 
     def applies(self, res: SweepResult) -> bool:
+        """Two axes, no cohort, and some rows that ran."""
         return res.cohort_axis is None and len(res.columns) == 2 and bool(res.ok)
 
     def draw(self, res: SweepResult, folder: Path) -> str | None:
+        """Draw map.png from the rows that ran, coloured by the first of MAP_KEYS the rows have, else
+        the speed; its file name."""
         key, label, lim, mark = next((m for m in MAP_KEYS if m[0] in res.header), MAP_DEFAULT)
         figures.outcome_map(res.ok, res.columns[0], res.columns[1], key, folder / self.name, res.name, label, *lim,
                             mark)
@@ -115,9 +123,11 @@ class SurvivalMap:
     name = "map.png"
 
     def applies(self, res: SweepResult) -> bool:
+        """Three axes, no cohort, and some rows that ran."""
         return res.cohort_axis is None and len(res.columns) == 3 and bool(res.ok)
 
     def draw(self, res: SweepResult, folder: Path) -> str | None:
+        """Draw map.png from the rows that ran; its file name."""
         figures.survival_map(res.ok, *res.columns, folder / self.name, res.name)
         return self.name
 
@@ -133,9 +143,11 @@ class Profile:
     what: str
 
     def applies(self, res: SweepResult) -> bool:
+        """One axis, no cohort, rows that have ``column`` and some rows that ran."""
         return res.cohort_axis is None and len(res.columns) == 1 and self.column in res.header and bool(res.ok)
 
     def draw(self, res: SweepResult, folder: Path) -> str | None:
+        """Draw ``name`` with ``plot`` from the rows that ran, against the axis; its file name."""
         self.plot(res.ok, res.columns[0], folder / self.name, res.name)
         return self.name
 
