@@ -649,7 +649,8 @@ class ReproduceError(Exception):
 
 def _done(folder: Path) -> bool:
     """A study's outputs are complete and whole: its folder's manifest (written by ``entrain
-    run``) says complete, its summary.json reads as a JSON object, and the files it names (a
+    run``) says complete, its summary.json reads as a JSON object (a run's: every value of its
+    type, ``summary.RunSummary``), and the files it names (a
     run's outputs, a sweep's rows.csv) are there. Anything less is run again (a run is
     replaced by the same numbers, a sweep resumes its rows)."""
     from .folders import read_manifest
@@ -663,6 +664,11 @@ def _done(folder: Path) -> bool:
         return False
     if not isinstance(summary, dict):
         return False
+    if m.get("kind") == "run":
+        try:  # every value of the type its block declares (a hand-edited or damaged one is run again)
+            RunSummary.from_json(summary, where=str(folder / "summary.json"))
+        except ValueError:
+            return False
     named = list((summary.get("files") or {}).values()) if m.get("kind") == "run" else ["rows.csv"]
     if not all(isinstance(n, str) and (folder / n).is_file() for n in named):
         return False

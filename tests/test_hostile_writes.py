@@ -411,7 +411,10 @@ def test_reproduce_redoes_a_study_whose_summary_is_damaged(tmp_path):
     text = (out / "summary.json").read_text()
     (out / "summary.json").write_text(text[: len(text) // 2])  # truncated
     assert not reproduce._done(out)
+    (out / "summary.json").write_text(text.replace('"status": "ok"', '"status": 1', 1))  # edited: a value of the wrong type
+    assert not reproduce._done(out)
     (out / "summary.json").write_text(text)
+    assert reproduce._done(out)
     (out / "strides.csv").unlink()  # a file the summary names
     assert not reproduce._done(out)
     s = tmp_path / "sweep"
