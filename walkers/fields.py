@@ -38,6 +38,8 @@ class Rule:
     hint: str = ""
 
     def bound_problem(self, v: float) -> str | None:
+        """What is wrong with number ``v`` for the bounds (the first one it breaks, with ``hint`` for an
+        upper one), or None: within them."""
         if ((self.gt is None or v > self.gt) and (self.ge is None or v >= self.ge)
                 and (self.lt is None or v < self.lt) and (self.le is None or v <= self.le)):
             return None
@@ -59,6 +61,7 @@ def param(default=MISSING, *, default_factory=MISSING, doc: str = "", gt=None, g
 
 
 def rule_of(f: dataclasses.Field) -> Rule:
+    """A dataclass field's rule (an empty ``Rule``, no bounds, for a field not declared with ``param``)."""
     return f.metadata.get("rule") or Rule()
 
 

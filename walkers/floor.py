@@ -183,6 +183,7 @@ class SineMotion(Motion):
                 np.zeros(2), np.zeros(2), np.zeros(2))
 
     def frequency_hint(self):
+        """``frequency`` (Hz)."""
         return self.frequency
 
 
@@ -261,6 +262,8 @@ class Floor:
     n_dof: int
 
     def shape_packed(self) -> np.ndarray:
+        """The packed shape for the kernel (NSHAPE values at layout's S_*: kind, x0, length, ramp, number
+        of modes); subclasses define it."""
         raise NotImplementedError
 
     def shape(self, x, j: int = 0):
@@ -307,6 +310,8 @@ class Platform(Floor):
         _stretch("platform", self.start, self.length, self.ramp)
 
     def shape_packed(self):
+        """A WINDOW over [start, start + length] (m) with its ramp, one mode; length inf when the whole
+        floor moves."""
         length = math.inf if self.start is None else self.length
         return np.array([WINDOW, self.start or 0.0, length, self.ramp, 1.0])
 
@@ -347,9 +352,12 @@ class Bridge(Floor):
 
     @property
     def n_dof(self) -> int:
+        """One degree of freedom per mode: ``modes``."""
         return self.modes
 
     def shape_packed(self):
+        """A WINDOW (a rigid deck, with its ramps) or SINE_MODES over [start, start + length] (m),
+        with ``modes`` modes."""
         kind = WINDOW if self.shape_kind == "rigid" else SINE_MODES
         return np.array([kind, self.start, self.length, self.ramp, float(self.modes)])
 

@@ -53,6 +53,7 @@ class Push:
 
     @property
     def end(self) -> float:
+        """start + duration (s)."""
         return self.start + self.duration
 
     @property

@@ -363,6 +363,7 @@ def lane_inputs(p, drive, ext, anc, active) -> np.ndarray:
 
 
 def lane_state(y) -> np.ndarray:
+    """The state rows S (NSTATE * W) of a one-lane block, lane 0 filled with y."""
     S = np.zeros(NSTATE * W)
     S[::W] = y
     return S

@@ -144,6 +144,8 @@ def live(status, step, end, n_events, b, l, ev_cap):
 
 @njit(cache=True, error_model="numpy", forceinline=True)
 def changed(g, on):
+    """Whether a foot's contact must change, from its gap g above the floor (m) and its contact flag on:
+    below the floor without an anchor, or above it with one."""
     return (on == 0.0 and g < 0.0) or (on != 0.0 and g > 0.0)
 
 
@@ -238,6 +240,7 @@ def record_sample(row, t, y, aux, x, l):
 
 @lane_code
 def copy_lane(dst, src, l):
+    """Copy lane l's state rows (NSTATE) from src into dst."""
     for i in range(NSTATE):
         dst[i * W + l] = src[i * W + l]
 

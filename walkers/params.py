@@ -220,6 +220,7 @@ class WalkerParams:
         return list(parameter_fields())
 
     def get(self, name: str):
+        """The value of one parameter by name (as in ``with_overrides``); ParameterError for an unknown one."""
         if name == "u0":
             return self.u0
         for g in _GROUPS:

@@ -40,6 +40,7 @@ class WalkerState:
     noise: np.ndarray | None = None
 
     def copy(self) -> "WalkerState":
+        """A copy with arrays of its own (y, anchors, active, noise)."""
         return WalkerState(self.y.copy(), self.anchors.copy(), self.active.copy(), self.t,
                            None if self.noise is None else self.noise.copy())
 

@@ -101,6 +101,8 @@ class PackedOnce:
         """Raise if a pack breaks the class's contract (nothing to check here)."""
 
     def packed(self):
+        """The kernel's (code, arrays...) tuple: ``_pack()`` computed on first use, checked, its arrays
+        made read-only, and kept on the instance."""
         cached = self.__dict__.get("_packed")
         if cached is None:
             cached = self._pack()
@@ -225,6 +227,7 @@ class Sinusoid(Terrain):
 
     @property
     def period(self) -> float:
+        """``wavelength`` (m)."""
         return self.wavelength
 
     def phase(self, x):

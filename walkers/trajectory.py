@@ -51,10 +51,12 @@ class Trajectory:
     # --- sampled signals -----------------------------------------------------------------
     @property
     def t(self):
+        """sample times (s)"""
         return self.rows[:, REC_T]
 
     @property
     def state(self):
+        """(n, NSTATE) state at each sample: q, q', u, v"""
         return self.rows[:, _S:_S + NSTATE]
 
     @property
@@ -64,14 +66,17 @@ class Trajectory:
 
     @property
     def qd(self):
+        """q': rates of hip x, hip y, x5, x8, x11, x14"""
         return self.rows[:, _S + RATE:_S + RATE + NQ]
 
     @property
     def u(self):
+        """neural states u1..u12"""
         return self.rows[:, _S + U:_S + U + NNEURON]
 
     @property
     def v(self):
+        """neural states v1..v12"""
         return self.rows[:, _S + V:_S + V + NNEURON]
 
     @property
@@ -106,10 +111,12 @@ class Trajectory:
 
     @property
     def xd(self):
+        """the rates x1'..x14' of the paper's 14 coordinates"""
         return rates(self.q, self.qd, self.params.body)
 
     @property
     def ankles(self):
+        """(n, 2, 2) ankle positions: right (x, y), left (x, y) (m)"""
         return ankles(self.q, self.params.body)
 
     @property
@@ -128,6 +135,7 @@ class Trajectory:
         return e
 
     def touchdown_times(self, foot: int):
+        """Times (s) of the touchdowns of one foot (0 right, 1 left)."""
         return self.events("touchdown", foot)[:, EV_T]
 
     # --- building ----------------------------------------------------------------------------

@@ -61,9 +61,11 @@ def sincos(x):
 
 @njit(cache=True, forceinline=True)
 def sin(x):
+    """sin x (``sincos``)."""
     return sincos(x)[0]
 
 
 @njit(cache=True, forceinline=True)
 def cos(x):
+    """cos x (``sincos``)."""
     return sincos(x)[1]

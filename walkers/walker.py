@@ -97,6 +97,7 @@ class Walker:
 
     @state.setter
     def state(self, value: WalkerState):
+        """Replace the state: the batch's rows are synced first, then the walker leaves its batch."""
         self._let_go()
         self._state = value
 
@@ -107,6 +108,7 @@ class Walker:
 
     @status.setter
     def status(self, value: int):
+        """Replace the status: the batch's rows are synced first, then the walker leaves its batch."""
         self._let_go()
         self._status = value
 
@@ -117,11 +119,13 @@ class Walker:
 
     @trajectory.setter
     def trajectory(self, value: Trajectory):
+        """Replace the trajectory: the batch's rows are synced first, then the walker leaves its batch."""
         self._let_go()
         self._trajectory = value
 
     # inputs in force at time t ---------------------------------------------------------------
     def params_at(self, t: float) -> WalkerParams:
+        """The parameters in force at time t (s): ``params`` with the schedule applied."""
         return params_at(self.params, self.schedule, t)
 
     def packed_params_at(self, t: float) -> np.ndarray:
@@ -137,6 +141,8 @@ class Walker:
         return self.params_at(t).u0 + self.supraspinal
 
     def ext_at(self, t: float) -> np.ndarray:
+        """External forces (NEXT: (fx, fy) in N on each body of inputs.BODIES) of the pushes on the clock
+        at time t (s)."""
         return push_forces(self.clock_pushes(), t, self._push_body)
 
     # pushes started by a gait event (``Push.after``) ---------------------------------------------
@@ -243,6 +249,7 @@ class Walker:
 
     @property
     def running(self) -> bool:
+        """Whether the status is RUNNING (neither fallen nor diverged)."""
         return self._status == RUNNING
 
     def run(self, duration: float, progress: Callable | None = None) -> Trajectory:
@@ -262,6 +269,7 @@ def terrain_record(terrain: Terrain) -> list:
 
 
 def terrain_from_record(record) -> Terrain:
+    """The terrain of a ``terrain_record``; ValueError for an unknown tag or fields that are not a mapping."""
     tag, kwargs = record
     if tag not in TERRAINS or not isinstance(kwargs, dict):
         raise ValueError(f"terrain record: unknown terrain {tag!r} or fields not a mapping")
@@ -529,6 +537,7 @@ class Batch:
         return self.st.step[self.block, self.lane] * self.dt
 
     def statuses(self) -> np.ndarray:
+        """(walkers,): every walker's status now (RUNNING, FELL or DIVERGED)."""
         return self.st.status[self.block, self.lane]
 
     # --- running ------------------------------------------------------------------------------
