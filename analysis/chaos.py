@@ -251,15 +251,15 @@ class Dynamics(Block):
     lyapunov_per_s: float | None = figure("largest Lyapunov exponent of the stride flow", "1/s")
     leading_multiplier: float | None = figure("modulus of the largest Floquet multiplier of the k-stride map")
     status: str = figure("ok; incomplete (a perturbed copy fell); too_few_strides; or the copy's fall",
-                         row=False, default="ok")
+                         row=False, required=True, default="ok")
     reason: str | None = figure("why it is not ok", row=False)
-    floquet_multipliers: list[list[float]] = figure("Floquet multipliers [re, im], largest modulus first, "
+    floquet_multipliers: list[list[float | None]] = figure("Floquet multipliers [re, im], largest modulus first, "
                                                     "the flow's ~0 left out", row=False, default=[])
     signals_agree: bool | None = figure("whether recurrence, multipliers and exponent agree (None: aperiodic)",
                                         row=False)
     n_strides: int | None = figure("strides the recurrence looked at", row=False)
-    stride_length_range: list[float] = figure("smallest and largest stride length seen", "m", row=False, default=[])
-    stride_observables: list[list[float]] = figure("per stride: time, stride length, period, hip height, thigh "
+    stride_length_range: list[float | None] = figure("smallest and largest stride length seen", "m", row=False, default=[])
+    stride_observables: list[list[float | None]] = figure("per stride: time, stride length, period, hip height, thigh "
                                                    "angle, its rate (for return maps)", row=False, default=[])
 
 

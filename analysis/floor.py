@@ -36,7 +36,7 @@ LOCK_FRACTION = 0.9
 class FloorLock(Block):
     """n:m synchrony of a walker's gait events with the floor (``locking``, ``walker_floor_sync``)."""
     locked: bool = figure(f"a whole-window lock: PLV ≥ {LOCK_PLV} and locked fraction ≥ {LOCK_FRACTION}",
-                          default=False)
+                          required=True, default=False)
     plv: float | None = figure("phase-locking value of the n:m relative phase (0–1)")
     locked_fraction: float | None = figure("share of events inside locked bouts (phase plateaus)")
     longest_locked_bout: int = figure("longest locked bout", "events", default=0)

@@ -26,7 +26,7 @@ RUN_FLIGHT_FRACTION = 0.01  # a gait with flight phases above 1% of the stride i
 class Gait(Block):
     """A walker's gait over an analysis window (``summary``): its outcome and stride figures."""
     fell: bool = figure("whether the walker fell (any outcome but ok)", row=False, default=False)
-    status: str = figure("ok, fell (with its reason) or diverged", table=True, default="ok")
+    status: str = figure("ok, fell (with its reason) or diverged", table=True, required=True, default="ok")
     fall_time: float | None = figure("when it fell or diverged", "s")
     speed: float | None = figure("mean forward speed of the hip over whole strides", "m/s", table=True)
     stride_length: float | None = figure("mean stride length of the right foot", "m", table=True)

@@ -18,11 +18,11 @@ class Recovery(Block):
     """How a walker came back from a push (``recovery``)."""
     push_onset: float | None = figure("the push's start (a gait-started push: its event's time plus delay)", "s")
     recovered: bool = figure(f"every step from some step on within {RECOVERY_TOL:.0%} of the steady step's "
-                             "length and time", default=False)
+                             "length and time", required=True, default=False)
     steps_to_recover: int | None = figure("steps after the push until that sequence begins (0: none left the band)")
     recovery_time: float | None = figure("from the push to the touchdown that begins it", "s")
     max_step_deviation: float | None = figure("largest relative change of step length after the push")
-    steps_after: list[float] = figure("step lengths after the push relative to the steady one (a sweep row "
+    steps_after: list[float | None] = figure("step lengths after the push relative to the steady one (a sweep row "
                                       "keeps the first 15)", default=[])
 
 

@@ -21,10 +21,13 @@ import numpy as np
 TEXT, COUNT, FLAG, NUMBER, LIST, BLOCK, MAPPING = "text", "count", "flag", "number", "list", "block", "mapping"
 
 
-def figure(doc: str, unit: str = "", *, row: bool = True, table: bool = False, default=None):
+def figure(doc: str, unit: str = "", *, row: bool = True, table: bool = False, required: bool = False,
+           default=None):
     """A block's field: ``doc`` says what it is, ``unit`` its unit; ``row`` puts it in a sweep's
-    rows, ``table`` in the table a run's end shows. Figures default to None (not measured)."""
-    meta = {"doc": doc, "unit": unit, "row": row, "table": table}
+    rows, ``table`` in the table a run's end shows; ``required``: a summary.json block without
+    it is refused (a verdict such as a walker's status must never be taken from a default).
+    Figures default to None (not measured)."""
+    meta = {"doc": doc, "unit": unit, "row": row, "table": table, "required": required}
     if isinstance(default, (list, dict)):
         return dataclasses.field(default_factory=lambda: type(default)(default), metadata=meta)
     return dataclasses.field(default=default, metadata=meta)
@@ -97,15 +100,25 @@ class Block:
 
     @classmethod
     def from_json(cls, data, where: str = ""):
-        """The block from summary.json's data; ValueError names the key path of a wrong value.
-        Keys the block does not know are left out; missing ones take their defaults."""
-        where = where or cls.__name__
+        """The block from summary.json's data (``where``: its key path, for messages); ValueError
+        names the key path of a wrong value or a missing required one. Keys the block does not
+        know are left out; other missing ones take their defaults."""
         if not isinstance(data, dict):
-            raise ValueError(f"{where}: expected an object, got {type(data).__name__}")
+            raise ValueError(f"{where or cls.__name__}: expected an object, got {type(data).__name__}")
         tps = cls._types()
-        kw = {f.name: _read(tps[f.name], data[f.name], f"{where}.{f.name}")
-              for f in dataclasses.fields(cls) if f.name in data}
+        fields = dataclasses.fields(cls)
+        kw = {f.name: _read(tps[f.name], data[f.name], _join(where, f.name)) for f in fields if f.name in data}
+        missing = [f.name for f in fields if f.metadata.get("required") and f.name not in data]
+        if missing:
+            raise ValueError(f"{where or cls.__name__}: no {missing[0]!r} (a {cls.__name__} always has it)")
         return cls(**kw)
+
+
+def _join(where: str, key) -> str:
+    """A key path: ``walkers.a.speed``; a key that is not a plain word in brackets (``walkers['a b']``)."""
+    k = str(key)
+    part = k if k.replace("_", "").replace("~", "").replace("-", "").isalnum() and k.isascii() else f"[{k!r}]"
+    return part if not where else (f"{where}{part}" if part.startswith("[") else f"{where}.{part}")
 
 
 def to_json(v):
@@ -133,33 +146,47 @@ def _read(tp, v, where: str):
             raise ValueError(f"{where}: null, but it must be a {kind_of(tp)}")
         return None
     kind = kind_of(inner)
-    bad = ValueError(f"{where}: {v!r:.60} is not a valid {kind}")
+
+    def bad(problem=None):
+        shown = repr(v) if isinstance(v, (bool, int, float)) and len(repr(v)) <= 40 else type(v).__name__
+        return ValueError(f"{where}: {shown} is {problem or f'not a {kind}'}")
+
     if kind == FLAG:
         if not isinstance(v, bool):
-            raise bad
+            raise bad()
         return v
     if kind == COUNT:
         if isinstance(v, bool) or not isinstance(v, int):
-            raise bad
+            raise bad()
+        if v < 0:
+            raise bad("negative: a count is at least 0")
         return v
     if kind == NUMBER:
         if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise bad
-        return float(v)
+            raise bad()
+        try:
+            x = float(v)
+        except OverflowError:
+            raise bad("too large for a number") from None
+        if not math.isfinite(x):  # summary.json writes a missing figure as null, never NaN or inf
+            raise bad("not a finite number (a missing figure is null)")
+        return x
     if kind == TEXT:
         if not isinstance(v, str):
-            raise bad
+            raise bad()
         return v
     if kind == LIST:
         if not isinstance(v, list):
-            raise bad
+            raise bad()
         (item,) = typing.get_args(inner) or (typing.Any,)
         return [x if item is typing.Any else _read(item, x, f"{where}[{i}]") for i, x in enumerate(v)]
     if kind == MAPPING:
         if not isinstance(v, dict):
-            raise bad
+            raise bad()
         _, value = typing.get_args(inner) or (str, typing.Any)
-        return {k: (x if value is typing.Any else _read(value, x, f"{where}.{k}")) for k, x in v.items()}
+        return {k: (x if value is typing.Any else _read(value, x, _join(where, k))) for k, x in v.items()}
+    if not isinstance(v, dict):
+        raise ValueError(f"{where}: {type(v).__name__} is not an object ({inner.__name__})")
     return inner.from_json(v, where)
 
 

@@ -93,7 +93,7 @@ def _hip_x_common(tr_a, tr_b):
 @dataclass
 class StepSync(Block):
     """Synchronization as human side-by-side studies count it, step by step (``human_sync``)."""
-    n_steps: int = figure("b's steps in the window", row=False, default=0)
+    n_steps: int = figure("b's steps in the window", row=False, required=True, default=0)
     percent_synchronized: float | None = figure("share of b's steps inside locked bouts", "%")
     mean_bout_steps: float | None = figure("mean length of the locked bouts", "steps")
     longest_bout_steps: int | None = figure("longest locked bout", "steps")
@@ -106,9 +106,10 @@ class StepSync(Block):
 class PairSync(Block):
     """Two walkers' synchrony over the analysis window (``pair_sync``): a's strides against b's."""
     locked: bool = figure(f"a 1:1 phase lock at any phase: PLV ≥ {LOCK_PLV}, period ratio within "
-                          f"{LOCK_PERIOD_RATIO:.1%} of 1, drift ≤ {LOCK_DRIFT}°/stride", table=True, default=False)
+                          f"{LOCK_PERIOD_RATIO:.1%} of 1, drift ≤ {LOCK_DRIFT}°/stride", table=True, required=True,
+                          default=False)
     in_step: bool = figure(f"in step side by side: locked, within ±{IN_STEP_PHASE:g}° of in-phase, late |Δx| "
-                           f"≤ {ABREAST_DX} m", table=True, default=False)
+                           f"≤ {ABREAST_DX} m", table=True, required=True, default=False)
     plv: float | None = figure("phase-locking value of b's right touchdowns in a's strides (0–1)", table=True)
     relative_phase_deg: float | None = figure("circular mean relative phase (0 in-phase, 180 anti-phase)", "°",
                                               table=True)

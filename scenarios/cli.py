@@ -413,15 +413,16 @@ def about_run(scn, summary: RunSummary) -> list[str]:
     response — what the scenario is about, not only per-walker gait."""
     lines = []
     for name, s in summary.walkers.items():
-        figs = (f"speed {s.speed:.3f} m/s, stride {s.stride_length:.3f} m / {s.stride_period:.3f} s, {s.gait}"
-                if s.n_strides else "no complete stride")
+        figs = (f"speed {_f(s.speed, '.3f')} m/s, stride {_f(s.stride_length, '.3f')} m / "
+                f"{_f(s.stride_period, '.3f')} s, {s.gait}" if s.n_strides else "no complete stride")
         lines.append(f"{name}: {s.status}" + (f" ({s.reason})" if s.reason else "") + f" — {figs}")
         r = s.recovery
-        if r is not None:
-            push = min(p.start for p in scn.perturbations if p.walker == name)
+        pushes = [p.start for p in scn.perturbations if p.walker == name]
+        if r is not None and pushes:
+            push = min(pushes)
             dev = _f(None if r.max_step_deviation is None else 100 * r.max_step_deviation, ".0f")
             if r.recovered:
-                lines.append(f"  push at {push:g} s: recovered after {r.steps_to_recover} step(s), "
+                lines.append(f"  push at {push:g} s: recovered after {_f(r.steps_to_recover, 'd')} step(s), "
                              f"{_f(r.recovery_time, '.2f')} s (every later step within 5% of the steady "
                              f"one); the largest step change {dev}%")
             else:
@@ -441,7 +442,7 @@ def about_run(scn, summary: RunSummary) -> list[str]:
     fl = summary.floor
     if fl is not None:
         r = fl.response
-        at = f", at x = {fl.point_x:.1f} m" if fl.point_x is not None else ""
+        at = f", at x = {_f(fl.point_x, '.1f')} m" if fl.point_x is not None else ""
         lines.append(f"floor ({fl.kind}{at}): displacement "
                      f"rms {_f(_mm(r.get('rms_displacement')), '.1f')} mm, peak {_f(_mm(r.get('peak_displacement')), '.1f')} mm; "
                      f"acceleration rms {_f(r.get('rms_acceleration'), '.3f')} m/s², "

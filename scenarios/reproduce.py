@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import functools
 import json
 import math
 import os
@@ -167,9 +168,9 @@ class Outputs:
             return [r for r in csv.DictReader(f)
                     if r["walker"] == walker and r["foot"] == foot and float(r["start_time"]) >= t_from]
 
-    @property
+    @functools.cached_property
     def run_summary(self) -> RunSummary:
-        """A run folder's summary.json, typed (``summary.RunSummary``)."""
+        """A run folder's summary.json, typed (``summary.RunSummary``), read once."""
         return RunSummary.read(self.folder / "summary.json")
 
     def walker(self, name="a") -> WalkerSummary:
@@ -658,18 +659,19 @@ def _done(folder: Path) -> bool:
     m = read_manifest(folder)
     if not m or m.get("status") != "complete":
         return False
+    path = folder / "summary.json"
     try:
-        summary = json.loads((folder / "summary.json").read_text())
-    except (OSError, ValueError):
+        if m.get("kind") == "run":  # every value of the type its block declares (a damaged one is run again)
+            named = list(RunSummary.read(path).files.values())
+        else:
+            if not path.is_file():  # a FIFO would wait forever
+                return False
+            summary = json.loads(path.read_text())
+            if not isinstance(summary, dict):
+                return False
+            named = ["rows.csv"]
+    except (OSError, ValueError, RecursionError):
         return False
-    if not isinstance(summary, dict):
-        return False
-    if m.get("kind") == "run":
-        try:  # every value of the type its block declares (a hand-edited or damaged one is run again)
-            RunSummary.from_json(summary, where=str(folder / "summary.json"))
-        except ValueError:
-            return False
-    named = list((summary.get("files") or {}).values()) if m.get("kind") == "run" else ["rows.csv"]
     if not all(isinstance(n, str) and (folder / n).is_file() for n in named):
         return False
     if m.get("kind") == "sweep":  # every row the summary counts is in rows.csv, whole

@@ -38,7 +38,7 @@ class RunSummary(Block):
     duration: float | None = figure("simulated time", "s", row=False)
     dt: float | None = figure("integration step", "s", row=False)
     seed: int | None = figure("the scenario's seed", row=False)
-    walkers: dict[str, WalkerSummary] = figure("per walker, by name", default={}, row=False)
+    walkers: dict[str, WalkerSummary] = figure("per walker, by name", default={}, row=False, required=True)
     files: dict[str, str] = figure("the output files written, by output", default={}, row=False)
     floor: FloorSummary | None = figure("the moving floor's response and the walkers' synchrony with it", row=False)
     sync: dict[str, PairSync] | None = figure("per pair of walkers, keyed 'a~b'", row=False)
@@ -59,8 +59,21 @@ class RunSummary(Block):
 
     @classmethod
     def read(cls, path: Path) -> RunSummary:
-        """A summary.json file (ValueError names the file and the key path of a wrong value)."""
+        """A summary.json file. ValueError names the file and what is wrong: not a regular file,
+        not UTF-8 JSON, or the key path of a wrong value."""
+        path = Path(path)
         try:
-            return cls.from_json(json.loads(Path(path).read_text()), where=str(path))
+            if not path.is_file():  # a folder, a FIFO (reading it would wait forever), a device
+                raise ValueError("not a regular file")
+            data = json.loads(path.read_bytes().decode("utf-8"))
+            return cls.from_json(data)
         except json.JSONDecodeError as e:
             raise ValueError(f"{path}: not JSON ({e})") from None
+        except UnicodeDecodeError as e:
+            raise ValueError(f"{path}: not UTF-8 text ({e.reason} at byte {e.start})") from None
+        except RecursionError:
+            raise ValueError(f"{path}: nested too deeply to be a summary") from None
+        except OSError as e:
+            raise ValueError(f"{path}: cannot be read ({e.strerror or e})") from None
+        except ValueError as e:
+            raise ValueError(f"{path}: {e}") from None

@@ -58,7 +58,14 @@ def test_nan_and_inf_are_written_as_null():
 
 @pytest.mark.parametrize("data, where", [
     ({"walkers": {"a": {"speed": "fast"}}}, "walkers.a.speed"),
+    ({"walkers": {"a": {"speed": float("nan")}}}, "walkers.a.speed"),  # json writes NaN; summary.json never does
+    ({"walkers": {"a": {"speed": 1e400}}}, "walkers.a.speed"),  # inf
+    ({"duration": 10 ** 400}, "duration"),  # too large for a float
     ({"walkers": {"a": {"n_strides": 2.5}}}, "walkers.a.n_strides"),
+    ({"walkers": {"a": {"n_strides": -5}}}, "walkers.a.n_strides"),
+    ({"walkers": {"a": {"speed": 1.3}}}, "walkers.a"),  # no status: a verdict is never a default
+    ({"walkers": {"a b": {"stauts": "ok"}}}, "walkers['a b']"),
+    ({"walkers": {"a": {"status": "ok"}}, "sync": {"a~b": {"plv": 0.9}}}, "sync.a~b"),  # no locked
     ({"walkers": {"a": {"recovery": {"recovered": "yes"}}}}, "walkers.a.recovery.recovered"),
     ({"sync": {"a~b": {"steps": {"n_bouts": True}}}}, "sync.a~b.steps.n_bouts"),
     ({"walkers": []}, "walkers"),
@@ -72,7 +79,7 @@ def test_a_wrong_value_in_summary_json_is_named_by_its_key_path(tmp_path, data, 
     path.write_text(json.dumps(data))
     with pytest.raises(ValueError) as e:
         RunSummary.read(path)
-    assert f"{path}.{where}:" in str(e.value)
+    assert str(e.value).startswith(f"{path}: {where}:"), str(e.value)
 
 
 def test_summary_json_that_is_not_json_is_named(tmp_path):
@@ -80,6 +87,29 @@ def test_summary_json_that_is_not_json_is_named(tmp_path):
     path.write_text("{'walkers': ")
     with pytest.raises(ValueError, match="summary.json: not JSON"):
         RunSummary.read(path)
+    path.write_bytes(b'{"walkers": {"\xff": {}}}')
+    with pytest.raises(ValueError, match="summary.json: not UTF-8"):
+        RunSummary.read(path)
+    path.write_text("[" * 100_000 + "]" * 100_000)
+    with pytest.raises(ValueError, match="summary.json: nested too deeply"):
+        RunSummary.read(path)
+
+
+def test_a_summary_json_that_is_not_a_regular_file_is_refused_without_waiting(tmp_path):
+    import os
+
+    (tmp_path / "dir" / "summary.json").mkdir(parents=True)
+    fifo = tmp_path / "fifo" / "summary.json"
+    fifo.parent.mkdir()
+    os.mkfifo(fifo)  # opening it for reading would wait for a writer forever
+    for path in (tmp_path / "dir" / "summary.json", fifo, tmp_path / "missing.json"):
+        with pytest.raises(ValueError, match="not a regular file"):
+            RunSummary.read(path)
+
+
+def test_nan_in_a_list_round_trips_as_null():
+    rec = Recovery(steps_after=[1.0, math.nan])
+    assert Recovery.from_json(json.loads(json.dumps(rec.to_json()))).steps_after == [1.0, None]
 
 
 def test_unknown_keys_are_left_out_and_build_nothing(tmp_path):

@@ -154,7 +154,7 @@ def test_sweep_rows_carry_the_gait_class_and_draw_it(tmp_path):
     assert result_columns(scn)[-5:] == ["gait_class", "period", "lyapunov_per_s", "leading_multiplier", "error"]
     walker = {"status": "ok", "fall_time": None, "speed": 1.3, "stride_length": 1.4, "stride_period": 1.1,
               "duty_factor": 0.56, "double_support": 0.12, "flight": 0.0, "n_strides": 9, "gait": "walk",
-              "dynamics": {"gait_class": "period-3", "period": 3, "lyapunov_per_s": -0.06, "leading_multiplier": 1.0,
+              "dynamics": {"status": "ok", "gait_class": "period-3", "period": 3, "lyapunov_per_s": -0.06, "leading_multiplier": 1.0,
                            "floquet_multipliers": [[0.6, 0.8], [0.1, 0.0]]}}
     row = result_row(scn, RunSummary.from_json({"walkers": {"a": walker}}))
     assert row["gait_class"] == "period-3" and row["period"] == 3 and row["leading_multiplier"] == 1.0
