@@ -51,6 +51,19 @@ def test_the_table_lists_unrun_and_failed_jobs_and_takes_every_number_from_the_f
         assert f"| `{other}` | zero actions, built-in coupling | not run |" in text
 
 
+def test_success_at_a_glance_is_the_mean_of_the_seeds_in_the_files():
+    report = _module("ppo_report")
+    runs = [dict(RUN, seed=s, success=v) for s, v in ((2, 0.5), (0, 1.0), (1, 0.0))]
+    runs.append(dict(RUN, path="supersuit", seed=0, success=0.25))
+    refs = [{"task": "anti_phase", "row": "zero actions", "success": 0.0},
+            {"task": "anti_phase", "row": "built-in coupling", "success": 1.0}]
+    lines = report.at_a_glance(refs, runs).splitlines()
+    assert lines[0] == "| task | zero actions | built-in coupling | PPO adapter (`sb3_vec_env`), 0.001M | PPO SuperSuit, 0.001M |"
+    row = next(line for line in lines if line.startswith("| `anti_phase`"))
+    assert row == "| `anti_phase` | 0% | 100% | 50% (100%, 0%, 50%; 3 seeds) | 25% (25%; 1 seed) |"
+    assert next(line for line in lines if line.startswith("| `lock_to_floor`")) == "| `lock_to_floor` | — | — | — | — |"
+
+
 def test_the_queue_skips_jobs_with_a_result_or_a_failure(tmp_path, monkeypatch):
     queue = _module("ppo_queue")
     monkeypatch.setattr(queue, "jobs", lambda commit: [("a", "adapter", 0, 10), ("a", "adapter", 1, 10),
