@@ -34,6 +34,7 @@ from entrain.analysis.chaos import Dynamics
 from entrain.analysis.perturbation import Recovery
 
 from . import human
+from .load import ScenarioError, load_scenario
 from .results import read_rows
 from .summary import RunSummary, WalkerSummary
 
@@ -661,8 +662,11 @@ def _done(folder: Path) -> bool:
         return False
     path = folder / "summary.json"
     try:
-        if m.get("kind") == "run":  # every value of the type its block declares (a damaged one is run again)
-            named = list(RunSummary.read(path).files.values())
+        if m.get("kind") == "run":  # every value of the type its block declares, every block its scenario
+            summary = RunSummary.read(path)  # implies (a damaged or hand-edited one is run again)
+            if summary.lacks(load_scenario(folder.parent / "scenarios" / f"{folder.name}.yaml")) is not None:
+                return False
+            named = list(summary.files.values())
         else:
             if not path.is_file():  # a FIFO would wait forever
                 return False
@@ -670,7 +674,7 @@ def _done(folder: Path) -> bool:
             if not isinstance(summary, dict):
                 return False
             named = ["rows.csv"]
-    except (OSError, ValueError, RecursionError):
+    except (OSError, ValueError, RecursionError, ScenarioError):
         return False
     if not all(isinstance(n, str) and (folder / n).is_file() for n in named):
         return False

@@ -47,6 +47,24 @@ class RunSummary(Block):
         """The synchrony of walkers a and b (KeyError when the run has no such pair)."""
         return (self.sync or {})[f"{a}~{b}"]
 
+    def lacks(self, scn) -> str | None:
+        """What a run of scenario ``scn`` always writes that this summary lacks (a walker, a
+        pushed walker's recovery, a pair's synchrony, the floor's block), or None."""
+        names = [w.name for w in scn.walkers]
+        for n in names:
+            if n not in self.walkers:
+                return f"walker {n!r}"
+        for n in {p.walker for p in scn.perturbations}:
+            if n in self.walkers and self.walkers[n].recovery is None:
+                return f"walker {n!r}'s recovery (it is pushed)"
+        for i, a in enumerate(names):
+            for b in names[i + 1:]:
+                if f"{a}~{b}" not in (self.sync or {}):
+                    return f"the synchrony of {a}~{b}"
+        if scn.floor is not None and self.floor is None:
+            return "the floor's block"
+        return None
+
     def markdown(self, title: str, recording_id: str = "") -> str:
         """summary.json as a document (Rerun's docs/summary): a table per walker and per pair,
         then the JSON itself."""

@@ -407,7 +407,13 @@ def test_a_malformed_snapshot_with_the_right_digest_is_set_aside(tmp_path, damag
 def test_reproduce_redoes_a_study_whose_summary_is_damaged(tmp_path):
     out = tmp_path / "walk"
     run_scenario(_parse(SCN), out, **QUIET)
+    assert not reproduce._done(out)  # no scenario file beside it (reproduce writes one for each study)
+    (tmp_path / "scenarios").mkdir()
+    (tmp_path / "scenarios" / "walk.yaml").write_text(yaml.safe_dump(SCN))
     assert reproduce._done(out)
+    (tmp_path / "scenarios" / "walk.yaml").write_text(yaml.safe_dump({**SCN, "walkers": [{"name": "a"}, {"name": "b"}]}))
+    assert not reproduce._done(out)  # its scenario has a walker b: the summary lacks it and the pair's synchrony
+    (tmp_path / "scenarios" / "walk.yaml").write_text(yaml.safe_dump(SCN))
     text = (out / "summary.json").read_text()
     (out / "summary.json").write_text(text[: len(text) // 2])  # truncated
     assert not reproduce._done(out)

@@ -139,3 +139,19 @@ def test_a_figure_name_has_one_kind_in_every_block():
 def test_a_field_type_without_a_kind_is_refused():
     with pytest.raises(TypeError, match="has no kind"):
         kind_of(complex)
+
+
+def test_a_summary_lacking_what_its_scenario_implies_says_what():
+    import yaml
+
+    from entrain.scenarios.load import parse_scenario
+
+    scn = parse_scenario(yaml.safe_dump({
+        "name": "t", "duration": 5.0, "walkers": [{"name": "a"}, {"name": "b"}],
+        "perturbations": [{"walker": "b", "body": "trunk", "force": [100.0, 0.0], "start": 2.0, "duration": 0.1}]}))
+    ok = {"a": {"status": "ok"}, "b": {"status": "ok", "recovery": {"recovered": True}}}
+    pair = {"a~b": {"locked": True, "in_step": True}}
+    assert RunSummary.from_json({"walkers": ok, "sync": pair}).lacks(scn) is None
+    assert RunSummary.from_json({"walkers": {"a": ok["a"]}, "sync": pair}).lacks(scn) == "walker 'b'"
+    assert "recovery" in RunSummary.from_json({"walkers": {**ok, "b": {"status": "ok"}}, "sync": pair}).lacks(scn)
+    assert RunSummary.from_json({"walkers": ok}).lacks(scn) == "the synchrony of a~b"
