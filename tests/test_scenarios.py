@@ -307,3 +307,8 @@ def test_a_ramp_over_a_choice_is_refused_at_validation(tmp_path):
     assert "ramp_choice.yaml:6" in str(err.value) and "set.knee_stop" in str(err.value) and "ramp: 0" in str(err.value)
     f.write_text(f.read_text().replace("ramp: 1.0", "ramp: 0.0"))
     load_scenario(f)  # a switch is fine
+    # an integer parameter neither (hypothesis found it: a ramp of drive_octaves made it 1.0, refused mid-run)
+    f.write_text(f.read_text().replace("knee_stop: b}, ramp: 0.0", "drive_octaves: 2}, ramp: 1.0"))
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(f)
+    assert "set.drive_octaves" in str(err.value) and "integer" in str(err.value) and "ramp: 0" in str(err.value)

@@ -92,6 +92,9 @@ class ParamChange:
                 if isinstance(value, (str, bool)) or isinstance(defaults.get(name), (str, bool)):
                     raise ParameterError(f"set.{name}: a ramp moves numbers, and {name} is a choice "
                                          f"({value!r}); switch it with ramp: 0")
+                if isinstance(defaults.get(name), int):  # halfway would be 1.5 octaves, a seed between seeds
+                    raise ParameterError(f"set.{name}: a ramp moves numbers continuously, and {name} is an "
+                                         f"integer ({value!r}); switch it with ramp: 0")
 
 
 def params_at(base: WalkerParams, schedule, t: float) -> WalkerParams:
