@@ -11,6 +11,7 @@ and a wrong value is named by its key path.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import types
 import typing
@@ -67,7 +68,11 @@ class Block:
 
     @classmethod
     def _types(cls) -> dict:
-        return typing.get_type_hints(cls)
+        return _type_hints(cls)
+
+    @classmethod
+    def _metadata(cls, name: str) -> dict:
+        return next(f.metadata for f in dataclasses.fields(cls) if f.name == name)
 
     @classmethod
     def field_kind(cls, name: str) -> str:
@@ -87,12 +92,12 @@ class Block:
     @classmethod
     def field_unit(cls, name: str) -> str:
         """The unit of field ``name`` ("" if it has none)."""
-        return next(f.metadata.get("unit", "") for f in dataclasses.fields(cls) if f.name == name)
+        return cls._metadata(name).get("unit", "")
 
     @classmethod
     def field_doc(cls, name: str) -> str:
         """What field ``name`` is: the meaning its ``figure`` declares."""
-        return next(f.metadata.get("doc", "") for f in dataclasses.fields(cls) if f.name == name)
+        return cls._metadata(name).get("doc", "")
 
     def to_json(self) -> dict:
         """The block as summary.json holds it (NaN and inf as None)."""
@@ -112,6 +117,12 @@ class Block:
         if missing:
             raise ValueError(f"{where or cls.__name__}: no {missing[0]!r} (a {cls.__name__} always has it)")
         return cls(**kw)
+
+
+@functools.cache
+def _type_hints(cls) -> dict:
+    """A block's resolved field types, once per class (``from_json`` asks for every block it reads)."""
+    return typing.get_type_hints(cls)
 
 
 def _join(where: str, key) -> str:

@@ -44,9 +44,8 @@ STEPS_KEPT = 15  # relative step lengths after a push kept per row (for the reco
 # A result column's kind (by its name after any "walker." / "sync." / "floor." prefix) is its
 # block field's; the swept axes are numbers, and a few columns are not block fields.
 _BLOCKS = (Gait, Recovery, Dynamics, StrideDynamics, PairSync, StepSync, FloorLock)
-_OTHER = {"direction": TEXT, "error": TEXT, "index": COUNT, "stride_lengths": LIST,
-          "percent_synchronized": NUMBER, "mean_bout_steps": NUMBER}  # floor.* of the human measures
-KINDS = {**{name: block.field_kind(name) for block in reversed(_BLOCKS) for name in block.row_fields()}, **_OTHER}
+_OTHER = {"direction": TEXT, "error": TEXT, "index": COUNT, "stride_lengths": LIST}
+KINDS = {**{name: block.field_kind(name) for block in _BLOCKS for name in block.row_fields()}, **_OTHER}
 LISTS = {"steps_after": "{:.5f}", "stride_lengths": "{:.6f}"}  # written with these digits
 CHECK = "check"  # the last column of every row
 
