@@ -220,13 +220,16 @@ def _ground(S, X, l, foot, st, ct, ss, cs, moving):
 
 
 @lane_inline
-def _neuron(S, l, i, syn, fb, yi, X, D):
-    """du_i/dt and dv_i/dt (docs/model.md (Neural rhythm generator)): tau u' = -u + syn - beta v + drive + feedback,
-    tau' v' = -v + y; the drive includes the neuron's input noise (0.0 without noise: the same numbers)."""
-    u, v = S[(U + i) * W + l], S[(V + i) * W + l]
-    drive = X[(IN_DRIVE + i) * W + l] + X[(IN_NZ_U + i) * W + l]
-    D[(U + i) * W + l] = (-u + syn - X[(IN_P + P_beta) * W + l] * v + drive + fb) / X[(IN_P + P_TAU + i) * W + l]
-    D[(V + i) * W + l] = (-v + yi) / X[(IN_P + P_TAUP + i) * W + l]
+def _neuron(S, o, l, syn, fb, yi, X, D):
+    """du_i/dt and dv_i/dt of neuron i (docs/model.md (Neural rhythm generator)): tau u' = -u + syn - beta v + drive + feedback,
+    tau' v' = -v + y; the drive includes the neuron's input noise (0.0 without noise: the same numbers). o = i * W + l
+    is the neuron's offset within its rows: an integer computed at the call site, so that this compiles once (a
+    literal i compiled it once per neuron, 12 times: 5.8 s of the first walk's compile); LLVM sees the constant
+    once it is inlined."""
+    u, v = S[U * W + o], S[V * W + o]
+    drive = X[IN_DRIVE * W + o] + X[IN_NZ_U * W + o]
+    D[U * W + o] = (-u + syn - X[(IN_P + P_beta) * W + l] * v + drive + fb) / X[(IN_P + P_TAU) * W + o]
+    D[V * W + o] = (-v + yi) / X[(IN_P + P_TAUP) * W + o]
 
 
 @lane_inline
@@ -300,18 +303,18 @@ def _rhs_lane(S, X, D, l, moving):
     w_fe, w_rl, w_hka = X[(IN_P + P_W_FE) * W + l], X[(IN_P + P_W_RL) * W + l], X[(IN_P + P_W_HKA) * W + l]
     hip_r = w_hka * (y0 + y1)  # right hip neurons -> right knee/ankle extensors
     hip_l = w_hka * (y2 + y3)
-    _neuron(S, l, 0, w_fe * y1 + w_rl * y2, feed0, y0, X, D)
-    _neuron(S, l, 1, w_fe * y0 + w_rl * y3, -feed0, y1, X, D)
-    _neuron(S, l, 2, w_fe * y3 + w_rl * y0, feed2, y2, X, D)
-    _neuron(S, l, 3, w_fe * y2 + w_rl * y1, -feed2, y3, X, D)
-    _neuron(S, l, 4, w_fe * y5, feed4, y4, X, D)
-    _neuron(S, l, 5, w_fe * y4 + hip_r, -feed4, y5, X, D)
-    _neuron(S, l, 6, w_fe * y7, feed6, y6, X, D)
-    _neuron(S, l, 7, w_fe * y6 + hip_l, -feed6, y7, X, D)
-    _neuron(S, l, 8, w_fe * y9, feed8, y8, X, D)
-    _neuron(S, l, 9, w_fe * y8 + hip_r, -feed8, y9, X, D)
-    _neuron(S, l, 10, w_fe * y11, feed10, y10, X, D)
-    _neuron(S, l, 11, w_fe * y10 + hip_l, -feed10, y11, X, D)
+    _neuron(S, l + 0 * W, l, w_fe * y1 + w_rl * y2, feed0, y0, X, D)
+    _neuron(S, l + 1 * W, l, w_fe * y0 + w_rl * y3, -feed0, y1, X, D)
+    _neuron(S, l + 2 * W, l, w_fe * y3 + w_rl * y0, feed2, y2, X, D)
+    _neuron(S, l + 3 * W, l, w_fe * y2 + w_rl * y1, -feed2, y3, X, D)
+    _neuron(S, l + 4 * W, l, w_fe * y5, feed4, y4, X, D)
+    _neuron(S, l + 5 * W, l, w_fe * y4 + hip_r, -feed4, y5, X, D)
+    _neuron(S, l + 6 * W, l, w_fe * y7, feed6, y6, X, D)
+    _neuron(S, l + 7 * W, l, w_fe * y6 + hip_l, -feed6, y7, X, D)
+    _neuron(S, l + 8 * W, l, w_fe * y9, feed8, y8, X, D)
+    _neuron(S, l + 9 * W, l, w_fe * y8 + hip_r, -feed8, y9, X, D)
+    _neuron(S, l + 10 * W, l, w_fe * y11, feed10, y10, X, D)
+    _neuron(S, l + 11 * W, l, w_fe * y10 + hip_l, -feed10, y11, X, D)
     # body
     qdd = _body_accelerations(S, l, (ctR, stR, ctL, stL, csR, ssR, csL, ssL), (fg1, fg2, fg3, fg4),
                               (tr1, tr2, tr3, tr4, tr5, tr6), X)
