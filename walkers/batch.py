@@ -132,7 +132,7 @@ def stages(h, t, step0, opts, bl, b0, b1, nlive, live, s0, floor):
             lanes.combine(nlive[b], lanes.result_kind(method), h, bl.y[b], bl.k[b], bl.y1[b], tab)
 
 
-@lane_code
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def _located(solo, t, opts, f, fl, events, n_ev):
     """Advance lane 0 of the one-lane block ``solo`` by dt, its y1 already holding its unsplit step,
     splitting the step where an ankle crosses the floor; returns the event count.
@@ -211,6 +211,7 @@ def step(opts, st, fl, rec, work, solo, b0, b1, floor):
     count = 0
     step0 = np.int64(-1)
     status, clock, end, n_events = st.status, st.step, st.end, rec.n_events
+    TO_SOLO = np.bool_(True)  # (not the literal True: see LIT)
     for b in range(b0, b1):
         nlive[b] = 0
         for l in range(W):
@@ -257,9 +258,9 @@ def step(opts, st, fl, rec, work, solo, b0, b1, floor):
                 if lanes.first_contact_change(y, y1, l, x, f, floors)[0] < 0:
                     lanes.copy_lane(y, y1, l)
                 else:
-                    lanes.swap_lane(y, x, y1, l, solo[0], True)
+                    lanes.swap_lane(y, x, y1, l, solo[0], TO_SOLO)
                     n_events[b, l] = _located(solo, tl, opts, f, floors, events[b, l], n_events[b, l])
-                    lanes.swap_lane(y, x, y1, l, solo[0], False)
+                    lanes.swap_lane(y, x, y1, l, solo[0], not TO_SOLO)
             else:
                 lanes.copy_lane(y, y1, l)
                 if lanes.contact_due(ankles, l, x, f, floors):  # (rare: the call and its view of events are not)
@@ -281,28 +282,26 @@ def new_solo():
                    np.zeros((1, NSTATE * W)), np.zeros((1, NSTATE * W))), np.ones(1, dtype=np.int64), live)
 
 
-@njit(cache=True, error_model="numpy")
-def run_block(b, opts, st, fl, rec, work):
-    """Step block b until none of its lanes is live."""
-    solo = new_solo()
-    b1 = b + 1
-    while step(opts, st, fl, rec, work, solo, b, b1, None):
-        pass
-
-
+# simulate and simulate_threads call step themselves: every compiled function that calls step
+# re-optimises and re-generates the machine code of all it calls (numba links the callee's code
+# in), so a run_block between them and step cost 2.7 s more of the first walk's compile.
 @njit(cache=True, error_model="numpy")
 def simulate(opts, st, fl, rec, work):
     """Advance every lane to its end (or its fall, divergence or full event buffer), block
     after block on this thread."""
+    solo = new_solo()
     for b in range(st.y.shape[0]):
-        run_block(b, opts, st, fl, rec, work)
+        while step(opts, st, fl, rec, work, solo, b, b + 1, None):
+            pass
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
 def simulate_threads(opts, st, fl, rec, work):
     """``simulate`` with the blocks spread over numba's threads (``numba.set_num_threads``)."""
     for b in prange(st.y.shape[0]):
-        run_block(b, opts, st, fl, rec, work)
+        solo = new_solo()
+        while step(opts, st, fl, rec, work, solo, b, b + 1, None):
+            pass
 
 
 @njit(cache=True, error_model="numpy")
@@ -357,6 +356,8 @@ def update_contacts_one(y, t, anchors, active, p, terrain) -> None:
     tp4 = np.zeros(NTERRAIN_PARAM)
     tp4[:len(tp)] = tp
     floors = (np.array([code], dtype=np.int64), tp4, px, py, np.array([0, len(px)], dtype=np.int64))
+    for a in floors:  # read-only, as a batch's floors (walker._floors): the same compiled code
+        a.flags.writeable = False
     x = kernel.lane_inputs(p, np.zeros(NNEURON), np.zeros(10), anchors, active)
     lanes.update_contacts(kernel.lane_state(y), 0, t, x, 0, floors, np.zeros((0, NEVCOL)), 0)
     anchors[:] = x[IN_ANC * W:(IN_ANC + 4) * W:W]
