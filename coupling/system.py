@@ -144,7 +144,7 @@ def _coupling_inputs(dt, st, ca, w0, w1, e0, e1, BASE, sig):
                     sig[i, 0] += a
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", inline="always")  # (expanded in its two callers: batch.py's LINK)
 def _run_coupled(opts, st, fl, rec, work, ca, w0, w1, e0, e1, BASE, sig, floor):
     """The coupled loop of walkers w0..w1-1 (whole blocks; their coupling edges e0..e1-1 and
     the sources these name are among them): until none is live, or an event buffer is nearly

@@ -50,6 +50,11 @@ PADDING = -1  # status of the unused lanes of the last block
 # LIT: a call from compiled code with a constant argument (stages(..., 0, ...)) or with a
 # variable first set to one (n = 0) compiles the callee once more for that literal value;
 # stages takes ~15 s CPU to compile, so its callers pass typed integers (np.int64): one compile.
+# LINK: numba links a compiled callee's code into its caller and optimises and generates the
+# machine code of all of it again: ~2-3 s for each function that calls step. So the chain from
+# an entry point down to step is short (the entry calls step itself), and a function called from
+# one place only (the located path, the coupled loop) is expanded there by numba
+# (inline="always": typed once, at that place) rather than compiled, linked and generated twice.
 # The step, its stages and the located path allocate nothing: compiled without reference
 # counting (``kernel.lane_code``), their views of the batch's arrays cost nothing (with it,
 # the atomic updates of every view were a fifth of a one-walker step).
@@ -282,9 +287,8 @@ def new_solo():
                    np.zeros((1, NSTATE * W)), np.zeros((1, NSTATE * W))), np.ones(1, dtype=np.int64), live)
 
 
-# simulate and simulate_threads call step themselves: every compiled function that calls step
-# re-optimises and re-generates the machine code of all it calls (numba links the callee's code
-# in), so a run_block between them and step cost 2.7 s more of the first walk's compile.
+# simulate and simulate_threads call step themselves (see LINK: a run_block between them cost
+# 2.7 s more of the first walk's compile).
 @njit(cache=True, error_model="numpy")
 def simulate(opts, st, fl, rec, work):
     """Advance every lane to its end (or its fall, divergence or full event buffer), block
@@ -356,8 +360,6 @@ def update_contacts_one(y, t, anchors, active, p, terrain) -> None:
     tp4 = np.zeros(NTERRAIN_PARAM)
     tp4[:len(tp)] = tp
     floors = (np.array([code], dtype=np.int64), tp4, px, py, np.array([0, len(px)], dtype=np.int64))
-    for a in floors:  # read-only, as a batch's floors (walker._floors): the same compiled code
-        a.flags.writeable = False
     x = kernel.lane_inputs(p, np.zeros(NNEURON), np.zeros(10), anchors, active)
     lanes.update_contacts(kernel.lane_state(y), 0, t, x, 0, floors, np.zeros((0, NEVCOL)), 0)
     anchors[:] = x[IN_ANC * W:(IN_ANC + 4) * W:W]

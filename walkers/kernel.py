@@ -260,9 +260,10 @@ def _rhs_lane(S, X, D, l, moving):
     # located lift-off sub-step feel the ground or not by rounding: the stride map then jumped
     # by ~1e-3 at random.)
     onR, onL = X[IN_ACT * W + l] != 0.0, X[(IN_ACT + 1) * W + l] != 0.0
-    right, left = np.int64(0), np.int64(1)  # (not literals, each of which would compile _ground once more)
-    fg1, fg2 = _ground(S, X, l, right, stR, ctR, ssR, csR, moving)
-    fg3, fg4 = _ground(S, X, l, left, stL, ctL, ssL, csL, moving)
+    # (the feet as literals: _ground compiles once per foot, 0.6 s more, but with a typed integer
+    # foot a batch of 64 ran at about half speed, as _neuron did with a typed index: docs/performance.md)
+    fg1, fg2 = _ground(S, X, l, 0, stR, ctR, ssR, csR, moving)
+    fg3, fg4 = _ground(S, X, l, 1, stL, ctL, ssL, csL, moving)
     gR = 1.0 if onR else 0.0
     gL = 1.0 if onL else 0.0
     # neuron outputs y_i = f(u_i)

@@ -78,8 +78,7 @@ def terrain_height(x, code, tp, px, py):
     measured from x = start and, if flat_before is 1, the floor is flat (y = 0) before it (a slope's grade then grows linearly
     from 0 over its first ``entry`` metres). PROFILE: piecewise linear through
     (px, py), flat beyond the ends."""
-    zero = np.int64(0)  # (not the literal 0, which would compile floor_height once more for it)
-    return floor_height(x, code, tp, zero, px, py, zero, px.shape[0])
+    return floor_height(x, code, tp, 0, px, py, 0, px.shape[0])
 
 
 @njit(cache=True)

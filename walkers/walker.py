@@ -328,12 +328,9 @@ def _floors(walkers):
     tp = np.zeros(NTERRAIN_PARAM * len(packed))
     for f, (_, p, _, _) in enumerate(packed):
         tp[NTERRAIN_PARAM * f:NTERRAIN_PARAM * f + len(p)] = p
-    arrays = (np.array(index, dtype=np.int64), np.array([c for c, _, _, _ in packed], dtype=np.int64), tp,
-              np.concatenate([px for _, _, px, _ in packed]), np.concatenate([py for _, _, _, py in packed]),
-              offset.astype(np.int64))
-    for a in arrays:  # read-only, as a terrain's own pack (Terrain.height): one compiled floor_height for both
-        a.flags.writeable = False
-    return arrays
+    return (np.array(index, dtype=np.int64), np.array([c for c, _, _, _ in packed], dtype=np.int64), tp,
+            np.concatenate([px for _, _, px, _ in packed]), np.concatenate([py for _, _, _, py in packed]),
+            offset.astype(np.int64))
 
 
 def _cuts(w: Walker, start: int, end: int, per_chunk: int) -> list[int]:
