@@ -7,6 +7,8 @@ list of floats, ``gait`` a string or None."""
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -14,6 +16,7 @@ from matplotlib.figure import Figure
 from entrain.recording.files import save_figure
 
 from .figures import axis_label
+from .summaries import Block, figure
 
 
 def _f(x):
@@ -32,11 +35,30 @@ def _going(records, pname, direction) -> str:
     return "going up" if direction == "up" else "going down"
 
 
-def headline(records, pname: str) -> dict:
-    """walk_to_run_<p>: first value going up at which the gait is a run; run_to_walk_<p>: first
-    value going down at which it walks again; walk_min_<p>: lowest value at which walking
-    survived; coexistence_<p>: [lo, hi] where the up branch walks and the down branch runs;
-    run_max_<p>: highest value at which running survived; and the per-value rows."""
+@dataclass
+class Transitions(Block):
+    """Where a continuation's gait changes, going up and coming down (the paper's hysteresis): the
+    values of the continued ``parameter`` (u0 in the paper) and the per-value figures."""
+    parameter: str = figure("the parameter continued (its name in the rows)", default="", row=False, required=True)
+    walk_to_run: float | None = figure("first value going up at which the gait is a run", row=False)
+    run_to_walk: float | None = figure("first value going down at which it walks again", row=False)
+    walk_min: float | None = figure("lowest value at which walking survived", row=False)
+    run_max: float | None = figure("highest value at which running survived", row=False)
+    coexistence: list[float] | None = figure("[lo, hi] where the up branch walks and the down branch runs", row=False)
+    survived: list[float] | None = figure("[lo, hi] of the values at which a gait survived", row=False)
+    fell_at: list[float] = figure("the values whose hold fell or diverged", default=[], row=False)
+    fell_up: list[float] = figure("those going up", default=[], row=False)
+    fell_down: list[float] = figure("those going down", default=[], row=False)
+    restarted: list[list[Any]] = figure("[value, the value whose standing state it started again from, pass] "
+                                        "for each hold after a fall", default=[], row=False)
+    per_value: list[dict[str, Any]] = figure("per hold: the value, pass, gait, period, speed, stride length and "
+                                             "period, fell", default=[], row=False)
+
+
+def headline(records, pname: str) -> Transitions:
+    """The transitions of continuation rows over parameter ``pname`` (see ``Transitions``): the
+    continuation goes on past a fall by starting the next hold from a standing state of an
+    earlier value, so each pass lists the values that fell and those that started again."""
     up = [r for r in records if r["direction"] == "up" and r["status"] == "ok"]
     down = [r for r in records if r["direction"] == "down" and r["status"] == "ok"]
     w2r = next((_f(r[pname]) for r in up if r["gait"] == "run"), None)
@@ -53,26 +75,21 @@ def headline(records, pname: str) -> dict:
     up_walk = {_f(r[pname]) for r in up if r["gait"] == "walk"}
     down_run = {_f(r[pname]) for r in down if r["gait"] == "run"}
     both = sorted(up_walk & down_run)
-    out = {
-        f"walk_to_run_{pname}": w2r,
-        f"run_to_walk_{pname}": r2w,
-        f"walk_min_{pname}": min(walks) if walks else None,
-        f"run_max_{pname}": max(runs) if runs else None,
-        f"coexistence_{pname}": [both[0], both[-1]] if both else None,
-        f"survived_{pname}": [min(walks + runs), max(walks + runs)] if walks + runs else None,
-        f"fell_at_{pname}": [_f(r[pname]) for r in records if r["status"] in ("fell", "diverged")],
-        # per pass: the values whose hold fell, and those that started again from a standing
-        # state of an earlier value (the continuation goes on past a fall that way)
-        **{f"fell_{d}_{pname}": [_f(r[pname]) for r in records if r["direction"] == d
-                                 and r["status"] in ("fell", "diverged")] for d in ("up", "down")},
-        f"restarted_{pname}": [[_f(r[pname]), _f(r.get("restarted_from")), r["direction"]] for r in records
-                               if _f(r.get("restarted_from")) is not None],
-        "per_value": [{pname: _f(r[pname]), "direction": r["direction"], "gait": r["gait"] or None,
-                       "period": _f(r.get("period")),
-                       "speed": _f(r["speed"]), "stride_length": _f(r["stride_length"]),
-                       "stride_period": _f(r["stride_period"]), "fell": r["status"] != "ok"} for r in records],
-    }
-    return out
+    fell = {d: [_f(r[pname]) for r in records if r["direction"] == d and r["status"] in ("fell", "diverged")]
+            for d in ("up", "down")}
+    return Transitions(
+        parameter=pname, walk_to_run=w2r, run_to_walk=r2w,
+        walk_min=min(walks) if walks else None, run_max=max(runs) if runs else None,
+        coexistence=[both[0], both[-1]] if both else None,
+        survived=[min(walks + runs), max(walks + runs)] if walks + runs else None,
+        fell_at=[_f(r[pname]) for r in records if r["status"] in ("fell", "diverged")],
+        fell_up=fell["up"], fell_down=fell["down"],
+        restarted=[[_f(r[pname]), _f(r.get("restarted_from")), r["direction"]] for r in records
+                   if _f(r.get("restarted_from")) is not None],
+        per_value=[{pname: _f(r[pname]), "direction": r["direction"], "gait": r["gait"] or None,
+                    "period": _f(r.get("period")),
+                    "speed": _f(r["speed"]), "stride_length": _f(r["stride_length"]),
+                    "stride_period": _f(r["stride_period"]), "fell": r["status"] != "ok"} for r in records])
 
 
 def hysteresis_plot(records, pname, path, title=""):

@@ -255,13 +255,13 @@ def _outputs() -> str:
 
 
 def _summary_blocks() -> str:
-    """summary.json field by field: one table per block (``analysis.summaries``), the run's first,
-    each nested block after the first that holds it."""
+    """summary.json field by field: one table per block (``analysis.summaries``), a run's first,
+    then a sweep's, each nested block after the first that holds it."""
     import dataclasses
     import typing
 
     from entrain.analysis.summaries import BLOCK, MAPPING, Block
-    from entrain.scenarios.summary import RunSummary
+    from entrain.scenarios.summary import RunSummary, SweepSummary
 
     def inner(tp):
         """The block a field holds (itself, a mapping's values), or None."""
@@ -273,7 +273,7 @@ def _summary_blocks() -> str:
                 return t
         return None
 
-    order, i = [RunSummary], 0
+    order, i = [RunSummary, SweepSummary], 0
     while i < len(order):
         for t in typing.get_type_hints(order[i]).values():
             b = inner(t)

@@ -477,14 +477,13 @@ def _run_sweep(scn, out, args) -> int:
         if scn.mode == "continuation":  # its rows name the parameter itself
             axes.append(continued_parameter(scn.vary[0].paths[0], Scenario.model_validate(scn.base))[1])
         print(rows_table(read_rows(out / "rows.csv"), axes, where=f"{out}/rows.csv"))
-    print(f"{scn.name}: {summary['n_rows']}/{summary['n_grid']} rows in {out}/rows.csv"
-          + ("" if summary["complete"] else " (incomplete: run again to resume)"))
-    if summary.get("n_failed"):
-        print(f"{scn.name}: {summary['n_failed']} of {summary['n_rows']} points could not run "
+    print(f"{scn.name}: {summary.n_rows}/{summary.n_grid} rows in {out}/rows.csv"
+          + ("" if summary.complete else " (incomplete: run again to resume)"))
+    if summary.n_failed:
+        print(f"{scn.name}: {summary.n_failed} of {summary.n_rows} points could not run "
               "(status error; the message is in the row's error column)", file=sys.stderr)
-    for k, v in summary.items():
-        if k not in ("per_value", "sweep", "rows", "n_rows", "n_grid", "vary", "mode"):
-            print(f"  {k}: {v}")
+    for line in summary.lines():
+        print(line)
     return 0
 
 

@@ -27,6 +27,7 @@ from .build import build_system
 from .grid import continuation_values, continued_parameter
 from .results import GAIT_KEYS, SYNC_KEYS, RowsFile, encode
 from .spec import Scenario
+from .summary import SweepSummary
 
 MAX_FALLS = 3  # consecutive falls that end a pass; after fewer, go on from a standing state
 SNAPSHOT = "snapshot.npz"
@@ -97,7 +98,7 @@ def _set_aside(out_dir: Path, why: str) -> None:
         rows.rename(target if not os.path.lexists(target) else free_name(target, why))
 
 
-def run_continuation(sw, out_dir: Path, digest: str, progress=None, limit=None, log=None) -> dict:
+def run_continuation(sw, out_dir: Path, digest: str, progress=None, limit=None, log=None) -> SweepSummary:
     """Run continuation sweep ``sw`` into ``out_dir``, resuming from its snapshot.npz, at most
     ``limit`` new holds; its summary, also written to summary.json (with the bifurcation figures
     once every value is done)."""
@@ -198,13 +199,13 @@ def run_continuation(sw, out_dir: Path, digest: str, progress=None, limit=None, 
     finally:
         rows.close()
     records = rows.records()
-    summary = {"sweep": sw.name, "mode": "continuation", "rows": "rows.csv", "n_rows": len(records),
-               "n_grid": len(points), "complete": len(records) == len(points), "vary": [sw.vary[0].column],
-               "hold": hold, **headline(records, pname)}
-    if summary["complete"]:
+    summary = SweepSummary(sweep=sw.name, mode="continuation", n_rows=len(records), n_grid=len(points),
+                           complete=len(records) == len(points), vary=[sw.vary[0].column], hold=hold,
+                           transitions=headline(records, pname))
+    if summary.complete:
         hysteresis_plot(records, pname, out_dir / "bifurcation.png", title=sw.name)
         bifurcation_diagram(records, pname, out_dir / "bifurcation_diagram.png", title=sw.name)
-        summary["figure"] = "bifurcation.png"
-        summary["diagram"] = "bifurcation_diagram.png"
-    atomic_write_json(out_dir / "summary.json", summary)
+        summary.figure = "bifurcation.png"
+        summary.diagram = "bifurcation_diagram.png"
+    atomic_write_json(out_dir / "summary.json", summary.to_json())
     return summary

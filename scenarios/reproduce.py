@@ -30,13 +30,14 @@ import yaml
 
 from entrain.recording.files import atomic_copy, atomic_write_json, atomic_write_text, open_append, real_folder
 
+from entrain.analysis.bifurcation import Transitions
 from entrain.analysis.chaos import Dynamics
 from entrain.analysis.perturbation import Recovery
 
 from . import human
 from .load import ScenarioError, load_scenario
 from .results import read_rows
-from .summary import RunSummary, WalkerSummary
+from .summary import RunSummary, SweepSummary, WalkerSummary
 
 EXAMPLES = Path(__file__).resolve().parent / "examples"
 
@@ -153,10 +154,10 @@ class Outputs:
     def __init__(self, folder: Path):
         self.folder = folder
 
-    @property
-    def summary(self) -> dict:
-        """The folder's summary.json as plain JSON data (``run_summary``: typed)."""
-        return json.loads((self.folder / "summary.json").read_text())
+    @functools.cached_property
+    def sweep_summary(self) -> SweepSummary:
+        """A sweep folder's summary.json, typed (``summary.SweepSummary``), read once."""
+        return SweepSummary.read(self.folder / "summary.json")
 
     def rows(self) -> list[dict]:
         """rows.csv, typed (``results.read_rows``: numbers as floats or None, flags as bools)."""
@@ -449,13 +450,13 @@ def _u0_trend(o: Outputs) -> Verdict:
 
 
 def _hysteresis(o: Outputs) -> Verdict:
-    s = o.summary
-    w2r, r2w, co = s.get("walk_to_run_u0"), s.get("run_to_walk_u0"), s.get("coexistence_u0")
+    s = o.sweep_summary
+    tr = s.transitions or Transitions(parameter="u0")
+    w2r, r2w, co = tr.walk_to_run, tr.run_to_walk, tr.coexistence
     text = (f"walk → run at u0 = {w2r} going up, run → walk at {r2w} going down; both gaits held for "
-            f"{co[0]:g}–{co[1]:g} (0.1 steps, {s['hold']:g} s holds); walking down to {s.get('walk_min_u0')}"
+            f"{co[0]:g}–{co[1]:g} (0.1 steps, {s.hold:g} s holds); walking down to {tr.walk_min}"
             if w2r and r2w and co else f"transitions not found: {w2r}, {r2w}")
-    fell_up, fell_down = s.get("fell_up_u0") or [], s.get("fell_down_u0") or []
-    restarts = s.get("restarted_u0") or []
+    fell_up, fell_down, restarts = tr.fell_up, tr.fell_down, tr.restarted
     text += (". How the down branch was obtained: each value starts from the state the previous hold reached, "
              "beginning with the run at the top of the up pass"
              + (f"; going down the hold fell at u0 = {', '.join(f'{v:g}' for v in fell_down)}" if fell_down else
@@ -651,8 +652,8 @@ class ReproduceError(Exception):
 
 def _done(folder: Path) -> bool:
     """A study's outputs are complete and whole: its folder's manifest (written by ``entrain
-    run``) says complete, its summary.json reads as a JSON object (a run's: every value of its
-    type, ``summary.RunSummary``), and the files it names (a
+    run``) says complete, its summary.json reads back typed (every value of its type:
+    ``summary.RunSummary`` or ``summary.SweepSummary``), and the files it names (a
     run's outputs, a sweep's rows.csv) are there. Anything less is run again (a run is
     replaced by the same numbers, a sweep resumes its rows)."""
     from .folders import read_manifest
@@ -667,12 +668,8 @@ def _done(folder: Path) -> bool:
             if summary.lacks(load_scenario(folder.parent / "scenarios" / f"{folder.name}.yaml")) is not None:
                 return False
             named = list(summary.files.values())
-        else:
-            if not path.is_file():  # a FIFO would wait forever
-                return False
-            summary = json.loads(path.read_text())
-            if not isinstance(summary, dict):
-                return False
+        else:  # a sweep's: every value of its type (``summary.SweepSummary``)
+            summary = SweepSummary.read(path)
             named = ["rows.csv"]
     except (OSError, ValueError, RecursionError, ScenarioError):
         return False
@@ -684,7 +681,7 @@ def _done(folder: Path) -> bool:
         except OSError:
             return False
         rows = data.count(b"\n") - 1
-        return summary.get("complete") is True and data.endswith(b"\n") and rows == summary.get("n_rows")
+        return summary.complete and data.endswith(b"\n") and rows == summary.n_rows
     return True
 
 

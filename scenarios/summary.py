@@ -1,9 +1,10 @@
-"""A run's summary (summary.json) as typed blocks: per walker its gait, stride dynamics, push
-recovery and gait dynamics; the floor's; each pair's synchrony.
+"""A run's and a sweep's summary (summary.json) as typed blocks. A run's: per walker its gait,
+stride dynamics, push recovery and gait dynamics; the floor's; each pair's synchrony. A
+sweep's: its counts, its rows' outcomes, a cohort's figures, a continuation's transitions.
 
 The blocks are declared by the analyses that compute them (``analysis.summaries``); this
-module puts them together. summary.json is ``RunSummary.to_json()``; ``RunSummary.read``
-takes it back (data only, each value checked against its field).
+module puts them together. summary.json is ``RunSummary.to_json()`` or ``SweepSummary.to_json()``;
+``read`` takes it back (data only, each value checked against its field).
 """
 
 from __future__ import annotations
@@ -11,7 +12,9 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
+from entrain.analysis.bifurcation import Transitions
 from entrain.analysis.chaos import Dynamics
 from entrain.analysis.floor import FloorSummary
 from entrain.analysis.gait import Gait
@@ -31,8 +34,33 @@ class WalkerSummary(Gait):
     dynamics: Dynamics | None = figure("its gait's class (with analysis.dynamics)", row=False)
 
 
+class SummaryFile(Block):
+    """A block that is a whole summary.json: ``read`` takes the file back."""
+
+    @classmethod
+    def read(cls, path: Path):
+        """A summary.json file. ValueError names the file and what is wrong: not a regular file,
+        not UTF-8 JSON, or the key path of a wrong value."""
+        path = Path(path)
+        try:
+            if not path.is_file():  # a folder, a FIFO (reading it would wait forever), a device
+                raise ValueError("not a regular file")
+            data = json.loads(path.read_bytes().decode("utf-8"))
+            return cls.from_json(data)
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{path}: not JSON ({e})") from None
+        except UnicodeDecodeError as e:
+            raise ValueError(f"{path}: not UTF-8 text ({e.reason} at byte {e.start})") from None
+        except RecursionError:
+            raise ValueError(f"{path}: nested too deeply to be a summary") from None
+        except OSError as e:
+            raise ValueError(f"{path}: cannot be read ({e.strerror or e})") from None
+        except ValueError as e:
+            raise ValueError(f"{path}: {e}") from None
+
+
 @dataclass
-class RunSummary(Block):
+class RunSummary(SummaryFile):
     """What summary.json holds for one run."""
     scenario: str = figure("the scenario's name", default="", row=False)
     duration: float | None = figure("simulated time", "s", row=False)
@@ -75,23 +103,37 @@ class RunSummary(Block):
             lines += markdown_table("pair", self.sync, PairSync) + [""]
         return "\n".join(lines + ["```json", json.dumps(self.to_json(), indent=2), "```"])
 
-    @classmethod
-    def read(cls, path: Path) -> RunSummary:
-        """A summary.json file. ValueError names the file and what is wrong: not a regular file,
-        not UTF-8 JSON, or the key path of a wrong value."""
-        path = Path(path)
-        try:
-            if not path.is_file():  # a folder, a FIFO (reading it would wait forever), a device
-                raise ValueError("not a regular file")
-            data = json.loads(path.read_bytes().decode("utf-8"))
-            return cls.from_json(data)
-        except json.JSONDecodeError as e:
-            raise ValueError(f"{path}: not JSON ({e})") from None
-        except UnicodeDecodeError as e:
-            raise ValueError(f"{path}: not UTF-8 text ({e.reason} at byte {e.start})") from None
-        except RecursionError:
-            raise ValueError(f"{path}: nested too deeply to be a summary") from None
-        except OSError as e:
-            raise ValueError(f"{path}: cannot be read ({e.strerror or e})") from None
-        except ValueError as e:
-            raise ValueError(f"{path}: {e}") from None
+
+@dataclass
+class SweepSummary(SummaryFile):
+    """What summary.json holds for a sweep: independent points (a grid, a cohort) or a continuation."""
+    sweep: str = figure("the sweep's name", row=False, default="", required=True)
+    mode: str = figure("independent or continuation", row=False, default="", required=True)
+    rows: str = figure("its rows file", row=False, default="rows.csv")
+    n_rows: int = figure("rows written", row=False, default=0, required=True)
+    n_grid: int = figure("the sweep's points (a continuation: its holds)", row=False, default=0, required=True)
+    complete: bool = figure("every point has its row", row=False, default=False, required=True)
+    vary: list[str] = figure("the swept columns", row=False, default=[])
+    status_counts: dict[str, int] | None = figure("points by outcome: ok, error, or the first walker's trouble",
+                                                  row=False)
+    n_failed: int | None = figure("points that could not run (their row's error says why)", row=False)
+    locked_fraction: float | None = figure("share of points whose pair is locked (sweeps of pairs)", row=False)
+    in_step_fraction: float | None = figure("share of points whose pair walks in step (sweeps of pairs)", row=False)
+    cohort: dict[str, Any] | None = figure("a cohort's members' count and each column's mean, SD and count", row=False)
+    cohort_groups: list[dict[str, Any]] | None = figure("the same per combination of the other axes' values", row=False)
+    hold: float | None = figure("a continuation's time at each value", "s", row=False)
+    transitions: Transitions | None = figure("a continuation's gait transitions, up and down", row=False)
+    diagram: str | None = figure("a continuation's bifurcation diagram", row=False)
+    # (the last field: from here on the name ``figure`` is the field, not the function)
+    figure: str | None = figure("the sweep's figure (when it is complete)", row=False)
+
+    def lines(self) -> list[str]:
+        """What the CLI prints after a sweep's rows table: each headline figure it has."""
+        skip = {"sweep", "mode", "rows", "n_rows", "n_grid", "vary"}
+        out = [f"  {k}: {v}" for k, v in self.to_json().items() if k not in skip and k != "transitions"
+               and v is not None]
+        if self.transitions is not None:
+            p = self.transitions.parameter
+            out += [f"  {k}_{p}: {v}" for k, v in self.transitions.to_json().items()
+                    if k not in ("parameter", "per_value")]
+        return out

@@ -37,6 +37,7 @@ from .grid import assignment, completed, continuation_values, points
 from .results import RowsFile, encode, error_row, result_columns, status_counts
 from .run import simulate_scenario
 from .spec import Scenario, StridePhase, Sweep
+from .summary import SweepSummary
 from .sweep_figures import SweepResult, sweep_figure
 
 
@@ -87,7 +88,7 @@ def recording_of(sw: Sweep, out_dir: Path, index: int, point) -> list[str]:
 
 def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: bool = False,
               address: str | None = None, progress=None, limit: int | None = None, fresh: bool = False,
-              batch: int | None = None) -> dict:
+              batch: int | None = None) -> SweepSummary:
     """Run (or resume) a sweep, writing sweep.json, rows.csv and summary.json into out_dir.
     ``limit`` stops after that many new runs (for tests of interruption); ``batch``: walkers
     per batch job of an independent sweep (``executors.run_points``; 1: one run per point)."""
@@ -117,12 +118,12 @@ def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: boo
             raise
 
 
-def _run_sweep_in(sw: Sweep, out_dir: Path, what: str, *, workers, dask, address, progress, limit, batch) -> dict:
+def _run_sweep_in(sw: Sweep, out_dir: Path, what: str, *, workers, dask, address, progress, limit, batch) -> SweepSummary:
     if sw.mode == "continuation":
         write_manifest(out_dir, "sweep", sw.name, what, "running", n_grid=len(continuation_values(sw)))
         summary = run_continuation(sw, out_dir, what, progress=progress, limit=limit)
-        write_manifest(out_dir, "sweep", sw.name, what, "complete" if summary["complete"] else "incomplete",
-                       n_grid=summary["n_grid"], n_rows=summary["n_rows"])
+        write_manifest(out_dir, "sweep", sw.name, what, "complete" if summary.complete else "incomplete",
+                       n_grid=summary.n_grid, n_rows=summary.n_rows)
         return summary
     base_scn = Scenario.model_validate(sw.base)
     columns = [v.column for v in sw.vary]
@@ -161,23 +162,24 @@ def _run_sweep_in(sw: Sweep, out_dir: Path, what: str, *, workers, dask, address
     finally:
         rows.close()
     records = rows.records()
-    summary = {"sweep": sw.name, "mode": sw.mode, "rows": "rows.csv", "n_rows": len(records),
-               "n_grid": len(grid), "complete": len(records) == len(grid), "vary": columns,
-               "status_counts": status_counts(records),
-               "n_failed": sum(1 for r in records if r.get("error"))}
-    if "sync.locked" in header:
-        summary["locked_fraction"] = float(np.mean([r["sync.locked"] is True for r in records])) if records else None
-        summary["in_step_fraction"] = float(np.mean([r["sync.in_step"] is True for r in records])) if records else None
+    summary = SweepSummary(sweep=sw.name, mode=sw.mode, n_rows=len(records), n_grid=len(grid),
+                           complete=len(records) == len(grid), vary=columns, status_counts=status_counts(records),
+                           n_failed=sum(1 for r in records if r.get("error")))
+    if "sync.locked" in header and records:
+        summary.locked_fraction = float(np.mean([r["sync.locked"] is True for r in records]))
+        summary.in_step_fraction = float(np.mean([r["sync.in_step"] is True for r in records]))
     cohort_axes = [i for i, v in enumerate(sw.vary) if v.cohort is not None]
     groups = cohort_summaries(records, columns, cohort_axes[0], header) if cohort_axes and records else []
-    if groups:
-        summary["cohort" if len(groups) == 1 else "cohort_groups"] = groups[0] if len(groups) == 1 else groups
-    if summary["complete"] and records:
-        summary["figure"] = sweep_figure(SweepResult(sw.name, columns, header, records,
-                                                     cohort_axes[0] if cohort_axes else None, groups), out_dir)
-    atomic_write_json(out_dir / "summary.json", summary)
-    write_manifest(out_dir, "sweep", sw.name, what, "complete" if summary["complete"] else "incomplete",
-                   n_grid=len(grid), n_rows=len(records), n_failed=summary["n_failed"])
+    if len(groups) == 1:
+        summary.cohort = groups[0]
+    elif groups:
+        summary.cohort_groups = groups
+    if summary.complete and records:
+        summary.figure = sweep_figure(SweepResult(sw.name, columns, header, records,
+                                                  cohort_axes[0] if cohort_axes else None, groups), out_dir)
+    atomic_write_json(out_dir / "summary.json", summary.to_json())
+    write_manifest(out_dir, "sweep", sw.name, what, "complete" if summary.complete else "incomplete",
+                   n_grid=len(grid), n_rows=len(records), n_failed=summary.n_failed)
     return summary
 
 

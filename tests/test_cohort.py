@@ -81,15 +81,15 @@ def test_a_cohort_axis_takes_no_path_or_values():
 def test_a_cohort_sweep_writes_a_row_per_member_with_the_human_measures(tmp_path):
     sw = parse_scenario(yaml.safe_dump(_sweep({"size": 2, "seed": 1, "draw": DRAW})))
     summary = run_sweep(sw, tmp_path / "out")
-    assert summary["complete"] and summary["n_rows"] == 2
+    assert summary.complete and summary.n_rows == 2
     with open(tmp_path / "out" / "rows.csv") as f:
         rows = list(csv.DictReader(f))
     assert [r["pair"] for r in rows] == ["0", "1"]
     for col in ("a.stride_time_cv", "b.dfa_alpha", "sync.percent_synchronized", "sync.mean_bout_steps",
                 "sync.in_phase_share"):
         assert col in rows[0]
-    assert summary["cohort"]["n_members"] == 2
-    assert set(summary["cohort"]["mean"]) >= {"sync.percent_synchronized", "a.speed"}
+    assert summary.cohort["n_members"] == 2
+    assert set(summary.cohort["mean"]) >= {"sync.percent_synchronized", "a.speed"}
 
 
 def test_a_cohort_cannot_be_continued_and_a_bad_draw_is_placed_at_the_draw():

@@ -159,7 +159,7 @@ def test_entrainment_map_short(tmp_path):
 
     rows = {r["coupling_strength"]: r for r in csv.DictReader(open(tmp_path / "rows.csv"))}
     assert rows["1.0"]["sync.locked"] == "True" and rows["0.0"]["sync.locked"] == "False"
-    assert summary["complete"] and summary["locked_fraction"] == 0.5
+    assert summary.complete and summary.locked_fraction == 0.5
 
 
 def test_one_way_pulse_latency_sets_the_followers_phase():

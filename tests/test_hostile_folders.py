@@ -79,7 +79,7 @@ def test_relabelled_sweep_killed_early_loses_nothing(tmp_path, full):
     with pytest.raises(FolderInUse):  # its columns differ: it would have rewritten rows.csv
         run_sweep(_parse(relabelled), out, workers=2)
     part = run_sweep(_parse(relabelled), out, workers=2, fresh=True, limit=1)  # killed after one run
-    assert not part["complete"] and _rows(tmp_path / "s.old-1" / "rows.csv") == full
+    assert not part.complete and _rows(tmp_path / "s.old-1" / "rows.csv") == full
     run_sweep(_parse(relabelled), out, workers=2)
     renamed = [{("u0" if k == "walkers.0.u0" else k): v for k, v in r.items() if k != "check"} for r in full]
     assert [{k: v for k, v in r.items() if k != "check"} for r in _rows(out / "rows.csv")] == renamed
@@ -98,14 +98,14 @@ def test_a_failing_point_is_a_row_and_the_sweep_goes_on(tmp_path, monkeypatch, b
     monkeypatch.setattr(executors, "simulate_scenario", flaky(executors.simulate_scenario))
     monkeypatch.setattr(executors, "summarise", flaky(executors.summarise))
     ref = run_sweep(_parse(_sweep()), tmp_path / "ref", workers=2, batch=batch)
-    assert ref["complete"] and ref["n_failed"] == 1 and ref["status_counts"]["error"] == 1
+    assert ref.complete and ref.n_failed == 1 and ref.status_counts["error"] == 1
     rows = _rows(tmp_path / "ref" / "rows.csv")
     bad = [r for r in rows if r["status"] == "error"]
     assert len(bad) == 1 and bad[0]["walkers.0.u0"] == "5.3" and "solver exploded at line two" in bad[0]["error"]
     assert all(r["status"] == "ok" and not r["error"] for r in rows if r is not bad[0])
     run_sweep(_parse(_sweep()), tmp_path / "part", workers=2, limit=2, batch=batch)
     again = run_sweep(_parse(_sweep()), tmp_path / "part", workers=2, batch=batch)
-    assert again["complete"] and _rows(tmp_path / "part" / "rows.csv") == rows
+    assert again.complete and _rows(tmp_path / "part" / "rows.csv") == rows
 
 
 def test_torn_foreign_and_edited_rows_are_detected_and_set_aside(tmp_path, full):

@@ -95,7 +95,7 @@ def test_two_sweeps_into_one_folder_are_serialised_by_the_lock(tmp_path):
             run_sweep(_parse(SWEEP), out, workers=1)
     assert not out.exists()  # refused before anything was made
     done = run_sweep(_parse(SWEEP), out, workers=1)
-    assert done["complete"] and [r["index"] for r in _rows(out / "rows.csv")] == ["0", "1"]
+    assert done.complete and [r["index"] for r in _rows(out / "rows.csv")] == ["0", "1"]
 
 
 @pytest.mark.study  # four interpreters at once: ~25 s on a loaded 2-core machine
@@ -397,7 +397,7 @@ def test_a_malformed_snapshot_with_the_right_digest_is_set_aside(tmp_path, damag
         _rewrite_snapshot(out / "snapshot.npz", change)
     done = run_sweep(_parse(CONT), out)  # no crash: set aside, run anew
     assert victim.read_text() == "precious"
-    assert done["complete"]
+    assert done.complete
     assert _rows(out / "rows.csv") == full_continuation
     assert (out / "snapshot.npz.unresumable-1").exists() and (out / "rows.unresumable.csv").exists()
     assert json.loads((out / "sweep.json").read_text())["status"] == "complete"
@@ -522,7 +522,7 @@ def test_a_sweep_version_resumes_only_the_same_sweep(tmp_path):
     v1 = version_folder(home, "sweep", sweep_digest(sw), "s")
     run_sweep(sw, v1, workers=1, limit=1)
     assert version_folder(home, "sweep", sweep_digest(sw), "s") == v1  # the same sweep: resumed there
-    assert run_sweep(sw, v1, workers=1)["complete"]
+    assert run_sweep(sw, v1, workers=1).complete
     edited = _parse({**SWEEP, "vary": [{"path": "walkers.0.u0", "values": [5.4]}]})
     v2 = version_folder(home, "sweep", sweep_digest(edited), "s")
     assert v2 != v1 and versions(home)[-1][1] == v2

@@ -161,7 +161,7 @@ def test_a_sweep_records_each_point_when_its_base_asks(tmp_path):
     sw = parse_scenario(yaml.safe_dump({"name": "s", "kind": "sweep", "base": base,
                                         "vary": [{"path": "walkers.0.u0", "values": [5.4, 5.6]}]}))
     summary = run_sweep(sw, tmp_path / "s", workers=1)
-    assert summary["complete"]
+    assert summary.complete
     files = sorted(p.name for p in (tmp_path / "s" / "recordings").iterdir())
     assert files == ["0000_walkers.0.u0=5.4.rrd", "0001_walkers.0.u0=5.6.rrd"]
     ids = {rc.RrdReader(str(tmp_path / "s" / "recordings" / f)).recordings()[0].recording_id for f in files}

@@ -61,7 +61,7 @@ def test_example_validates_and_short_version_runs(path, tmp_path):
     scn = load_scenario(path)
     if scn.kind == "sweep":
         summary = run_sweep(_short_sweep(scn), tmp_path, workers=2)
-        assert summary["complete"] and (tmp_path / "rows.csv").exists()
+        assert summary.complete and (tmp_path / "rows.csv").exists()
         return
     short = _short(scn)
     short.output.rerun = False

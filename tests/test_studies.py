@@ -34,7 +34,7 @@ def test_swing_shank_push_survived_at_every_onset_in_swing_and_recovers(tmp_path
     sw = load_scenario(EXAMPLES / "push_phases_swing.yaml")
     s = run_sweep(sw, tmp_path, workers=2)
     rows = list(csv.DictReader(open(tmp_path / "rows.csv")))
-    assert s["complete"] and len(rows) == 6
+    assert s.complete and len(rows) == 6
     plain = Walker(locate_events=True)
     plain.run(12.0)
     t, kind = _left_events(plain)
@@ -111,7 +111,7 @@ def test_slope_sweep_short(tmp_path):
     # walking downhill is faster with longer strides, uphill slower and shorter
     L = lambda g: float(rows[(g, "0.0")]["stride_length"])
     assert L("-0.05") > L("0.0") > L("0.05")
-    assert s["status_counts"] == {"ok": 7, "fell (walker)": 3}
+    assert s.status_counts == {"ok": 7, "fell (walker)": 3}
 
 
 def test_sinusoid_continued_to_a_new_wavelength_keeps_the_floor_under_the_walker():
@@ -225,7 +225,7 @@ def test_continuation_marks_the_holds_that_fell_and_where_it_started_again(tmp_p
     rows = list(csv.DictReader(open(tmp_path / "rows.csv")))
     assert [r["status"] for r in rows] == ["ok", "fell", "ok"]
     assert [r["restarted_from"] for r in rows] == ["", "", "5.5"]
-    assert s["fell_up_u0"] == [1.0] and s["fell_down_u0"] == [] and s["restarted_u0"] == [[5.6, 5.5, "up"]]
+    assert s.transitions.fell_up == [1.0] and s.transitions.fell_down == [] and s.transitions.restarted == [[5.6, 5.5, "up"]]
     assert len(labels) == 2 and all("fell, going up" in ls for ls in labels)
 
 

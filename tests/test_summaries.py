@@ -9,6 +9,7 @@ import typing
 
 import pytest
 
+from entrain.analysis.bifurcation import Transitions
 from entrain.analysis.chaos import Dynamics
 from entrain.analysis.floor import FloorLock, FloorSteps, FloorSummary, FloorWalker
 from entrain.analysis.gait import Gait
@@ -17,10 +18,10 @@ from entrain.analysis.stride import StrideDynamics
 from entrain.analysis.summaries import BLOCK, MAPPING, Block, _strip_none, kind_of, to_json
 from entrain.analysis.sync import PairSync, StepSync
 from entrain.scenarios import results
-from entrain.scenarios.summary import RunSummary, WalkerSummary
+from entrain.scenarios.summary import RunSummary, SweepSummary, WalkerSummary
 
 BLOCKS = [Gait, Recovery, StrideDynamics, PairSync, StepSync, Dynamics, FloorLock, FloorSteps, FloorWalker,
-          FloorSummary, WalkerSummary, RunSummary]
+          FloorSummary, WalkerSummary, RunSummary, Transitions, SweepSummary]
 
 
 @pytest.mark.parametrize("block", BLOCKS, ids=lambda b: b.__name__)
@@ -50,6 +51,32 @@ def test_a_run_summary_round_trips_with_its_nested_blocks():
                                       walkers={"a": FloorWalker(steps=FloorLock(locked=True, plv=0.95)), "b": None}))
     back = RunSummary.from_json(json.loads(json.dumps(s.to_json())))
     assert back == s and back.pair("a", "b").steps.n_bouts == 1 and back.floor.walkers["a"].steps.locked
+
+
+def test_a_sweep_summary_round_trips_with_its_transitions_and_cohort(tmp_path):
+    s = SweepSummary(sweep="h", mode="continuation", n_rows=3, n_grid=3, complete=True, vary=["u0"], hold=8.0,
+                     transitions=Transitions(parameter="u0", walk_to_run=8.0, run_to_walk=6.8, coexistence=[6.8, 7.9],
+                                             fell_up=[1.0], restarted=[[5.6, 5.5, "up"]],
+                                             per_value=[{"u0": 5.5, "gait": "walk", "fell": False}]),
+                     cohort={"n_members": 2, "mean": {"a.speed": 1.3}}, figure="bifurcation.png")
+    (tmp_path / "summary.json").write_text(json.dumps(s.to_json()))
+    back = SweepSummary.read(tmp_path / "summary.json")
+    assert back == s and back.transitions.restarted[0][2] == "up"
+
+
+@pytest.mark.parametrize("data, where", [
+    ({"sweep": "s", "mode": "independent", "n_rows": 2, "n_grid": 2, "complete": "yes"}, "complete"),
+    ({"sweep": "s", "mode": "independent", "n_rows": 2, "n_grid": 2}, "SweepSummary"),  # no complete: no default
+    ({"sweep": "s", "mode": "continuation", "n_rows": 1, "n_grid": 1, "complete": True,
+      "transitions": {"parameter": "u0", "walk_to_run": "8"}}, "transitions.walk_to_run"),
+    ({"sweep": "s", "mode": "independent", "n_rows": -1, "n_grid": 2, "complete": False}, "n_rows"),
+])
+def test_a_wrong_value_in_a_sweeps_summary_json_is_named_by_its_key_path(tmp_path, data, where):
+    path = tmp_path / "summary.json"
+    path.write_text(json.dumps(data))
+    with pytest.raises(ValueError) as e:
+        SweepSummary.read(path)
+    assert str(e.value).startswith(f"{path}: {where}:"), str(e.value)
 
 
 def test_nan_and_inf_are_written_as_null():

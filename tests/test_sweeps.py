@@ -31,11 +31,11 @@ def test_small_continuation_finds_hysteresis(tmp_path):
         "vary": [{"path": "walkers.0.u0", "from": 6.6, "to": 8.1, "step": 0.3}],
         "continuation": {"hold": 8.0, "settle": 6.0, "down_to": 6.0}}))
     s = run_sweep(sw, tmp_path)
-    assert s["complete"]
-    w2r, r2w = s["walk_to_run_u0"], s["run_to_walk_u0"]
+    assert s.complete
+    w2r, r2w = s.transitions.walk_to_run, s.transitions.run_to_walk
     assert w2r is not None and r2w is not None and r2w < w2r
     assert 7.5 <= w2r <= 8.1 and 6.0 <= r2w <= 7.2
-    rows = [r for r in s["per_value"] if not r["fell"]]
+    rows = [r for r in s.transitions.per_value if not r["fell"]]
     for direction in ("up", "down"):
         for gait in ("walk", "run"):
             branch = sorted((r["u0"], r["stride_length"], r["stride_period"]) for r in rows
@@ -53,7 +53,7 @@ def test_grid_from_to_step_and_product(tmp_path):
                                                     {"path": "walkers.0.start.spread", "values": [0.2, 0.3]}])))
     s = run_sweep(sw, tmp_path, workers=2)
     rows = _rows(tmp_path / "rows.csv")
-    assert s["n_rows"] == 6 and [r["index"] for r in rows] == [str(i) for i in range(6)]
+    assert s.n_rows == 6 and [r["index"] for r in rows] == [str(i) for i in range(6)]
     assert [r["walkers.0.u0"] for r in rows] == ["5.25", "5.25", "5.5", "5.5", "5.75", "5.75"]
     assert [r["walkers.0.start.spread"] for r in rows] == ["0.2", "0.3"] * 3
     assert all(r["status"] == "ok" for r in rows)
@@ -63,7 +63,7 @@ def test_interrupted_sweep_resumes_without_redoing_rows(tmp_path):
     doc = yaml.safe_dump(_sweep(vary=[{"path": "walkers.0.u0", "values": [4.8, 5.1, 5.4, 5.7, 6.0]}]))
     full = run_sweep(parse_scenario(doc), tmp_path / "full", workers=2)
     part = run_sweep(parse_scenario(doc), tmp_path / "part", workers=2, limit=2)
-    assert part["n_rows"] == 2 and not part["complete"]
+    assert part.n_rows == 2 and not part.complete
     with open(tmp_path / "part" / "rows.csv", "a") as f:
         f.write("4,5.7,ok,")  # a torn line, as a crash mid-write leaves it
     done_before = {r["index"]: r for r in _rows(tmp_path / "part" / "rows.csv") if r["index"] != "4"}
@@ -81,7 +81,7 @@ def test_interrupted_sweep_resumes_without_redoing_rows(tmp_path):
         resumed = run_sweep(parse_scenario(doc), tmp_path / "part", workers=2)
     finally:
         sweep_mod.run_points = real
-    assert resumed["complete"]
+    assert resumed.complete
     assert sorted(calls) == sorted(set(range(5)) - {int(i) for i in done_before})
     assert _rows(tmp_path / "part" / "rows.csv") == _rows(tmp_path / "full" / "rows.csv")
     del full
