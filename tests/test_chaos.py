@@ -92,6 +92,7 @@ def test_stride_map_is_smooth(walk_section):
     assert np.abs(np.diff(times, 2)).max() < 1e-9  # the slope here is ~1e-8 s per step
 
 
+@pytest.mark.study  # (15-30 s of simulation: the full suite, not the fast loop)
 def test_walker_lyapunov_independent_of_dt_and_separation(walk_section):
     """Benettin on the walker at two dt and two initial separations: the same exponent, and
     the one the leading Floquet multiplier implies (ln|mu| per stride)."""
@@ -121,6 +122,7 @@ def _shipped_gait(name, **kw):
     return chaos.gait_dynamics(w, **{"transient": 10.0, "n_strides": 100, "lyapunov_strides": 60, **kw})
 
 
+@pytest.mark.study  # (15-30 s of simulation: the full suite, not the fast loop)
 def test_period_2_window_knee_ankle_tau():
     """chaos_period2.yaml (knee/ankle tau raised to 0.062 s): period 2 by all three signals."""
     d = _shipped_gait("chaos_period2")
@@ -133,6 +135,7 @@ def test_period_2_window_knee_ankle_tau():
     assert d.lyapunov_per_s == pytest.approx(np.log(mods.max()) / (2 * 1.163), abs=0.05)
 
 
+@pytest.mark.study  # (15-30 s of simulation: the full suite, not the fast loop)
 def test_quasi_periodic_window_on_flat_ground_at_low_u0():
     """chaos_low_u0.yaml (u0 lowered to 3.8): no period over 100 strides, exponent ~0."""
     d = _shipped_gait("chaos_low_u0")
@@ -142,6 +145,7 @@ def test_quasi_periodic_window_on_flat_ground_at_low_u0():
     assert hi - lo > 0.02  # a modulated long/short alternation, not a converging period-1
 
 
+@pytest.mark.study  # (15-30 s of simulation: the full suite, not the fast loop)
 def test_quasi_periodic_gait_on_a_sinusoidal_floor():
     """sinusoid_quasiperiodic.yaml (2 cm, 4 m): the gait never repeats, the stride length
     follows the floor phase, and the exponent is ~0."""
@@ -164,6 +168,7 @@ def test_classification_rules():
     assert chaos.classify(None, np.array([0.9]), 0.01) == ("quasi-periodic", None)
 
 
+@pytest.mark.study  # (15-30 s of simulation: the full suite, not the fast loop)
 def test_period_3_locked_to_a_sinusoidal_floor():
     """sinusoid_period3.yaml (4 cm, wavelength 4.3 m = three strides): period 3 by all three
     signals, the floor phase at touchdown repeating with the strides."""
@@ -173,6 +178,7 @@ def test_period_3_locked_to_a_sinusoidal_floor():
     assert np.mean(np.array(d.stride_observables)[:, 1]) == pytest.approx(4.3 / 3, abs=2e-3)  # locked: 3 strides a wave
 
 
+@pytest.mark.study  # (15-30 s of simulation: the full suite, not the fast loop)
 def test_chaotic_gait_inside_the_floor_resonance():
     """sinusoid_chaotic.yaml (4 cm, 4.25 m): locked on average, never repeating, and a positive
     exponent well above the quasi-periodic band."""

@@ -53,6 +53,7 @@ def test_vector_env_spaces_and_bad_input():
         PairsVectorEnv(num_pairs=0)
 
 
+@pytest.mark.study  # (15-30 s of simulation: the full suite, not the fast loop)
 def test_threads_and_block_order_give_the_same_pairs_through_autoresets():
     """Nine pairs fill two blocks of lanes: with the blocks on threads, the numbers are those of
     the blocks in lockstep, and pair 8 (second block) is still the single env of seed + 8."""
