@@ -129,9 +129,8 @@ class SweepSummary(SummaryFile):
 
     def lines(self) -> list[str]:
         """What the CLI prints after a sweep's rows table: each headline figure it has."""
-        skip = {"sweep", "mode", "rows", "n_rows", "n_grid", "vary"}
-        out = [f"  {k}: {v}" for k, v in self.to_json().items() if k not in skip and k != "transitions"
-               and v is not None]
+        skip = {"sweep", "mode", "rows", "n_rows", "n_grid", "vary", "transitions"}
+        out = [f"  {k}: {v}" for k, v in self.to_json().items() if k not in skip and v is not None]
         if self.transitions is not None:
             p = self.transitions.parameter
             out += [f"  {k}_{p}: {v}" for k, v in self.transitions.to_json().items()

@@ -118,7 +118,8 @@ def run_sweep(sw: Sweep, out_dir: Path, *, workers: int | None = None, dask: boo
             raise
 
 
-def _run_sweep_in(sw: Sweep, out_dir: Path, what: str, *, workers, dask, address, progress, limit, batch) -> SweepSummary:
+def _run_sweep_in(sw: Sweep, out_dir: Path, what: str, *, workers, dask, address, progress, limit,
+                  batch) -> SweepSummary:
     if sw.mode == "continuation":
         write_manifest(out_dir, "sweep", sw.name, what, "running", n_grid=len(continuation_values(sw)))
         summary = run_continuation(sw, out_dir, what, progress=progress, limit=limit)

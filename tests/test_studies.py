@@ -225,7 +225,8 @@ def test_continuation_marks_the_holds_that_fell_and_where_it_started_again(tmp_p
     rows = list(csv.DictReader(open(tmp_path / "rows.csv")))
     assert [r["status"] for r in rows] == ["ok", "fell", "ok"]
     assert [r["restarted_from"] for r in rows] == ["", "", "5.5"]
-    assert s.transitions.fell_up == [1.0] and s.transitions.fell_down == [] and s.transitions.restarted == [[5.6, 5.5, "up"]]
+    tr = s.transitions
+    assert tr.fell_up == [1.0] and tr.fell_down == [] and tr.restarted == [[5.6, 5.5, "up"]]
     assert len(labels) == 2 and all("fell, going up" in ls for ls in labels)
 
 

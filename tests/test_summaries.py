@@ -64,48 +64,38 @@ def test_a_sweep_summary_round_trips_with_its_transitions_and_cohort(tmp_path):
     assert back == s and back.transitions.restarted[0][2] == "up"
 
 
-@pytest.mark.parametrize("data, where", [
-    ({"sweep": "s", "mode": "independent", "n_rows": 2, "n_grid": 2, "complete": "yes"}, "complete"),
-    ({"sweep": "s", "mode": "independent", "n_rows": 2, "n_grid": 2}, "SweepSummary"),  # no complete: no default
-    ({"sweep": "s", "mode": "continuation", "n_rows": 1, "n_grid": 1, "complete": True,
-      "transitions": {"parameter": "u0", "walk_to_run": "8"}}, "transitions.walk_to_run"),
-    ({"sweep": "s", "mode": "independent", "n_rows": -1, "n_grid": 2, "complete": False}, "n_rows"),
-])
-def test_a_wrong_value_in_a_sweeps_summary_json_is_named_by_its_key_path(tmp_path, data, where):
-    path = tmp_path / "summary.json"
-    path.write_text(json.dumps(data))
-    with pytest.raises(ValueError) as e:
-        SweepSummary.read(path)
-    assert str(e.value).startswith(f"{path}: {where}:"), str(e.value)
-
-
 def test_nan_and_inf_are_written_as_null():
     assert to_json(PairSync(plv=math.nan, dx_final=math.inf)) | {} == {**PairSync().to_json(), "plv": None, "dx_final": None}
 
 
-@pytest.mark.parametrize("data, where", [
-    ({"walkers": {"a": {"speed": "fast"}}}, "walkers.a.speed"),
-    ({"walkers": {"a": {"speed": float("nan")}}}, "walkers.a.speed"),  # json writes NaN; summary.json never does
-    ({"walkers": {"a": {"speed": 1e400}}}, "walkers.a.speed"),  # inf
-    ({"duration": 10 ** 400}, "duration"),  # too large for a float
-    ({"walkers": {"a": {"n_strides": 2.5}}}, "walkers.a.n_strides"),
-    ({"walkers": {"a": {"n_strides": -5}}}, "walkers.a.n_strides"),
-    ({"walkers": {"a": {"speed": 1.3}}}, "walkers.a"),  # no status: a verdict is never a default
-    ({"walkers": {"a b": {"stauts": "ok"}}}, "walkers['a b']"),
-    ({"walkers": {"a": {"status": "ok"}}, "sync": {"a~b": {"plv": 0.9}}}, "sync.a~b"),  # no locked
-    ({"walkers": {"a": {"recovery": {"recovered": "yes"}}}}, "walkers.a.recovery.recovered"),
-    ({"sync": {"a~b": {"steps": {"n_bouts": True}}}}, "sync.a~b.steps.n_bouts"),
-    ({"walkers": []}, "walkers"),
-    ({"walkers": None}, "walkers"),
-    ({"sync": {"a~b": {"locked": None}}}, "sync.a~b.locked"),
-    ({"floor": {"walkers": {"a": {"steps": 3}}}}, "floor.walkers.a.steps"),
-    ({"walkers": {"a": {"dynamics": {"floquet_multipliers": [[0.5, "x"]]}}}}, "walkers.a.dynamics.floquet_multipliers[0][1]"),
+@pytest.mark.parametrize("cls, data, where", [
+    (RunSummary, {"walkers": {"a": {"speed": "fast"}}}, "walkers.a.speed"),
+    (RunSummary, {"walkers": {"a": {"speed": float("nan")}}}, "walkers.a.speed"),  # json writes NaN; summary.json never does
+    (RunSummary, {"walkers": {"a": {"speed": 1e400}}}, "walkers.a.speed"),  # inf
+    (RunSummary, {"duration": 10 ** 400}, "duration"),  # too large for a float
+    (RunSummary, {"walkers": {"a": {"n_strides": 2.5}}}, "walkers.a.n_strides"),
+    (RunSummary, {"walkers": {"a": {"n_strides": -5}}}, "walkers.a.n_strides"),
+    (RunSummary, {"walkers": {"a": {"speed": 1.3}}}, "walkers.a"),  # no status: a verdict is never a default
+    (RunSummary, {"walkers": {"a b": {"stauts": "ok"}}}, "walkers['a b']"),
+    (RunSummary, {"walkers": {"a": {"status": "ok"}}, "sync": {"a~b": {"plv": 0.9}}}, "sync.a~b"),  # no locked
+    (RunSummary, {"walkers": {"a": {"recovery": {"recovered": "yes"}}}}, "walkers.a.recovery.recovered"),
+    (RunSummary, {"sync": {"a~b": {"steps": {"n_bouts": True}}}}, "sync.a~b.steps.n_bouts"),
+    (RunSummary, {"walkers": []}, "walkers"),
+    (RunSummary, {"walkers": None}, "walkers"),
+    (RunSummary, {"sync": {"a~b": {"locked": None}}}, "sync.a~b.locked"),
+    (RunSummary, {"floor": {"walkers": {"a": {"steps": 3}}}}, "floor.walkers.a.steps"),
+    (RunSummary, {"walkers": {"a": {"dynamics": {"floquet_multipliers": [[0.5, "x"]]}}}}, "walkers.a.dynamics.floquet_multipliers[0][1]"),
+    (SweepSummary, {"sweep": "s", "mode": "independent", "n_rows": 2, "n_grid": 2, "complete": "yes"}, "complete"),
+    (SweepSummary, {"sweep": "s", "mode": "independent", "n_rows": 2, "n_grid": 2}, "SweepSummary"),  # no complete: no default
+    (SweepSummary, {"sweep": "s", "mode": "continuation", "n_rows": 1, "n_grid": 1, "complete": True,
+        "transitions": {"parameter": "u0", "walk_to_run": "8"}}, "transitions.walk_to_run"),
+    (SweepSummary, {"sweep": "s", "mode": "independent", "n_rows": -1, "n_grid": 2, "complete": False}, "n_rows"),
 ])
-def test_a_wrong_value_in_summary_json_is_named_by_its_key_path(tmp_path, data, where):
+def test_a_wrong_value_in_summary_json_is_named_by_its_key_path(tmp_path, cls, data, where):
     path = tmp_path / "summary.json"
     path.write_text(json.dumps(data))
     with pytest.raises(ValueError) as e:
-        RunSummary.read(path)
+        cls.read(path)
     assert str(e.value).startswith(f"{path}: {where}:"), str(e.value)
 
 
