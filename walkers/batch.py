@@ -238,43 +238,56 @@ def step(opts, st, fl, rec, work, solo, b0, b1, floor):
     if floor is not None:
         floor_kernel.step_end(t, dt, opts, floor)
     floors = (fl.code, fl.tp, fl.px, fl.py, fl.offset)  # (unpacked once: see lanes.floor_at)
+    n_rows, events, rows = rec.n_rows, rec.events, rec.rows
     for b in range(b0, b1):
         n = nlive[b]
         if n == 0:
             continue
-        y, x, y1, aux = st.y[b], st.x[b], work.y1[b], work.k[b, 0]
-        n_rows, events, rows = rec.n_rows, rec.events, rec.rows
-        ankles = work.tmp[b]  # (free once the step is taken)
-        if floor is None and not opts.locate:
-            lanes.ankle_rows(n, y1, x, ankles)
-        for l in range(n):
-            if not live[b, l]:
-                continue
+        y, x, y1, aux, lv = st.y[b], st.x[b], work.y1[b], work.k[b, 0], live[b]
+        for l in range(n):  # a sample of the state before the step, when due
             r = n_rows[b, l]
-            tl = clock[b, l] * dt  # from the lane's step count: the same whatever the chunking
-            if clock[b, l] % every == 0 and r < rows.shape[2]:  # a sample of the state before the step
-                lanes.record_sample(rows[b, l, r], tl, y, aux, x, l)
+            if lv[l] and clock[b, l] % every == 0 and r < rows.shape[2]:
+                lanes.record_sample(rows[b, l, r], clock[b, l] * dt, y, aux, x, l)
                 n_rows[b, l] = r + 1
-            f = fl.index[b, l]
-            if floor is not None:
-                lanes.copy_lane(y, y1, l)
-                n_events[b, l] = floor_kernel.contacts(y, l, tl + dt, x, f, floors, floor, events[b, l], n_events[b, l])
-            elif opts.locate:
+        # the step taken and its contact changes (copy_live, ankle_rows and state_sums are loops
+        # over rows and lanes, vectorised; the loops over lanes here only test and branch)
+        ankles = work.tmp[b]  # (free once the step is taken)
+        if floor is None and opts.locate:
+            for l in range(n):
+                if not lv[l]:
+                    continue
+                f = fl.index[b, l]
                 if lanes.first_contact_change(y, y1, l, x, f, floors)[0] < 0:
                     lanes.copy_lane(y, y1, l)
                 else:
                     lanes.swap_lane(y, x, y1, l, solo[0], TO_SOLO)
-                    n_events[b, l] = _located(solo, tl, opts, f, floors, events[b, l], n_events[b, l])
+                    n_events[b, l] = _located(solo, clock[b, l] * dt, opts, f, floors, events[b, l], n_events[b, l])
                     lanes.swap_lane(y, x, y1, l, solo[0], not TO_SOLO)
-            else:
-                lanes.copy_lane(y, y1, l)
-                if lanes.contact_due(ankles, l, x, f, floors):  # (rare: the call and its view of events are not)
-                    n_events[b, l] = lanes.update_contacts(y, l, tl + dt, x, f, floors, events[b, l], n_events[b, l])
-            clock[b, l] += 1
+        else:
+            lanes.copy_live(n, lv, y, y1)
             if floor is None:
-                status[b, l] = lanes.check(y, l, st.fall[b, l], f, floors)
+                lanes.ankle_rows(n, y, x, ankles)
+            for l in range(n):
+                if not lv[l]:
+                    continue
+                tl1 = clock[b, l] * dt + dt  # the step's end, from the lane's step count
+                f = fl.index[b, l]
+                if floor is not None:
+                    n_events[b, l] = floor_kernel.contacts(y, l, tl1, x, f, floors, floor, events[b, l], n_events[b, l])
+                elif lanes.contact_due(ankles, l, x, f, floors):  # (rare: the call and its view of events are not)
+                    n_events[b, l] = lanes.update_contacts(y, l, tl1, x, f, floors, events[b, l], n_events[b, l])
+        # the checks: a lane whose state sum is not finite diverged
+        totals = ankles[4 * W:5 * W]
+        lanes.state_sums(n, y, totals)
+        for l in range(n):
+            if not lv[l]:
+                continue
+            clock[b, l] += 1
+            f = fl.index[b, l]
+            if floor is None:
+                status[b, l] = lanes.check(totals[l], y, l, st.fall[b, l], f, floors)
             else:
-                status[b, l] = floor_kernel.check(y, l, st.fall[b, l], f, floors, floor)
+                status[b, l] = floor_kernel.check(totals[l], y, l, st.fall[b, l], f, floors, floor)
     return count
 
 

@@ -193,10 +193,10 @@ def contacts(y, l, t, x, f, fl, fa, events, n_ev):
 
 
 @njit(cache=True, error_model="numpy")
-def check(y, l, fall_height, f, fl, fa):
+def check(total, y, l, fall_height, f, fl, fa):
     """``lanes.check`` with the fall measured from the moving floor (divergence from the lane's
     check)."""
-    status = lanes.check(y, l, -np.inf, f, fl)
+    status = lanes.check(total, y, l, -np.inf, f, fl)
     if status == RUNNING and y[HIP_Y * W + l] - moving_height(y[HIP_X * W + l], f, fl, fa) < fall_height:
         status = FELL
     return status

@@ -19,6 +19,7 @@ from .layout import (DIVERGED, EV_FOOT, EV_KIND, EV_STATE, EV_T, EV_X, EV_Y, FEL
 from .terrain import floor_height
 
 lane_code = kernel.lane_code
+lane_inline = kernel.lane_inline
 
 jitcache.watch(__file__, kernel.__file__, terrain.__file__, trig.__file__, layout.__file__, integrators.__file__)
 
@@ -53,43 +54,60 @@ def result_kind(method):
 @lane_code
 def combine(n, kind, h, y, k, dst, tab):
     """dst = y + h·(the weighted stage derivatives k that ``kind`` names), on the state rows of
-    lanes 0..n-1: row by row over the lanes when most of the block runs (contiguous:
-    vectorised), else lane by lane over its rows (a loop over one or two lanes per row cost
-    more than it did). The index is i * W + l with W a constant: with a variable stride it
-    could have been negative, numba's wraparound fix-up stayed in, and the loop was scalar (a
-    third of a 16-lane step). A tableau's generic kinds have loops of their own: with them in
+    lanes 0..n-1 (and, when most of the block runs, of its other lanes too: dst's lanes past
+    n or not live are scratch, never read): when most of the block runs, in one flat loop over
+    all its rows (contiguous, vectorised: a loop over lanes 0..n-1 per row was not, and cost
+    13-60 ns a lane, 16% of a batch of 64's time, against 4-14 ns), else lane by lane over its
+    rows (the one-lane block of the located path). Indices are i * W + l with W a constant:
+    with a variable stride it could have been negative, numba's wraparound fix-up stayed in,
+    and the loop was scalar. A tableau's generic kinds have loops of their own: with them in
     the same loop body the fused forms' loops were not inlined and vectorised (a walker ran
     2.2x slower)."""
-    if kind > GENERIC_STAGE:
-        for i in range(NSTATE):
-            for l in range(n):
-                dst[i * W + l] = generic_value(i * W + l, kind - GENERIC_STAGE, h, y, k, tab)
-        return
+    k0, k1, k2, k3 = k[0], k[1], k[2], k[3]
     if n > W // 2:
-        for i in range(NSTATE):
-            for l in range(n):
-                _fused_at(i * W + l, kind, h, y, k, dst)
-    else:
+        if kind > GENERIC_STAGE:
+            for j in range(NSTATE * W):
+                dst[j] = generic_value(j, kind - GENERIC_STAGE, h, y, k, tab)
+        else:
+            _fused(kind, h, y, k0, k1, k2, k3, dst, 0, NSTATE * W, 1)
+    elif kind > GENERIC_STAGE:
         for l in range(n):
             for i in range(NSTATE):
-                _fused_at(i * W + l, kind, h, y, k, dst)
-
-
-@lane_code
-def _fused_at(j, kind, h, y, k, dst):
-    """Element j of ``combine`` by the hand-fused forms of rk4 and gill: the one place they are
-    written."""
-    if kind <= 3:  # Runge–Kutta stage input (and Gill's first)
-        dst[j] = y[j] + ((1.0 if kind == 3 else 0.5) * h) * k[kind - 1, j]
-    elif kind == GILL_STAGE_2:
-        dst[j] = y[j] + h * ((_GILL_R - 0.5) * k[0, j] + (1.0 - _GILL_R) * k[1, j])
-    elif kind == GILL_STAGE_3:
-        dst[j] = y[j] + h * (-_GILL_R * k[1, j] + (1.0 + _GILL_R) * k[2, j])
-    elif kind == RK4_RESULT:
-        dst[j] = y[j] + h * (k[0, j] + 2.0 * (k[1, j] + k[2, j]) + k[3, j]) / 6.0
+                dst[i * W + l] = generic_value(i * W + l, kind - GENERIC_STAGE, h, y, k, tab)
     else:
-        dst[j] = y[j] + h * (k[0, j] + 2.0 * (1.0 - _GILL_R) * k[1, j] + 2.0 * (1.0 + _GILL_R) * k[2, j]
-                             + k[3, j]) / 6.0
+        for l in range(n):
+            _fused(kind, h, y, k0, k1, k2, k3, dst, l, NSTATE, W)
+
+
+@lane_inline
+def _fused(kind, h, y, k0, k1, k2, k3, dst, j0, m, stride):
+    """dst[j] for j = j0 + q·stride, q < m, by the hand-fused form ``kind`` of rk4 or gill from
+    the rows k0..k3 of the stages' derivatives: the one place those forms are written. One loop
+    per form (with the test of kind inside one loop, LLVM vectorised the stage inputs but not
+    the results: 12% of a batch of 64's time)."""
+    if kind <= 3:  # Runge–Kutta stage input (and Gill's first)
+        c = (1.0 if kind == 3 else 0.5) * h
+        kk = k0 if kind == 1 else (k1 if kind == 2 else k2)
+        for q in range(m):
+            j = j0 + q * stride
+            dst[j] = y[j] + c * kk[j]
+    elif kind == GILL_STAGE_2:
+        for q in range(m):
+            j = j0 + q * stride
+            dst[j] = y[j] + h * ((_GILL_R - 0.5) * k0[j] + (1.0 - _GILL_R) * k1[j])
+    elif kind == GILL_STAGE_3:
+        for q in range(m):
+            j = j0 + q * stride
+            dst[j] = y[j] + h * (-_GILL_R * k1[j] + (1.0 + _GILL_R) * k2[j])
+    elif kind == RK4_RESULT:
+        for q in range(m):
+            j = j0 + q * stride
+            dst[j] = y[j] + h * (k0[j] + 2.0 * (k1[j] + k2[j]) + k3[j]) / 6.0
+    else:
+        for q in range(m):
+            j = j0 + q * stride
+            dst[j] = y[j] + h * (k0[j] + 2.0 * (1.0 - _GILL_R) * k1[j] + 2.0 * (1.0 + _GILL_R) * k2[j]
+                                 + k3[j]) / 6.0
 
 
 @lane_code
@@ -107,18 +125,18 @@ def generic_value(j, s, h, y, k, tab):
 def combine_into(m, kind, h, y, k, dst, tab):
     """``combine`` of m values of a flat y (a moving floor's state) into dst (which may be y:
     element j reads only y[j])."""
-    for j in range(m):
-        if kind > GENERIC_STAGE:
+    if kind > GENERIC_STAGE:
+        for j in range(m):
             dst[j] = generic_value(j, kind - GENERIC_STAGE, h, y, k, tab)
-        else:
-            _fused_at(j, kind, h, y, k, dst)
+    else:
+        _fused(kind, h, y, k[0], k[1], k[2], k[3], dst, 0, m, 1)
 
 
 # ---------------------------------------------------------------------------------------
 # per lane: floor, contacts, events, checks
 
 
-@lane_code
+@lane_inline
 def floor_at(xa, f, fl):
     """Height of floor f at x. (The per-lane code below takes the floors as a tuple of
     arrays, unpacked once per step: reading a named tuple's field in a loop costs numba a
@@ -205,7 +223,7 @@ def ankle_rows(n, S, X, A):
             A[(2 * foot + 1) * W + l] = ya
 
 
-@lane_code
+@lane_inline
 def contact_due(A, l, x, f, fl):
     """Whether a foot of lane l, at the ankle positions A (``ankle_rows``), is below the floor
     without its anchor, or above it with one."""
@@ -245,14 +263,49 @@ def copy_lane(dst, src, l):
         dst[i * W + l] = src[i * W + l]
 
 
+@lane_code
+def copy_live(n, live, dst, src):
+    """Copy the state rows of the live lanes among 0..n-1 (``live``: W bools) from src into dst:
+    a block that runs whole in one flat loop (vectorised), else lane by lane (``copy_lane``,
+    36 strided values, was 3% of a batch of 64's time; a select per value over rows and lanes
+    was not vectorised: the bools)."""
+    whole = n == W
+    for l in range(n):
+        whole = whole and live[l]
+    if whole:
+        for j in range(NSTATE * W):
+            dst[j] = src[j]
+    else:
+        for l in range(n):
+            if live[l]:
+                copy_lane(dst, src, l)
+
 
 @lane_code
-def check(y, l, fall_height, f, fl):
-    """RUNNING, FELL (hip lower than fall_height above the floor) or DIVERGED (non-finite)."""
-    s = 0.0
-    for i in range(NSTATE):
-        s += y[i * W + l]
-    if not math.isfinite(s):
+def state_sums(n, y, out):
+    """out[l] = the sum of lane l's state rows, in row order, for lanes 0..n-1: ``check`` tells a
+    diverged lane by it. When most of the block runs, one loop over rows and lanes, vectorised
+    (per lane, its 36 dependent additions were 10% of a batch of 64's time), else lane by lane
+    (the vectorised loop over one lane costs more than the lane's additions)."""
+    if n > W // 2:
+        for l in range(n):
+            out[l] = 0.0
+        for i in range(NSTATE):
+            for l in range(n):
+                out[l] += y[i * W + l]
+        return
+    for l in range(n):
+        s = 0.0
+        for i in range(NSTATE):
+            s += y[i * W + l]
+        out[l] = s
+
+
+@lane_inline
+def check(total, y, l, fall_height, f, fl):
+    """RUNNING, FELL (hip lower than fall_height above the floor) or DIVERGED (``total``, the
+    sum of its state from ``state_sums``, not finite: a value is inf or NaN, or too large)."""
+    if not math.isfinite(total):
         return DIVERGED
     if y[HIP_Y * W + l] - floor_at(y[HIP_X * W + l], f, fl) < fall_height:
         return FELL
