@@ -4,7 +4,7 @@ across lanes and threaded across blocks of lanes.
 Lanes are independent walkers, each with its own parameters, terrain, inputs, start, clock
 and end: a fall or divergence ends a lane, not the batch. Data is laid out as structure of
 arrays in blocks of ``LANES`` lanes (``layout``): row r of lane l of block b is
-``A[b, r * LANES + l]``, so the loop over a block's lanes is one vectorised loop (AVX-512 here:
+``A[b, r * LANES + l]``, so the loop over a block's lanes is one vectorised loop (on an AVX-512 machine
 the right-hand side costs ~60 ns per lane in a block against ~160 ns alone). ``step`` is the
 one step every caller takes:
 
@@ -13,12 +13,14 @@ one step every caller takes:
 2. ``stages``: the Runge–Kutta stages of the integrator (``integrators``) over the live lanes
    of its blocks (no branches on a lane's values: selects; sin/cos from ``trig``), a moving
    floor's degrees of freedom stepped with them;
-3. per lane, scalar: record a sample when due, find contact changes. The few lanes with a
-   change take the located path: that lane alone is copied into a one-lane block and split at
-   the contact by the Illinois method, with the very same stage code (so its numbers are those
-   the lane would have had alone), then copied back (no location on a moving floor: contacts
-   change at step ends);
-4. per lane: the fall and divergence checks.
+3. per lane: record a sample when due; then the step taken (``lanes.copy_live``) and its
+   contact changes, from every lane's ankles at once (``lanes.ankle_rows``). With event
+   location, the few lanes with a change take the located path instead: that lane alone is
+   copied into a one-lane block and split at the contact by the Illinois method, with the very
+   same stage code (so its numbers are those the lane would have had alone), then copied back
+   (no location on a moving floor: contacts change at step ends);
+4. per lane: the fall and divergence checks (a lane whose state sum, ``lanes.state_sums``, is
+   not finite diverged).
 
 The input stages are chosen at compile time: ``floor`` is None or a moving floor's arrays
 (numba compiles each once); the coupling layer writes its inputs between steps. The step is a

@@ -32,13 +32,18 @@ HALF_PI = 0.5 * math.pi
 
 # Compiled code that takes arrays and allocates none, for the per-lane hot paths: without
 # numba's reference counting (``_nrt=False``), a call costs nothing once LLVM inlines it (with
-# it, every call kept two atomic calls per array: ~40 ns a floor height). Nothing is inlined
-# at numba's IR level (inline="always": a deep copy of the callee at every call site, typed
-# again with its caller, was 20 s of the first walk's 35 s compile): the right-hand side's
-# pieces are ``lane_inline``, compiled once each and inlined by LLVM (``forceinline``: its
-# alwaysinline attribute), so the loop over lanes is still one body that LLVM vectorises.
+# it, every call kept two atomic calls per array: ~40 ns a floor height). Code called from
+# many places is not inlined at numba's IR level (inline="always": a deep copy of the callee at
+# every call site, typed again with its caller, was 20 s of the first walk's 35 s compile): the
+# right-hand side's pieces are ``lane_inline``, compiled once each and inlined by LLVM
+# (``forceinline``: its alwaysinline attribute), so the loop over lanes is still one body that
+# LLVM vectorises. A short loop called from one or two places is ``lane_expand`` (IR-inlined:
+# typed at its call sites, never compiled on its own: a compile of its own costs ~0.2-0.7 s of
+# the first walk's however small the function; combine's forms and the step's copy and sums
+# took 2.0 s so, 0.5 s expanded).
 lane_code = njit(cache=True, error_model="numpy", _nrt=False)
 lane_inline = njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
+lane_expand = njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 W = LANES  # row stride of every per-lane array (see layout)
 
 

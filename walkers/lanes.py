@@ -20,6 +20,7 @@ from .terrain import floor_height
 
 lane_code = kernel.lane_code
 lane_inline = kernel.lane_inline
+lane_expand = kernel.lane_expand
 
 jitcache.watch(__file__, kernel.__file__, terrain.__file__, trig.__file__, layout.__file__, integrators.__file__)
 
@@ -79,7 +80,7 @@ def combine(n, kind, h, y, k, dst, tab):
             _fused(kind, h, y, k0, k1, k2, k3, dst, l, NSTATE, W)
 
 
-@lane_inline
+@lane_expand
 def _fused(kind, h, y, k0, k1, k2, k3, dst, j0, m, stride):
     """dst[j] for j = j0 + q·stride, q < m, by the hand-fused form ``kind`` of rk4 or gill from
     the rows k0..k3 of the stages' derivatives: the one place those forms are written. One loop
@@ -263,7 +264,7 @@ def copy_lane(dst, src, l):
         dst[i * W + l] = src[i * W + l]
 
 
-@lane_code
+@lane_expand
 def copy_live(n, live, dst, src):
     """Copy the state rows of the live lanes among 0..n-1 (``live``: W bools) from src into dst:
     a block that runs whole in one flat loop (vectorised), else lane by lane (``copy_lane``,
@@ -281,7 +282,7 @@ def copy_live(n, live, dst, src):
                 copy_lane(dst, src, l)
 
 
-@lane_code
+@lane_expand
 def state_sums(n, y, out):
     """out[l] = the sum of lane l's state rows, in row order, for lanes 0..n-1: ``check`` tells a
     diverged lane by it. When most of the block runs, one loop over rows and lanes, vectorised
