@@ -2,7 +2,7 @@
 that does not move with the machine's load (on a shared machine, timings of the same code scatter
 by +-40% from one minute to the next; these counts repeat to 0.1%).
 
-    python benchmarks/bench_instructions.py [--baseline ../other-checkout] [--cases batch64 pair]
+    python benchmarks/bench_instructions.py [--baseline ../other-checkout] [--cases single batch64 pair platform]
 
 Each case runs in a fresh process under ``valgrind --tool=callgrind`` with counting off while
 Python starts and the compiled code loads, on for the measured run only. Needs valgrind
@@ -23,8 +23,10 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 CASES = {
+    "one walker, 1 s": "single",
     "batch of 64, one thread, 0.2 s": "batch64",
     "coupled pair, 1 s": "pair",
+    "pair on a moving platform, 0.5 s": "platform",
 }
 
 ROUND = """
@@ -33,15 +35,22 @@ import numba
 numba.set_num_threads(1)
 from entrain.walkers import Start, Walker, WalkerParams, run_batch
 case = sys.argv[1]
-if case == "batch64":
-    obj = [Walker(WalkerParams().with_overrides(u0=5.3 + 0.4 * i / 63), start=Start(x=0.01 * i)) for i in range(64)]
+if case in ("single", "batch64"):
+    n = 1 if case == "single" else 64
+    obj = [Walker(WalkerParams().with_overrides(u0=5.3 + 0.4 * i / 63), start=Start(x=0.01 * i)) for i in range(n)]
     run = lambda d: run_batch(obj, d, threads=False)
-    duration = 0.2
-else:
+    duration = 1.0 if case == "single" else 0.2
+elif case == "pair":
     from entrain.coupling import CoupledSystem, Coupling
     obj = CoupledSystem([Walker(name="a"), Walker(name="b", start=Start(x=0.4))], Coupling())
     run = obj.run
     duration = 1.0
+else:
+    from entrain.coupling.floor import FloorSystem
+    from entrain.walkers.floor import Platform, SineMotion
+    obj = FloorSystem([Walker(name="a"), Walker(name="b", start=Start(x=0.4))], Platform(SineMotion(0.005, 1.8)))
+    run = obj.run
+    duration = 0.5
 run(0.05)  # compiled code loaded (or compiled), the first chunk taken
 toggle = lambda on: subprocess.run(["callgrind_control", "-i", on, str(os.getpid())], capture_output=True)
 toggle("on")

@@ -107,6 +107,29 @@ def test_lanes_equal_alone_without_event_location():
         assert np.allclose(a.trajectory.events()[:, 0] / 2.5e-4, np.round(a.trajectory.events()[:, 0] / 2.5e-4))
 
 
+def test_a_full_block_without_event_location_equals_its_walkers_alone():
+    """Without event location a full block is stepped, copied and checked in loops over all its
+    lanes (lanes.copy_live, lanes.state_sums): 16 + 4 walkers, one that falls and one whose state
+    is NaN from the start, each equal to the same walker run alone; the diverged lane ends at the end of
+    its first step, and only its own lane."""
+    def make():
+        ws = [Walker(WalkerParams(u0=5.3 + 0.03 * i), Slope(0.01, start=1.0) if i % 2 else Flat(),
+                     Start(x=0.02 * i), name=f"w{i}") for i in range(LANES + 4)]
+        ws[3] = Walker(start=Start(spread=0.45), name="faller")
+        ws[11].state.y[20] = np.nan
+        return ws
+    together, alone = make(), make()
+    run_batch(together, 4.0, threads=False)
+    for w in alone:
+        w.run(4.0)
+    diverged = together[11].trajectory
+    assert diverged.status == "diverged" and diverged.fall_time == 2.5e-4  # (the check follows the step)
+    assert together[3].trajectory.status == "fell"
+    assert sum(w.trajectory.status == "ok" for w in together) == LANES + 2
+    for a, b in zip(together, alone):
+        _assert_same(a, b)
+
+
 def test_batch_groups_walkers_by_integration_settings():
     """Walkers with different dt or method are batched separately, each as it would run alone."""
     ws = [Walker(dt=2.5e-4), Walker(dt=1e-4), Walker(method="gill"), Walker(dt=2.5e-4, start=Start(x=1.0))]
