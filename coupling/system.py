@@ -154,7 +154,6 @@ def _run_coupled(opts, st, fl, rec, work, ca, w0, w1, e0, e1, BASE, sig, floor):
     before = np.zeros(w1 - w0, dtype=np.int64)  # each walker's step and event count before the step
     before_ev = np.zeros(w1 - w0, dtype=np.int64)
     alpha = opts.dt / ca.cp[C_TAU_V] if ca.cp[C_TAU_V] > 0.0 else 1.0
-    solo = batch.new_solo()
     ev_cap = rec.events.shape[2] - batch.EVENT_MARGIN
     b0, b1 = w0 // LANES, (w1 - 1) // LANES + 1
     while True:
@@ -178,7 +177,7 @@ def _run_coupled(opts, st, fl, rec, work, ca, w0, w1, e0, e1, BASE, sig, floor):
                 for c in range(NCSIG):
                     CREC[w, n_crec[w], CREC_SIG + c] = sig[w, c]
                 n_crec[w] += 1
-        batch.step(opts, st, fl, rec, work, solo, b0, b1, floor)  # (with a floor: every block, and the floor)
+        batch.step(opts, st, fl, rec, work, b0, b1, floor)  # (with a floor: every block, and the floor)
         for w in range(w0, w1):
             b, l = w // LANES, w % LANES
             if st.step[b, l] == before[w - w0]:

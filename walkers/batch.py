@@ -75,8 +75,13 @@ Floors = namedtuple("Floors", ["index", "code", "tp", "px", "py", "offset"])
 Recorder = namedtuple("Recorder", ["events", "n_events", "rows", "n_rows"])
 # work: scratch rows per block: k (blocks, NSTAGE, (NSTATE + NAUX) * W) the stages' derivatives
 #   and aux, tmp a stage's input state, y1 the step's result (blocks, NSTATE * W); nlive (blocks,)
-#   1 + the last live lane of each block and live (blocks, W) which lanes take this step.
-Work = namedtuple("Work", ["k", "tmp", "y1", "nlive", "live"])
+#   1 + the last live lane of each block and live (blocks, W) which lanes take this step; solo_*
+#   the located path's one-lane blocks, one per block (``solo_block``): their y, x, k, tmp, y1 as
+#   in Blocks, nlive (blocks, 1) and live (blocks, 1, W). Allocated by ``new_work``, not in
+#   compiled code (numba's array constructors took ~1.3 s of the first walk's compile); flat
+#   fields, because numba's threads (prange) take no tuple nested in a tuple.
+Work = namedtuple("Work", ["k", "tmp", "y1", "nlive", "live",
+                           "solo_y", "solo_x", "solo_k", "solo_tmp", "solo_y1", "solo_nlive", "solo_live"])
 # options shared by all lanes: step, the integrator (how its tableau is evaluated:
 # integrators.GENERIC or a fused form, and the packed tableau (NTAB, NSTAGE)), event location,
 # steps between samples.
@@ -177,7 +182,7 @@ def _located(solo, t, opts, f, fl, events, n_ev):
             ha, hb = 0.0, remaining
             for _it in range(60):
                 h = hb - g_b * (hb - ha) / (g_b - g_a) if g_b != g_a else 0.5 * (ha + hb)
-                if not (min(ha, hb) < h < max(ha, hb)):
+                if not (ha < h < hb or hb < h < ha):  # (not min/max: a compile of their own each)
                     h = 0.5 * (ha + hb)
                 stages(h, t, LANE0, opts, bl, LANE0, ONE, nlive, live, s0, None)
                 s0 = 1
@@ -208,11 +213,10 @@ def _located(solo, t, opts, f, fl, events, n_ev):
 
 
 @lane_code
-def step(opts, st, fl, rec, work, solo, b0, b1, floor):
+def step(opts, st, fl, rec, work, b0, b1, floor):
     """One step of every live lane (``lanes.live``) of blocks b0..b1-1, with ``floor`` (None,
     or a moving floor's ``floor_kernel.FloorArgs``: then b0..b1-1 are every block on it, and
-    they share one clock). Returns the number of live lanes (0: none). ``solo``: a one-lane
-    block (``new_solo``) for the located path."""
+    they share one clock). Returns the number of live lanes (0: none)."""
     ev_cap = rec.events.shape[2] - EVENT_MARGIN
     nlive, live = work.nlive, work.live
     count = 0
@@ -255,6 +259,7 @@ def step(opts, st, fl, rec, work, solo, b0, b1, floor):
         # over rows and lanes, vectorised; the loops over lanes here only test and branch)
         ankles = work.tmp[b]  # (free once the step is taken)
         if floor is None and opts.locate:
+            solo = solo_block(work, b)
             for l in range(n):
                 if not lv[l]:
                     continue
@@ -293,13 +298,12 @@ def step(opts, st, fl, rec, work, solo, b0, b1, floor):
     return count
 
 
-@njit(cache=True, error_model="numpy")
-def new_solo():
-    """A one-lane block for the located path: (Blocks of one block, its nlive, its live mask)."""
-    live = np.zeros((1, W), dtype=np.bool_)
-    live[0, 0] = True
-    return (Blocks(np.zeros((1, NSTATE * W)), np.zeros((1, NIN * W)), np.zeros((1, NSTAGE, (NSTATE + NAUX) * W)),
-                   np.zeros((1, NSTATE * W)), np.zeros((1, NSTATE * W))), np.ones(1, dtype=np.int64), live)
+@kernel.lane_expand
+def solo_block(work, b):
+    """Block b's one-lane block for the located path (``Work``'s solo_* rows): (Blocks of one
+    block, its nlive, its live mask), views."""
+    return (Blocks(work.solo_y[b:b + 1], work.solo_x[b:b + 1], work.solo_k[b:b + 1], work.solo_tmp[b:b + 1],
+                   work.solo_y1[b:b + 1]), work.solo_nlive[b], work.solo_live[b])
 
 
 # simulate and simulate_threads call step themselves (see LINK: a run_block between them cost
@@ -308,9 +312,8 @@ def new_solo():
 def simulate(opts, st, fl, rec, work):
     """Advance every lane to its end (or its fall, divergence or full event buffer), block
     after block on this thread."""
-    solo = new_solo()
     for b in range(st.y.shape[0]):
-        while step(opts, st, fl, rec, work, solo, b, b + 1, None):
+        while step(opts, st, fl, rec, work, b, b + 1, None):
             pass
 
 
@@ -318,8 +321,7 @@ def simulate(opts, st, fl, rec, work):
 def simulate_threads(opts, st, fl, rec, work):
     """``simulate`` with the blocks spread over numba's threads (``numba.set_num_threads``)."""
     for b in prange(st.y.shape[0]):
-        solo = new_solo()
-        while step(opts, st, fl, rec, work, solo, b, b + 1, None):
+        while step(opts, st, fl, rec, work, b, b + 1, None):
             pass
 
 
@@ -327,10 +329,9 @@ def simulate_threads(opts, st, fl, rec, work):
 def simulate_floor(opts, st, fl, rec, work, floor):
     """``simulate`` of every block on one moving floor (``floor_kernel.FloorArgs``), stepped
     together: the lanes share the floor's clock."""
-    solo = new_solo()
     b1 = st.y.shape[0]
     b0 = b1 - b1  # (not the literal 0: see LIT)
-    while step(opts, st, fl, rec, work, solo, b0, b1, floor):
+    while step(opts, st, fl, rec, work, b0, b1, floor):
         pass
 
 
@@ -362,9 +363,14 @@ class Simulate(Stepper):
 
 def new_work(n_blocks: int) -> Work:
     """Scratch rows for n_blocks blocks."""
+    solo_live = np.zeros((n_blocks, 1, W), dtype=np.bool_)
+    solo_live[:, 0, 0] = True
     return Work(np.zeros((n_blocks, NSTAGE, (NSTATE + NAUX) * W)), np.zeros((n_blocks, NSTATE * W)),
                 np.zeros((n_blocks, NSTATE * W)), np.zeros(n_blocks, dtype=np.int64),
-                np.zeros((n_blocks, W), dtype=np.bool_))
+                np.zeros((n_blocks, W), dtype=np.bool_),
+                np.zeros((n_blocks, NSTATE * W)), np.zeros((n_blocks, NIN * W)),
+                np.zeros((n_blocks, NSTAGE, (NSTATE + NAUX) * W)), np.zeros((n_blocks, NSTATE * W)),
+                np.zeros((n_blocks, NSTATE * W)), np.ones((n_blocks, 1), dtype=np.int64), solo_live)
 
 
 def update_contacts_one(y, t, anchors, active, p, terrain) -> None:
