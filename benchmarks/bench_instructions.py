@@ -10,6 +10,11 @@ Python starts and the compiled code loads, on for the measured run only. Needs v
 ~50x slower), so the cases of both checkouts run two at a time. Fewer instructions is not always
 faster (a vectorised loop can be both), but a loop that stopped vectorising, a call that is no
 longer inlined or work added to every step shows up here at once.
+
+Run it twice and keep the second table: valgrind shows numba another CPU, so the first run under
+it compiles the kernels anew (cached for the next), and a run whose kernels were compiled in the
+same process counts more than one that loaded them (a batch of 64: 199.7 M, then 176.6 M in
+every later run of the same installation).
 """
 
 from __future__ import annotations
