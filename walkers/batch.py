@@ -257,7 +257,8 @@ def step(opts, st, fl, rec, work, b0, b1, floor):
                 n_rows[b, l] = r + 1
         # the step taken and its contact changes (copy_live, ankle_rows and state_sums are loops
         # over rows and lanes, vectorised; the loops over lanes here only test and branch)
-        ankles = work.tmp[b]  # (free once the step is taken)
+        scratch = work.tmp[b]  # (free once the step is taken: the ankles, then the state sums)
+        ankles = scratch
         if floor is None and opts.locate:
             solo = solo_block(work, b)
             for l in range(n):
@@ -284,7 +285,7 @@ def step(opts, st, fl, rec, work, b0, b1, floor):
                 elif lanes.contact_due(ankles, l, x, f, floors):  # (rare: the call and its view of events are not)
                     n_events[b, l] = lanes.update_contacts(y, l, tl1, x, f, floors, events[b, l], n_events[b, l])
         # the checks: a lane whose state sum is not finite diverged
-        totals = ankles[4 * W:5 * W]
+        totals = scratch[4 * W:5 * W]  # (past the ankles' four rows)
         lanes.state_sums(n, y, totals)
         for l in range(n):
             if not lv[l]:
@@ -363,14 +364,16 @@ class Simulate(Stepper):
 
 def new_work(n_blocks: int) -> Work:
     """Scratch rows for n_blocks blocks."""
-    solo_live = np.zeros((n_blocks, 1, W), dtype=np.bool_)
-    solo_live[:, 0, 0] = True
-    return Work(np.zeros((n_blocks, NSTAGE, (NSTATE + NAUX) * W)), np.zeros((n_blocks, NSTATE * W)),
-                np.zeros((n_blocks, NSTATE * W)), np.zeros(n_blocks, dtype=np.int64),
-                np.zeros((n_blocks, W), dtype=np.bool_),
-                np.zeros((n_blocks, NSTATE * W)), np.zeros((n_blocks, NIN * W)),
-                np.zeros((n_blocks, NSTAGE, (NSTATE + NAUX) * W)), np.zeros((n_blocks, NSTATE * W)),
-                np.zeros((n_blocks, NSTATE * W)), np.ones((n_blocks, 1), dtype=np.int64), solo_live)
+    def rows(*shape, dtype=np.float64):
+        return np.zeros((n_blocks, *shape), dtype=dtype)
+
+    solo_live = rows(1, W, dtype=np.bool_)
+    solo_live[:, 0, 0] = True  # (lane 0 of each one-lane block: the lane being located)
+    return Work(k=rows(NSTAGE, (NSTATE + NAUX) * W), tmp=rows(NSTATE * W), y1=rows(NSTATE * W),
+                nlive=rows(dtype=np.int64), live=rows(W, dtype=np.bool_),
+                solo_y=rows(NSTATE * W), solo_x=rows(NIN * W), solo_k=rows(NSTAGE, (NSTATE + NAUX) * W),
+                solo_tmp=rows(NSTATE * W), solo_y1=rows(NSTATE * W), solo_nlive=np.ones((n_blocks, 1), dtype=np.int64),
+                solo_live=solo_live)
 
 
 def update_contacts_one(y, t, anchors, active, p, terrain) -> None:
