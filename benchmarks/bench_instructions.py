@@ -2,7 +2,7 @@
 that does not move with the machine's load (on a shared machine, timings of the same code scatter
 by +-40% from one minute to the next; these counts repeat to 0.1%).
 
-    python benchmarks/bench_instructions.py [--baseline ../other-checkout] [--cases single batch64 pair platform]
+    python benchmarks/bench_instructions.py [--baseline ../other-checkout] [--cases single batch64 pair platform vector]
 
 Each case runs in a fresh process under ``valgrind --tool=callgrind`` with counting off while
 Python starts and the compiled code loads, on for the measured run only. Needs valgrind
@@ -32,6 +32,7 @@ CASES = {
     "batch of 64, one thread, 0.2 s": "batch64",
     "coupled pair, 1 s": "pair",
     "pair on a moving platform, 0.5 s": "platform",
+    "vector env, 16 pairs, 20 steps": "vector",
 }
 
 ROUND = """
@@ -40,6 +41,7 @@ import numba
 numba.set_num_threads(1)
 from entrain.walkers import Start, Walker, WalkerParams, run_batch
 case = sys.argv[1]
+warm = 0.05  # simulated seconds before counting
 if case in ("single", "batch64"):
     n = 1 if case == "single" else 64
     obj = [Walker(WalkerParams().with_overrides(u0=5.3 + 0.4 * i / 63), start=Start(x=0.01 * i)) for i in range(n)]
@@ -50,13 +52,23 @@ elif case == "pair":
     obj = CoupledSystem([Walker(name="a"), Walker(name="b", start=Start(x=0.4))], Coupling())
     run = obj.run
     duration = 1.0
+elif case == "vector":
+    import numpy as np
+    from entrain.coupling.vector_env import PairsVectorEnv
+    obj = PairsVectorEnv(16)
+    obj.reset(seed=0)
+    zeros = np.zeros(obj.action_space.shape, dtype=np.float32)
+    def run(steps):
+        for _ in range(steps):
+            obj.step(zeros)
+    warm, duration = 5, 20  # vector steps
 else:
     from entrain.coupling.floor import FloorSystem
     from entrain.walkers.floor import Platform, SineMotion
     obj = FloorSystem([Walker(name="a"), Walker(name="b", start=Start(x=0.4))], Platform(SineMotion(0.005, 1.8)))
     run = obj.run
     duration = 0.5
-run(0.05)  # compiled code loaded (or compiled), the first chunk taken
+run(warm)  # compiled code loaded (or compiled), the first chunk taken
 toggle = lambda on: subprocess.run(["callgrind_control", "-i", on, str(os.getpid())], capture_output=True)
 toggle("on")
 run(duration)
