@@ -12,7 +12,7 @@ from entrain.walkers import floor_kernel
 from entrain.walkers.floor import Bridge, Floor
 from entrain.walkers.layout import LANES
 from entrain.walkers.snapshot import Snapshot
-from entrain.walkers.trajectory import joined
+from entrain.walkers.trajectory import joined, stop_time
 from entrain.walkers.walker import Walker
 
 from .system import CoupledSystem, Coupling
@@ -95,4 +95,4 @@ class FloorSystem(CoupledSystem):
             z = np.array([motion.at(tr.fall_time)[0]])
         floor_y = w.terrain.height(x) + sum(self.floor.shape(x, j) * z[j] for j in range(nd))
         tr.reason = (f"hip {y - floor_y:.3f} m above the moving floor (limit {w.fall_height} m) "
-                     f"at t = {tr.fall_time:.4f} s")
+                     f"at t = {stop_time(tr.fall_time)} s")

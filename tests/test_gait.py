@@ -77,7 +77,7 @@ def test_fall_is_reported_with_time_and_reason():
     tr = Walker(start=Start(spread=0.45)).run(10.0)
     assert tr.status == "fell"
     assert 0 < tr.fall_time < 10.0
-    assert "hip" in tr.reason and f"{tr.fall_time:.4f}" in tr.reason
+    assert "hip" in tr.reason and float(tr.reason.rsplit("t = ", 1)[1].split()[0]) == pytest.approx(tr.fall_time, abs=1e-9)
     assert tr.t[-1] == pytest.approx(tr.fall_time)  # the trajectory is kept up to the fall
     s = gait.summary(tr)
     assert s.fell and s.fall_time == pytest.approx(tr.fall_time)
@@ -88,6 +88,8 @@ def test_divergence_is_reported():
     w.state.y[7] = np.inf
     tr = w.run(1.0)
     assert tr.status == "diverged" and "non-finite" in tr.reason
+    # at the end of the first step, its time to the last digit (it read 0.0003 s, rounded to 4 decimals)
+    assert tr.fall_time == 2.5e-4 and tr.reason.endswith("at t = 0.00025 s")
 
 
 def test_cli_walk_json():

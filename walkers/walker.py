@@ -25,7 +25,7 @@ from .params import MAX_STABLE_DT, Integration, ParameterError, WalkerParams, ch
 from .snapshot import Snapshot
 from .start import Start, WalkerState, initial
 from .terrain import TERRAINS, Flat, Terrain
-from .trajectory import Trajectory
+from .trajectory import Trajectory, stop_time
 
 
 MAX_RECORD_INTERVAL = 1e6  # s between samples at most (11 days): beyond, record_interval / dt overflowed
@@ -636,8 +636,8 @@ def _stop(w: Walker, status: int, x_lane):
     tr.append(record_row(t, w._state.y, x_lane)[None, :], np.zeros((0, NEVCOL)))
     tr.fall_time = t
     if status == DIVERGED:
-        tr.status, tr.reason = "diverged", f"state became non-finite at t = {t:.4f} s"
+        tr.status, tr.reason = "diverged", f"state became non-finite at t = {stop_time(t)} s"
     else:
         h = w._state.y[1] - w.terrain.height(w._state.y[0])
         tr.status = "fell"
-        tr.reason = f"hip {h:.3f} m above the floor (limit {w.fall_height} m) at t = {t:.4f} s"
+        tr.reason = f"hip {h:.3f} m above the floor (limit {w.fall_height} m) at t = {stop_time(t)} s"
