@@ -1,8 +1,18 @@
-"""What the tests that start processes read of them: the process table in /proc (Linux)."""
+"""What the tests that start processes read of them (the process table in /proc, Linux), and
+how they start one that is to be interrupted."""
 
 from __future__ import annotations
 
+import signal
 from pathlib import Path
+
+
+def interruptible() -> None:
+    """``preexec_fn`` of a command the test interrupts (SIGINT): Ctrl-C restored to its default in
+    the child, so that Python turns it into KeyboardInterrupt. A command started in the background
+    by a non-interactive shell inherits SIGINT ignored (so did this suite when CI's script was
+    started with ``&``), and a Ctrl-C test would then see the command run on to its end."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def processes():

@@ -16,6 +16,7 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+from procs import interruptible
 
 from entrain.scenarios import cli
 from entrain.scenarios.load import ScenarioError, load_scenario, parse_scenario
@@ -356,7 +357,7 @@ def test_view_web_serves_the_recording_until_interrupted(tmp_path):
 
     runs, port = _runs(tmp_path), free_port()
     proc = subprocess.Popen([sys.executable, "-m", "entrain", "view", "new", "--runs", str(runs), "--web", str(port)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=interruptible)
     try:
         line = proc.stdout.readline()
         assert f"http://127.0.0.1:{port}/?url=rerun%2Bhttp" in line and "new.rrd" in line, proc.stderr.read()

@@ -22,7 +22,7 @@ from entrain.scenarios.folders import FolderInUse
 from entrain.scenarios.load import parse_scenario
 from entrain.scenarios.run import run_scenario
 from entrain.scenarios.sweep import run_sweep
-from procs import children
+from procs import children, interruptible
 
 BASE = {"name": "b", "duration": 1.0, "walkers": [{"name": "a"}], "output": {"rerun": False, "figures": False}}
 
@@ -226,7 +226,8 @@ def test_ctrl_c_ends_with_one_line_and_130_and_workers_die_with_their_parent(tmp
     sweep.write_text(yaml.safe_dump({**_sweep(values=[5.0 + 0.002 * i for i in range(200)]),
                                      "base": {**BASE, "duration": 60.0}}))
     proc = subprocess.Popen([sys.executable, "-m", "entrain", "run", str(sweep), "--out", str(tmp_path / "o"),
-                             "--workers", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                             "--workers", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=interruptible)
     deadline = time.time() + 120
     while time.time() < deadline and len(children(proc.pid)) < 2:
         time.sleep(0.2)
