@@ -25,7 +25,7 @@ def joined(chunks: list, ncol: int) -> np.ndarray:
 def stop_time(t: float) -> str:
     """The time of a fall or divergence as its reason gives it: every digit of the step's time
     (0.00025 s at dt = 2.5e-4, not 0.0003), without the float's noise (10.658500000000001 s: 10.6585)."""
-    return f"{t:.10g}"
+    return f"{t:.12g}"
 
 
 @dataclass
