@@ -363,8 +363,13 @@ def test_view_web_serves_the_recording_until_interrupted(tmp_path):
         assert f"http://127.0.0.1:{port}/?url=rerun%2Bhttp" in line and "new.rrd" in line, proc.stderr.read()
         with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=10) as page:
             assert page.status == 200
-    finally:
         proc.send_signal(signal.SIGINT)
         assert proc.wait(timeout=30) == 0
-    with pytest.raises(OSError):  # the server ended with the command
-        urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=2)
+        with pytest.raises(OSError):  # the server ended with the command
+            urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=2)
+    except BaseException:
+        # a failed test ends the command all the same (on SIGTERM it ends its server), so that the viewer
+        # is not left serving at full CPU: an orphan of a failed run once held a core for 45 minutes
+        proc.terminate()
+        proc.wait(timeout=30)
+        raise
